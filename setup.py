@@ -1,0 +1,51 @@
+"""uas-codesign-mdao: multi-objective co-design of small UAS airframes and trajectories."""
+
+from setuptools import find_packages, setup
+
+EXTRAS = {
+    "test": ["pytest>=7", "hypothesis>=6"],
+    "avl": ["optvl>=2.5"],
+    "xdsm": ["pyxdsm>=2.3"],
+}
+EXTRAS["all"] = sorted({req for reqs in EXTRAS.values() for req in reqs})
+
+COMPONENTS = ["GeometryComp", "VortexLatticeComp", "AeroCoefficientsComp", "StabilityComp"]
+GROUPS = ["AeroGroup"]
+
+setup(
+    name="uas-codesign-mdao",
+    version="0.1.0",
+    description=("OpenMDAO plugin for multi-objective co-design of small unmanned aircraft: "
+                 "airframe and trajectory optimized together"),
+    long_description=open("README.md", encoding="utf-8").read(),
+    long_description_content_type="text/markdown",
+    license="Apache-2.0",
+    python_requires=">=3.10",
+    packages=find_packages(include=["uas_codesign_mdao", "uas_codesign_mdao.*"]),
+    package_data={"uas_codesign_mdao": ["missions/*.yaml"]},
+    install_requires=[
+        # private OpenMDAO API is used (drivers/_om_compat.py): pin the tested minor
+        "openmdao>=3.45,<3.46",
+        "numpy>=1.24",
+        "scipy>=1.10",
+        "casadi>=3.6",
+        "smt>=2.4",
+        "pymoo>=0.6.1",
+        "pyyaml>=6",
+        "matplotlib>=3.7",
+        "threadpoolctl>=3",
+    ],
+    extras_require=EXTRAS,
+    entry_points={
+        "console_scripts": ["uas-codesign=uas_codesign_mdao.cli:main"],
+        "openmdao_component": [
+            f"{name}=uas_codesign_mdao.components:{name}" for name in COMPONENTS
+        ],
+        "openmdao_group": [f"{name}=uas_codesign_mdao.components:{name}" for name in GROUPS],
+    },
+    classifiers=[
+        "Framework :: OpenMDAO",
+        "Programming Language :: Python :: 3",
+        "Topic :: Scientific/Engineering",
+    ],
+)

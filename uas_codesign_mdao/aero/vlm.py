@@ -1,0 +1,367 @@
+"""Horseshoe vortex-lattice solver of AVL's class, for one flat mirrored surface.
+
+Pure numpy, no OpenMDAO. The modelling follows AVL (Drela & Youngren):
+
+* horseshoe vortices with the bound leg on the element's AVL vortex station and
+  trailing legs to infinity along +x (geometry axes: x aft, y right, z up);
+* flow tangency at AVL's control stations, with the normals tilted by the strip
+  incidence and by control deflections (rotation about the hinge line), not by
+  moving the lattice;
+* Kutta-Joukowski forces on the bound legs with the full local velocity
+  (freestream, rotation and induced), which is what makes the small yaw
+  stiffness of a finless wing (Cn_beta from induced-drag asymmetry) come out;
+* induced drag and span efficiency in the Trefftz plane;
+* lateral derivatives in stability axes, moments about the reference point.
+
+The geometry is planar (z = 0), so every induced velocity is normal to the plane and
+only its z component is computed. The mirrored system splits exactly into a
+symmetric and an antisymmetric half of the unknowns; each half is LU-factorized
+once and reused for all its right-hand sides (symmetric: alpha, pitch rate,
+elevator; antisymmetric: sideslip, roll and yaw rate, aileron). All derivatives
+are linearizations about the cruise point and are per radian (rates per unit
+nondimensional rate pb/2V, qc/2V, rb/2V, as in AVL).
+
+All arithmetic is complex-step safe.
+"""
+
+import threading
+
+import numpy as np
+import scipy.linalg as sla
+
+from .geometry import PlanformOptions, build_lattice, planform_properties
+
+_FOUR_PI = 4.0 * np.pi
+# Core of the bound legs, as a fraction of their length: removes the 0/0 of a point
+# on a leg's own line (its own force point, or the next strip's on a straight panel),
+# and changes nothing elsewhere (relative effect < 1e-16 at a strip width's distance).
+_CORE = 1e-6
+
+#: Quantities returned by :func:`solve_vlm`, with units ("1/rad" for derivatives).
+VLM_OUTPUTS = {
+    "CL": ("-", "lift coefficient at the cruise point (near field)"),
+    "CL_alpha": ("1/rad", "lift-curve slope"),
+    "CD_near": ("-", "near-field induced drag coefficient (Kutta-Joukowski)"),
+    "CDi": ("-", "induced drag coefficient in the Trefftz plane"),
+    "CL_ff": ("-", "lift coefficient in the Trefftz plane"),
+    "e": ("-", "span efficiency CL_ff^2/(pi AR CDi)"),
+    "Cm": ("-", "pitching moment coefficient about the reference point"),
+    "Cm_alpha": ("1/rad", "pitch stiffness about the reference point"),
+    "CN_alpha": ("1/rad", "slope of the body normal-force coefficient (moment transfer)"),
+    "x_np": ("m", "neutral point, x_ref - MAC Cm_alpha / CL_alpha (AVL's definition)"),
+    "static_margin": ("-", "(x_np - x_ref)/MAC"),
+    "CY_beta": ("1/rad", "side-force derivative"),
+    "Cn_beta": ("1/rad", "yaw stiffness, stability axes"),
+    "Cl_beta": ("1/rad", "dihedral effect, stability axes"),
+    "Cn_beta_body": ("1/rad", "yaw stiffness, body axes"),
+    "Cl_beta_body": ("1/rad", "dihedral effect, body axes"),
+    "Cl_p": ("1/rad", "roll damping (stability axes, per pb/2V)"),
+    "Cm_q": ("1/rad", "pitch damping (per qc/2V)"),
+    "Cn_r": ("1/rad", "yaw damping (stability axes, per rb/2V)"),
+    "CL_de": ("1/rad", "lift per symmetric elevon deflection (trailing edge down)"),
+    "Cm_de": ("1/rad", "pitching moment per symmetric elevon deflection"),
+    "Cl_da": ("1/rad", "rolling moment per antisymmetric elevon deflection, stability axes"),
+    "Cn_da": ("1/rad", "yawing moment per antisymmetric elevon deflection, stability axes"),
+    "Cl_da_body": ("1/rad", "rolling moment per antisymmetric deflection, body axes"),
+    "Cn_da_body": ("1/rad", "yawing moment per antisymmetric deflection, body axes"),
+}
+
+
+# Pairs (point, vortex) per block of the influence kernel. Blocks keep the kernel's
+# temporaries in cache and, reused from a per-thread workspace, spare the large
+# allocations that glibc would map and unmap on every call.
+_BLOCK_PAIRS = 1 << 15
+_workspace = threading.local()
+
+
+def _buffers(shape, dtype):
+    key = (shape, np.dtype(dtype).char)
+    cache = getattr(_workspace, "cache", None)
+    if cache is None or cache[0] != key:
+        cache = (key, [np.empty(shape, dtype=dtype) for _ in range(8)])
+        _workspace.cache = cache
+    return cache[1]
+
+
+def _horseshoe_w(px, py, ax, ay, bx, by, out):
+    """Normal velocity at points P induced by unit horseshoes A -> B (planar, legs +x).
+
+    Points are columns ``(M, 1)``, vortices rows ``(1, N)``; the result is written to
+    ``out`` ``(M, N)``. The arithmetic runs in place in a reused workspace.
+    """
+    r1x, r1y, r2x, r2y, i1, i2, t, w = _buffers(out.shape, out.dtype)
+    np.subtract(px, ax, out=r1x)
+    np.subtract(py, ay, out=r1y)
+    np.subtract(px, bx, out=r2x)
+    np.subtract(py, by, out=r2y)
+    # inverse distances to A and B
+    np.multiply(r1x, r1x, out=i1)
+    np.multiply(r1y, r1y, out=t)
+    i1 += t
+    np.sqrt(i1, out=i1)
+    np.divide(1.0, i1, out=i1)
+    np.multiply(r2x, r2x, out=i2)
+    np.multiply(r2y, r2y, out=t)
+    i2 += t
+    np.sqrt(i2, out=i2)
+    np.divide(1.0, i2, out=i2)
+    # bound leg: (r0 . (r1/|r1| - r2/|r2|)) / (r1 x r2), with a vanishing core
+    r0x = bx - ax
+    r0y = by - ay
+    core = (_CORE * (r0x * r0x + r0y * r0y)) ** 2
+    np.multiply(r1y, i1, out=w)
+    np.multiply(r2y, i2, out=t)
+    w -= t
+    w *= r0y
+    np.multiply(r1x, i1, out=i1)  # i1 now r1x/|r1|
+    np.multiply(r2x, i2, out=i2)  # i2 now r2x/|r2|
+    np.subtract(i1, i2, out=t)
+    t *= r0x
+    w += t
+    np.multiply(r1x, r2y, out=t)
+    np.multiply(r1y, r2x, out=r1x)
+    t -= r1x  # t = cross
+    w *= t
+    t *= t
+    t += core
+    w /= t
+    # semi-infinite legs along +x: from infinity into A, and from B out to infinity
+    i2 += 1.0
+    i2 /= r2y
+    w += i2
+    i1 += 1.0
+    i1 /= r1y
+    w -= i1
+    np.multiply(w, 1.0 / _FOUR_PI, out=out)
+    return out
+
+
+def influence_matrices(points, rv1, rv2):
+    """Normal-velocity influence of the right half and of its mirror image.
+
+    Parameters
+    ----------
+    points : ndarray (M, 3)
+        Evaluation points on the right half.
+    rv1, rv2 : ndarray (N, 3)
+        Bound-leg ends of the right-half horseshoes.
+
+    Returns
+    -------
+    direct, mirror : ndarray (M, N)
+        w per unit circulation of horseshoe j and of its mirror image (bound leg
+        reversed, so that equal circulation gives equal lift).
+    """
+    n = rv1.shape[0]
+    m = points.shape[0]
+    # one kernel over [direct | mirror] vortices
+    ax = np.concatenate([rv1[:, 0], rv2[:, 0]])[None, :]
+    ay = np.concatenate([rv1[:, 1], -rv2[:, 1]])[None, :]
+    bx = np.concatenate([rv2[:, 0], rv1[:, 0]])[None, :]
+    by = np.concatenate([rv2[:, 1], -rv1[:, 1]])[None, :]
+    dtype = np.result_type(points, rv1, float)
+    out = np.empty((m, 2 * n), dtype=dtype)
+    step = max(1, _BLOCK_PAIRS // (2 * n))
+    for i in range(0, m - m % step, step):
+        _horseshoe_w(points[i:i + step, 0:1], points[i:i + step, 1:2], ax, ay, bx, by,
+                     out[i:i + step])
+    rest = m % step
+    if rest:
+        sl = slice(m - rest, m)
+        _horseshoe_w(points[sl, 0:1], points[sl, 1:2], ax, ay, bx, by, out[sl])
+    return out[:, :n], out[:, n:]
+
+
+def _cross(a, b):
+    """Row-wise cross product of (N, 3) arrays (np.cross costs more than the maths)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
+def _freestream(alpha):
+    ca, sa = np.cos(alpha), np.sin(alpha)
+    return np.array([ca, 0.0 * ca, sa])
+
+
+def _rotation_velocity(omega_g, r, r_ref):
+    """Relative air velocity -omega x (r - r_ref) at points r (N, 3)."""
+    d = r - r_ref
+    return -_cross(omega_g[None, :], d)
+
+
+def _kj_force(gamma, vel, leg):
+    """Kutta-Joukowski force per unit density, gamma (V x l), rows of (N, 3)."""
+    return gamma[:, None] * _cross(vel, leg)
+
+
+def solve_vlm(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=None):
+    """Analyse one design at the cruise point.
+
+    Parameters
+    ----------
+    taper, sweep_le, twist_tip, control_fraction : float
+        Design variables (sweep and twist in deg).
+    alpha : float
+        Angle of attack of the cruise point [deg] (sideslip, rates and deflections
+        are zero; the speed and density do not enter the coefficients).
+    options : PlanformOptions, optional
+        Fixed parameters and panel counts.
+
+    Returns
+    -------
+    dict
+        The quantities of :data:`VLM_OUTPUTS` plus the planform reference values
+        ``S``, ``b``, ``AR``, ``mac``, ``x_le_mac`` and ``x_ref``.
+    """
+    opts = options or PlanformOptions()
+    lat = build_lattice(taper, sweep_le, twist_tip, control_fraction, opts)
+    geo = planform_properties(taper, sweep_le, control_fraction, opts)
+    S, b, c = geo.S, opts.span, geo.mac
+    a = np.deg2rad(alpha)
+    ca, sa = np.cos(a), np.sin(a)
+    ns, nc = lat.shape
+    n = ns * nc
+
+    rv1 = lat.rv1.reshape(n, 3)
+    rv2 = lat.rv2.reshape(n, 3)
+    rv = lat.rv.reshape(n, 3)
+    rc = lat.rc.reshape(n, 3)
+    nrm = lat.normal.reshape(n, 3)
+    leg = rv2 - rv1
+    r_ref = np.array([opts.x_cg, 0.0, 0.0])
+
+    # influence of the right half and its image, at control and force points
+    cd, cm = influence_matrices(rc, rv1, rv2)
+    fd, fm = influence_matrices(rv, rv1, rv2)
+    aic_sym = nrm[:, 2:3] * (cd + cm)
+    aic_anti = nrm[:, 2:3] * (cd - cm)
+    w_sym = fd + fm
+    w_anti = fd - fm
+    lu_sym = sla.lu_factor(aic_sym, check_finite=False)
+    lu_anti = sla.lu_factor(aic_anti, check_finite=False)
+
+    # base state and the symmetric / antisymmetric right-hand sides, all at once
+    u0 = _freestream(a)
+    du_alpha = np.array([-sa, 0.0 * sa, ca])
+    du_beta = np.array([0.0 * sa, -1.0 + 0.0 * sa, 0.0 * sa])
+    # body-axis rates (geometry axes flip x and z) per unit nondimensional rate
+    om_q = np.array([0.0, 2.0 / c, 0.0]) * (1.0 + 0.0 * sa)
+    om_p = np.array([-ca, 0.0 * ca, -sa]) * (2.0 / b)  # stability-axis roll rate
+    om_r = np.array([sa, 0.0 * sa, -ca]) * (2.0 / b)  # stability-axis yaw rate
+
+    # elevon normal rotation about the hinge line (right half; trailing edge down)
+    h = lat.hinge_axis
+    ep = nrm - (nrm @ h)[:, None] * h[None, :]
+    dn = _cross(h[None, :], ep) * lat.deflected.reshape(n, 1)
+
+    rhs_sym0 = -(nrm @ u0)
+    gamma0 = sla.lu_solve(lu_sym, rhs_sym0, check_finite=False)
+    w0_c = (cd + cm) @ gamma0
+    vel_c0 = u0[None, :] + np.outer(w0_c, [0.0, 0.0, 1.0])
+    w0_f = w_sym @ gamma0
+    vel_f0 = u0[None, :] + np.outer(w0_f, [0.0, 0.0, 1.0])
+
+    du_q_c = _rotation_velocity(om_q, rc, r_ref)
+    du_p_c = _rotation_velocity(om_p, rc, r_ref)
+    du_r_c = _rotation_velocity(om_r, rc, r_ref)
+    rhs_sym = np.stack(
+        [-(nrm @ du_alpha), -np.sum(nrm * du_q_c, axis=1), -np.sum(vel_c0 * dn, axis=1)],
+        axis=1,
+    )
+    rhs_anti = np.stack(
+        [-(nrm @ du_beta), -np.sum(nrm * du_p_c, axis=1), -np.sum(nrm * du_r_c, axis=1),
+         -np.sum(vel_c0 * dn, axis=1)],
+        axis=1,
+    )
+    dg_sym = sla.lu_solve(lu_sym, rhs_sym, check_finite=False)
+    dg_anti = sla.lu_solve(lu_anti, rhs_anti, check_finite=False)
+
+    arm = rv - r_ref
+    f0 = _kj_force(gamma0, vel_f0, leg)
+
+    def perturbed(dgam, w_mat, du_f):
+        """Force and moment perturbation on the right half (per unit density)."""
+        dvel = du_f + np.outer(w_mat @ dgam, [0.0, 0.0, 1.0])
+        df = _kj_force(dgam, vel_f0, leg) + _kj_force(gamma0, dvel, leg)
+        return df.sum(axis=0), _cross(arm, df).sum(axis=0)
+
+    zeros = np.zeros_like(rv)
+    du_f = {
+        "alpha": np.broadcast_to(du_alpha, rv.shape),
+        "q": _rotation_velocity(om_q, rv, r_ref),
+        "de": zeros,
+        "beta": np.broadcast_to(du_beta, rv.shape),
+        "p": _rotation_velocity(om_p, rv, r_ref),
+        "r": _rotation_velocity(om_r, rv, r_ref),
+        "da": zeros,
+    }
+    sym_keys = ("alpha", "q", "de")
+    anti_keys = ("beta", "p", "r", "da")
+    d = {}
+    for k, key in enumerate(sym_keys):
+        d[key] = perturbed(dg_sym[:, k], w_sym, du_f[key])
+    for k, key in enumerate(anti_keys):
+        d[key] = perturbed(dg_anti[:, k], w_anti, du_f[key])
+
+    # whole-aircraft coefficients: symmetric quantities are twice the right half's
+    # x, z force and y moment, antisymmetric ones twice its y force, x and z moment
+    qs = 0.5 * S  # dynamic pressure over density at unit speed, times S
+    F0 = 2.0 * f0.sum(axis=0) / qs
+    M0 = 2.0 * _cross(arm, f0).sum(axis=0) / qs
+    out = {}
+    out["CL"] = -F0[0] * sa + F0[2] * ca
+    out["CD_near"] = F0[0] * ca + F0[2] * sa
+    out["Cm"] = M0[1] / c
+    Fa, Ma = (2.0 * v / qs for v in d["alpha"])
+    out["CL_alpha"] = -Fa[0] * sa + Fa[2] * ca - out["CD_near"]
+    out["CN_alpha"] = Fa[2]
+    out["Cm_alpha"] = Ma[1] / c
+    out["x_np"] = opts.x_cg - c * out["Cm_alpha"] / out["CL_alpha"]
+    out["static_margin"] = (out["x_np"] - opts.x_cg) / c
+    Fq, Mq = (2.0 * v / qs for v in d["q"])
+    out["Cm_q"] = Mq[1] / c
+    Fe, Me = (2.0 * v / qs for v in d["de"])
+    out["CL_de"] = -Fe[0] * sa + Fe[2] * ca
+    out["Cm_de"] = Me[1] / c
+
+    def lateral(key):
+        F, M = (2.0 * v / qs for v in d[key])
+        cl_b = -M[0] / b
+        cn_b = -M[2] / b
+        return F[1], cl_b, cn_b, cl_b * ca + cn_b * sa, cn_b * ca - cl_b * sa
+
+    cy, clb, cnb, cls, cns = lateral("beta")
+    out.update(CY_beta=cy, Cl_beta=cls, Cn_beta=cns, Cl_beta_body=clb, Cn_beta_body=cnb)
+    out["Cl_p"] = lateral("p")[3]
+    out["Cn_r"] = lateral("r")[4]
+    _, clb, cnb, cls, cns = lateral("da")
+    out.update(Cl_da=cls, Cn_da=cns, Cl_da_body=clb, Cn_da_body=cnb)
+
+    cl_ff, cd_ff = _trefftz(lat, gamma0.reshape(ns, nc).sum(axis=1), S)
+    out["CL_ff"] = cl_ff
+    out["CDi"] = cd_ff
+    out["e"] = cl_ff * cl_ff / (np.pi * geo.AR * cd_ff)
+    out.update(S=S, b=b, AR=geo.AR, mac=c, x_le_mac=geo.x_le_mac, x_ref=opts.x_cg)
+    return out
+
+
+def _trefftz(lat, strip_gamma, S):
+    """Lift and induced drag from the trailing vortex sheet (planar wake).
+
+    The trailing vortex at strip edge k (k = 1..ns) carries +x vorticity
+    G_{k-1} - G_k; the one at the root cancels against its mirror image. The
+    normal wash is taken at the strips' control stations, as AVL does.
+    """
+    y = lat.y_edges
+    shed = strip_gamma - np.concatenate([strip_gamma[1:], [0.0 * strip_gamma[0]]])
+    yk = y[1:]
+    yc = lat.y_cp
+    w = (1.0 / (yc[:, None] - yk[None, :]) - 1.0 / (yc[:, None] + yk[None, :])) @ shed
+    w = w / (2.0 * np.pi)
+    dy = np.diff(y)
+    cl = 4.0 * np.sum(strip_gamma * dy) / S
+    cd = -2.0 * np.sum(strip_gamma * w * dy) / S
+    return cl, cd

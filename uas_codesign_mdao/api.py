@@ -1,0 +1,29 @@
+"""Public API, used as ``import uas_codesign_mdao.api as uas``."""
+
+from .aero import (
+    DESIGN_BOUNDS,
+    NAMED_DESIGNS,
+    PAPER_REFERENCE_COEFFICIENTS,
+    VLM_OUTPUTS,
+    DesignOutOfBoundsWarning,
+    PlanformOptions,
+    analyze_design,
+    build_lattice,
+    flat_model_coefficients,
+    planform_properties,
+)
+from .components import (
+    AeroCoefficientsComp,
+    AeroGroup,
+    GeometryComp,
+    StabilityComp,
+    VortexLatticeComp,
+)
+
+__all__ = [
+    "DESIGN_BOUNDS", "NAMED_DESIGNS", "PAPER_REFERENCE_COEFFICIENTS", "VLM_OUTPUTS",
+    "DesignOutOfBoundsWarning", "PlanformOptions", "analyze_design", "build_lattice",
+    "flat_model_coefficients", "planform_properties",
+    "AeroCoefficientsComp", "AeroGroup", "GeometryComp", "StabilityComp",
+    "VortexLatticeComp",
+]

@@ -1,0 +1,10 @@
+"""Thin OpenMDAO components over the numerical cores, one per module."""
+
+from .aero_coefficients import AeroCoefficientsComp
+from .aero_group import AeroGroup
+from .geometry import GeometryComp
+from .stability import StabilityComp
+from .vlm import VortexLatticeComp
+
+__all__ = ["AeroCoefficientsComp", "AeroGroup", "GeometryComp", "StabilityComp",
+           "VortexLatticeComp"]

@@ -1,0 +1,71 @@
+"""GeometryComp: planform reference quantities and the vortex lattice mesh."""
+
+import openmdao.api as om
+
+from ..aero.geometry import build_lattice, planform_properties
+from ._options import add_design_inputs, declare_planform_options, design_values, planform_options
+
+
+class GeometryComp(om.ExplicitComponent):
+    """Planform and lattice of the tailless BWB from the four design variables.
+
+    Inputs
+    ------
+    taper [-], sweep_le [deg], twist_tip [deg], control_fraction [-]
+
+    Outputs
+    -------
+    mesh[nc+1, ns+1, 3] : m
+        Panel corners of the right semispan (AVL axes: x aft, y right, z up).
+    S : m**2, b : m, AR : -, MAC : m, x_le_mac : m, x_centroid : m
+        Reference quantities of the whole planform.
+    elevon_mask[ns, nc] : -
+        Fraction of each panel that belongs to the elevon (0..1; the hinge and the
+        elevon's inboard edge cut panels).
+    elevon_area : m**2, elevon_x_centroid : m, elevon_y_centroid : m
+        One elevon's area and centroid.
+
+    Partials by complex step (every output is smooth in the design variables, as
+    the lattice topology is fixed).
+    """
+
+    def initialize(self):
+        declare_planform_options(self.options)
+
+    def setup(self):
+        opts = planform_options(self.options)
+        nc, ns = opts.num_chordwise, opts.num_spanwise
+        add_design_inputs(self)
+        self.add_output("mesh", shape=(nc + 1, ns + 1, 3), units="m",
+                        desc="panel corners of the right semispan")
+        self.add_output("S", val=0.2364, units="m**2", desc="planform area")
+        self.add_output("b", val=opts.span, units="m", desc="span")
+        self.add_output("AR", val=4.23, desc="aspect ratio b^2/S")
+        self.add_output("MAC", val=0.248, units="m", desc="mean aerodynamic chord")
+        self.add_output("x_le_mac", val=0.08, units="m", desc="x of the MAC's leading edge")
+        self.add_output("x_centroid", val=0.22, units="m", desc="x of the area centroid")
+        self.add_output("elevon_mask", shape=(ns, nc),
+                        desc="fraction of each right-half panel on the elevon")
+        self.add_output("elevon_area", val=0.0138, units="m**2", desc="area of one elevon")
+        self.add_output("elevon_x_centroid", val=0.37, units="m",
+                        desc="x of the right elevon's centroid")
+        self.add_output("elevon_y_centroid", val=0.35, units="m",
+                        desc="y of the right elevon's centroid")
+        self.declare_partials("*", "*", method="cs")
+
+    def compute(self, inputs, outputs):
+        opts = planform_options(self.options)
+        taper, sweep, twist, fc = design_values(inputs)
+        lat = build_lattice(taper, sweep, twist, fc, opts)
+        geo = planform_properties(taper, sweep, fc, opts)
+        outputs["mesh"] = lat.mesh
+        outputs["elevon_mask"] = lat.deflected
+        outputs["S"] = geo.S
+        outputs["b"] = geo.b
+        outputs["AR"] = geo.AR
+        outputs["MAC"] = geo.mac
+        outputs["x_le_mac"] = geo.x_le_mac
+        outputs["x_centroid"] = geo.x_centroid
+        outputs["elevon_area"] = geo.elevon_area
+        outputs["elevon_x_centroid"] = geo.elevon_x_centroid
+        outputs["elevon_y_centroid"] = geo.elevon_y_centroid

@@ -1,0 +1,1 @@
+"""OpenMDAO drivers of the co-design outer loop."""

@@ -1,0 +1,1 @@
+"""Flight core (flat trajectory optimization); pure numpy/CasADi, no OpenMDAO."""
