@@ -353,61 +353,101 @@ def build_lattice(taper, sweep_le, twist_tip, control_fraction, options=None):
     """
     opts = options or PlanformOptions()
     check_design(taper, sweep_le, twist_tip, control_fraction)
-    nc = opts.num_chordwise
     y_edges, y_cp = _spanwise_layout(opts)
     xle_e, ch_e, _ = _section_law(y_edges, taper, sweep_le, opts)
     xle_c, ch_c, f_c = _section_law(y_cp, taper, sweep_le, opts)
     inc = _incidence(f_c, taper, twist_tip, opts)
 
+    # elevon: the span fraction of each strip outboard of the elevon's inboard edge
+    yb = opts.body_half_width
+    y_in = opts.semispan - control_fraction * (opts.semispan - yb)
+    span_frac = _ramp((y_edges[1:] - y_in) / np.diff(y_edges))
+    c_tip = taper * opts.c_root
+    w = opts.semispan - yb
+    hx = w * _tan_deg(sweep_le) + opts.hinge * (c_tip - opts.c_root)
+    hinge_axis = np.array([hx, w, 0.0 * hx])
+    return make_lattice(y_edges, y_cp, xle_e, ch_e, xle_c, ch_c, inc, opts.num_chordwise,
+                        hinge=opts.hinge, span_deflected=span_frac, hinge_axis=hinge_axis,
+                        options=opts)
+
+
+def make_lattice(y_edges, y_cp, x_le_edges, chord_edges, x_le_cp, chord_cp, incidence,
+                 num_chordwise, hinge=0.75, span_deflected=None, hinge_axis=(0.0, 1.0, 0.0),
+                 options=None):
+    """Right-semispan lattice of any planar planform given strip by strip.
+
+    The planform between strip edges must be straight-tapered (leading edge and chord
+    linear in y), as between AVL sections. Used by :func:`build_lattice` and for
+    analytic checks (for example elliptic wings).
+
+    Parameters
+    ----------
+    y_edges : ndarray (ns + 1,)
+        Strip edges from the root (y = 0) to the tip.
+    y_cp : ndarray (ns,)
+        Control-point station of each strip.
+    x_le_edges, chord_edges : ndarray (ns + 1,)
+        Leading edge and chord at the edges.
+    x_le_cp, chord_cp : ndarray (ns,)
+        Leading edge and chord at the control-point stations.
+    incidence : ndarray (ns,)
+        Strip incidence [rad].
+    num_chordwise : int
+        Chordwise vortices (AVL cosine spacing).
+    hinge : float
+        Control-surface hinge as a chord fraction.
+    span_deflected : ndarray (ns,), optional
+        Span fraction of each strip on the control surface (default none).
+    hinge_axis : array_like (3,)
+        Hinge-line direction (normalized here), pointing outboard.
+
+    Returns
+    -------
+    Lattice
+    """
+    nc = num_chordwise
     xe, xv, xc = avl_chordwise_spacing(nc)
     ns = y_cp.size
-    dtype = np.result_type(xle_e, ch_e, inc, float)
+    dtype = np.result_type(x_le_edges, chord_edges, x_le_cp, incidence, float)
     zeros = np.zeros((ns, nc), dtype=dtype)
-    rv1 = np.stack(
-        [xle_e[:-1, None] + xv[None, :] * ch_e[:-1, None], zeros + y_edges[:-1, None], zeros],
-        axis=-1,
-    )
-    rv2 = np.stack(
-        [xle_e[1:, None] + xv[None, :] * ch_e[1:, None], zeros + y_edges[1:, None], zeros],
-        axis=-1,
-    )
-    rv = np.stack([xle_c[:, None] + xv[None, :] * ch_c[:, None], zeros + y_cp[:, None], zeros],
-                  axis=-1)
-    rc = np.stack([xle_c[:, None] + xc[None, :] * ch_c[:, None], zeros + y_cp[:, None], zeros],
-                  axis=-1)
+
+    def points(x_le, chord, y, frac):
+        return np.stack([x_le[:, None] + frac[None, :] * chord[:, None], zeros + y[:, None],
+                         zeros], axis=-1)
+
+    rv1 = points(x_le_edges[:-1], chord_edges[:-1], y_edges[:-1], xv)
+    rv2 = points(x_le_edges[1:], chord_edges[1:], y_edges[1:], xv)
+    rv = points(x_le_cp, chord_cp, y_cp, xv)
+    rc = points(x_le_cp, chord_cp, y_cp, xc)
 
     # Normal = chord line rotated by the incidence, crossed with the (swept) bound leg
     # (AVL's ENCALC); the chord line tilts in the x-z plane (strip normal is +z).
     eb = rv2 - rv1
     eb = eb / np.sqrt(np.sum(eb * eb, axis=-1, keepdims=True))
-    ec = np.stack([np.cos(inc), 0.0 * inc, -np.sin(inc)], axis=-1)[:, None, :]
-    normal = np.cross(np.broadcast_to(ec, eb.shape), eb)
+    ec = np.stack([np.cos(incidence), 0.0 * incidence, -np.sin(incidence)], axis=-1)
+    ec = np.broadcast_to(ec[:, None, :], eb.shape)
+    normal = np.stack([ec[..., 1] * eb[..., 2] - ec[..., 2] * eb[..., 1],
+                       ec[..., 2] * eb[..., 0] - ec[..., 0] * eb[..., 2],
+                       ec[..., 0] * eb[..., 1] - ec[..., 1] * eb[..., 0]], axis=-1)
     normal = normal / np.sqrt(np.sum(normal * normal, axis=-1, keepdims=True))
 
-    # Elevon: chord fraction behind the hinge (AVL's DCONTROL) times the span
-    # fraction of the strip outboard of the elevon's inboard edge.
-    dxe = np.diff(xe)
-    chord_frac = 1.0 - np.clip((opts.hinge - xe[:-1]) / dxe, 0.0, 1.0)
-    yb = opts.body_half_width
-    y_in = opts.semispan - control_fraction * (opts.semispan - yb)
-    width = np.diff(y_edges)
-    span_frac = _ramp((y_edges[1:] - y_in) / width)
-    deflected = span_frac[:, None] * chord_frac[None, :]
-
-    c_tip = taper * opts.c_root
-    w = opts.semispan - yb
-    hx = w * _tan_deg(sweep_le) + opts.hinge * (c_tip - opts.c_root)
-    hinge = np.array([hx, w, 0.0 * hx])
-    hinge = hinge / np.sqrt(np.sum(hinge * hinge))
+    # Control surface: the chord fraction of each element behind the hinge (AVL's
+    # DCONTROL) times the strip's span fraction on the surface.
+    chord_frac = 1.0 - np.clip((hinge - xe[:-1]) / np.diff(xe), 0.0, 1.0)
+    if span_deflected is None:
+        span_deflected = np.zeros(ns)
+    deflected = span_deflected[:, None] * chord_frac[None, :]
+    h = np.asarray(hinge_axis)
+    h = h / np.sqrt(np.sum(h * h))
 
     mesh = np.empty((nc + 1, ns + 1, 3), dtype=dtype)
-    mesh[:, :, 0] = xle_e[None, :] + xe[:, None] * ch_e[None, :]
+    mesh[:, :, 0] = x_le_edges[None, :] + xe[:, None] * chord_edges[None, :]
     mesh[:, :, 1] = y_edges[None, :]
     mesh[:, :, 2] = 0.0
     return Lattice(
-        y_edges=y_edges, y_cp=y_cp, x_le_edges=xle_e, chord_edges=ch_e, x_le_cp=xle_c,
-        chord_cp=ch_c, incidence=inc, rv1=rv1, rv2=rv2, rv=rv, rc=rc, normal=normal,
-        hinge_axis=hinge, deflected=deflected, mesh=mesh, options=opts,
+        y_edges=y_edges, y_cp=y_cp, x_le_edges=x_le_edges, chord_edges=chord_edges,
+        x_le_cp=x_le_cp, chord_cp=chord_cp, incidence=incidence, rv1=rv1, rv2=rv2, rv=rv,
+        rc=rc, normal=normal, hinge_axis=h, deflected=deflected, mesh=mesh, options=options,
     )
 
 

@@ -219,8 +219,33 @@ def solve_vlm(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=N
     opts = options or PlanformOptions()
     lat = build_lattice(taper, sweep_le, twist_tip, control_fraction, opts)
     geo = planform_properties(taper, sweep_le, control_fraction, opts)
-    S, b, c = geo.S, opts.span, geo.mac
+    out = solve_lattice(lat, geo.S, opts.span, geo.mac, opts.x_cg, alpha)
+    out["x_le_mac"] = geo.x_le_mac
+    return out
+
+
+def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
+    """Solve a mirrored lattice at one angle of attack; all linear derivatives.
+
+    Parameters
+    ----------
+    lat : Lattice
+        Right-semispan lattice (see :func:`~uas_codesign_mdao.aero.geometry.make_lattice`).
+    S, b, c : float
+        Reference area [m^2], span [m] and chord [m] of the whole aircraft.
+    x_ref : float
+        Moment reference point [m].
+    alpha : float
+        Angle of attack [deg].
+
+    Returns
+    -------
+    dict
+        The quantities of :data:`VLM_OUTPUTS` and ``S``, ``b``, ``AR``, ``mac``,
+        ``x_ref``.
+    """
     a = np.deg2rad(alpha)
+    AR = b * b / S
     ca, sa = np.cos(a), np.sin(a)
     ns, nc = lat.shape
     n = ns * nc
@@ -231,7 +256,7 @@ def solve_vlm(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=N
     rc = lat.rc.reshape(n, 3)
     nrm = lat.normal.reshape(n, 3)
     leg = rv2 - rv1
-    r_ref = np.array([opts.x_cg, 0.0, 0.0])
+    r_ref = np.array([x_ref, 0.0, 0.0])
 
     # influence of the right half and its image, at control and force points
     cd, cm = influence_matrices(rc, rv1, rv2)
@@ -319,8 +344,8 @@ def solve_vlm(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=N
     out["CL_alpha"] = -Fa[0] * sa + Fa[2] * ca - out["CD_near"]
     out["CN_alpha"] = Fa[2]
     out["Cm_alpha"] = Ma[1] / c
-    out["x_np"] = opts.x_cg - c * out["Cm_alpha"] / out["CL_alpha"]
-    out["static_margin"] = (out["x_np"] - opts.x_cg) / c
+    out["x_np"] = x_ref - c * out["Cm_alpha"] / out["CL_alpha"]
+    out["static_margin"] = (out["x_np"] - x_ref) / c
     Fq, Mq = (2.0 * v / qs for v in d["q"])
     out["Cm_q"] = Mq[1] / c
     Fe, Me = (2.0 * v / qs for v in d["de"])
@@ -343,8 +368,8 @@ def solve_vlm(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=N
     cl_ff, cd_ff = _trefftz(lat, gamma0.reshape(ns, nc).sum(axis=1), S)
     out["CL_ff"] = cl_ff
     out["CDi"] = cd_ff
-    out["e"] = cl_ff * cl_ff / (np.pi * geo.AR * cd_ff)
-    out.update(S=S, b=b, AR=geo.AR, mac=c, x_le_mac=geo.x_le_mac, x_ref=opts.x_cg)
+    out["e"] = cl_ff * cl_ff / (np.pi * AR * cd_ff)
+    out.update(S=S, b=b, AR=AR, mac=c, x_ref=x_ref)
     return out
 
 
@@ -365,3 +390,94 @@ def _trefftz(lat, strip_gamma, S):
     cl = 4.0 * np.sum(strip_gamma * dy) / S
     cd = -2.0 * np.sum(strip_gamma * w * dy) / S
     return cl, cd
+
+
+def _rotate(v, axis, angle):
+    """Rodrigues rotation of rows v about unit axis by angle (per row)."""
+    angle = np.asarray(angle)[..., None]
+    kxv = _cross(axis[None, :], v)
+    kdv = (v @ axis)[..., None]
+    return v * np.cos(angle) + kxv * np.sin(angle) + axis[None, :] * kdv * (1 - np.cos(angle))
+
+
+def solve_lattice_full(lat, S, b, c, x_ref, alpha=6.0, beta=0.0, rates=(0.0, 0.0, 0.0),
+                       elevator=0.0, aileron=0.0):
+    """Solve the whole mirrored lattice at one flight state, without the symmetry split.
+
+    This is the plain (both halves as unknowns, nothing linearized) reference for
+    :func:`solve_lattice`: its derivatives must be the slopes of these results.
+
+    Parameters
+    ----------
+    lat : Lattice
+    S, b, c : float
+        Reference area, span and chord.
+    x_ref : float
+        Moment reference point [m].
+    alpha, beta : float
+        Angle of attack and sideslip [deg].
+    rates : tuple of float
+        Nondimensional stability-axis rates (pb/2V, qc/2V, rb/2V).
+    elevator, aileron : float
+        Symmetric and antisymmetric elevon deflections [deg] (right trailing edge
+        down positive); the normals are rotated exactly about the hinge.
+
+    Returns
+    -------
+    dict
+        CL, CD_near, CY, Cm and the rolling and yawing moments Cl, Cn (stability
+        axes) and Cl_body, Cn_body.
+    """
+    ns, nc = lat.shape
+    n = ns * nc
+    mirror = np.array([1.0, -1.0, 1.0])
+    rv1 = lat.rv1.reshape(n, 3)
+    rv2 = lat.rv2.reshape(n, 3)
+    frac = lat.deflected.reshape(n)
+    h = lat.hinge_axis
+    nrm = lat.normal.reshape(n, 3)
+    de, da = np.deg2rad(elevator), np.deg2rad(aileron)
+    n_right = _rotate(nrm, h, frac * (de + da))
+    n_left = _rotate(nrm, h, frac * (de - da)) * mirror  # mirror of the right's rotation
+    # left half: mirror images with the bound leg reversed
+    a_pts = np.concatenate([rv1, rv2 * mirror])
+    b_pts = np.concatenate([rv2, rv1 * mirror])
+    rc = np.concatenate([lat.rc.reshape(n, 3), lat.rc.reshape(n, 3) * mirror])
+    rv = np.concatenate([lat.rv.reshape(n, 3), lat.rv.reshape(n, 3) * mirror])
+    normal = np.concatenate([n_right, n_left])
+
+    def kernel(points):
+        out = np.empty((points.shape[0], 2 * n), dtype=np.result_type(points, a_pts, float))
+        return _horseshoe_w(points[:, 0:1], points[:, 1:2], a_pts[None, :, 0],
+                            a_pts[None, :, 1], b_pts[None, :, 0], b_pts[None, :, 1], out)
+
+    a, bt = np.deg2rad(alpha), np.deg2rad(beta)
+    ca, sa = np.cos(a), np.sin(a)
+    u_inf = np.array([ca * np.cos(bt), -np.sin(bt), sa * np.cos(bt)])
+    p_s, q_hat, r_s = rates
+    p_b = (p_s * ca - r_s * sa) * 2.0 / b
+    r_b = (p_s * sa + r_s * ca) * 2.0 / b
+    omega_g = np.array([-p_b, q_hat * 2.0 / c, -r_b])
+    r_ref = np.array([x_ref, 0.0, 0.0])
+
+    def freestream(points):
+        return u_inf[None, :] + _rotation_velocity(omega_g, points, r_ref)
+
+    aic = normal[:, 2:3] * kernel(rc)
+    gamma = np.linalg.solve(aic, -np.sum(normal * freestream(rc), axis=1))
+    vel = freestream(rv)
+    vel[:, 2] += kernel(rv) @ gamma
+    force = _kj_force(gamma, vel, b_pts - a_pts)
+    cf = force.sum(axis=0) / (0.5 * S)
+    cm = _cross(rv - r_ref, force).sum(axis=0) / (0.5 * S)
+    cl_b, cn_b = -cm[0] / b, -cm[2] / b
+    return {
+        "CL": -cf[0] * sa + cf[2] * ca,
+        "CD_near": cf[0] * ca + cf[2] * sa,
+        "CY": cf[1],
+        "Cm": cm[1] / c,
+        "Cl": cl_b * ca + cn_b * sa,
+        "Cn": cn_b * ca - cl_b * sa,
+        "Cl_body": cl_b,
+        "Cn_body": cn_b,
+    }
