@@ -268,8 +268,9 @@ class Planform:
     Attributes
     ----------
     S, b, AR, mac, x_le_mac : float
-        Planform area [m^2], span [m], aspect ratio, mean aerodynamic chord [m] and
-        the x of its leading edge [m].
+        Planform area [m^2], span [m], aspect ratio, mean aerodynamic chord
+        ``(2/S) int c^2 dy`` [m] and the x of its leading edge, ``int x_le c^2 dy /
+        int c^2 dy`` [m] (the weighting of the AVL reference data).
     x_centroid : float
         x of the planform's area centroid [m].
     elevon_area : float
@@ -479,7 +480,10 @@ def planform_properties(taper, sweep_le, control_fraction, options=None):
     mac = 2.0 * (yb * cr * cr + c2_wing) / S
     # int x_le c dy over the outer panel = w * w t * int eta (cr + (ct-cr) eta)
     xc_wing = w * w * t * (cr / 2.0 + (ct - cr) / 3.0)
-    x_le_mac = 2.0 * xc_wing / S
+    # MAC leading edge weighted like the MAC itself (by c^2), as in the AVL reference
+    d = ct - cr
+    xc2_wing = w * w * t * (cr * cr / 2.0 + 2.0 * cr * d / 3.0 + d * d / 4.0)
+    x_le_mac = xc2_wing / (yb * cr * cr + c2_wing)
     # area centroid: int (x_le + c/2) c dy
     xcent_body = yb * cr * cr / 2.0
     xcent_wing = xc_wing + 0.5 * c2_wing

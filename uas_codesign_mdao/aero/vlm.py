@@ -6,7 +6,9 @@ Pure numpy, no OpenMDAO. The modelling follows AVL (Drela & Youngren):
   trailing legs to infinity along +x (geometry axes: x aft, y right, z up);
 * flow tangency at AVL's control stations, with the normals tilted by the strip
   incidence and by control deflections (rotation about the hinge line), not by
-  moving the lattice;
+  moving the lattice; as in AVL, a deflection rotates the normal where it meets
+  the freestream and rotation, while the influence matrix keeps the undeflected
+  normals (so control derivatives carry no induced-velocity-times-rotation term);
 * Kutta-Joukowski forces on the bound legs with the full local velocity
   (freestream, rotation and induced), which is what makes the small yaw
   stiffness of a finless wing (Cn_beta from induced-drag asymmetry) come out;
@@ -284,8 +286,6 @@ def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
 
     rhs_sym0 = -(nrm @ u0)
     gamma0 = sla.lu_solve(lu_sym, rhs_sym0, check_finite=False)
-    w0_c = (cd + cm) @ gamma0
-    vel_c0 = u0[None, :] + np.outer(w0_c, [0.0, 0.0, 1.0])
     w0_f = w_sym @ gamma0
     vel_f0 = u0[None, :] + np.outer(w0_f, [0.0, 0.0, 1.0])
 
@@ -293,12 +293,12 @@ def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
     du_p_c = _rotation_velocity(om_p, rc, r_ref)
     du_r_c = _rotation_velocity(om_r, rc, r_ref)
     rhs_sym = np.stack(
-        [-(nrm @ du_alpha), -np.sum(nrm * du_q_c, axis=1), -np.sum(vel_c0 * dn, axis=1)],
+        [-(nrm @ du_alpha), -np.sum(nrm * du_q_c, axis=1), -(dn @ u0)],
         axis=1,
     )
     rhs_anti = np.stack(
         [-(nrm @ du_beta), -np.sum(nrm * du_p_c, axis=1), -np.sum(nrm * du_r_c, axis=1),
-         -np.sum(vel_c0 * dn, axis=1)],
+         -(dn @ u0)],
         axis=1,
     )
     dg_sym = sla.lu_solve(lu_sym, rhs_sym, check_finite=False)
@@ -420,7 +420,9 @@ def solve_lattice_full(lat, S, b, c, x_ref, alpha=6.0, beta=0.0, rates=(0.0, 0.0
         Nondimensional stability-axis rates (pb/2V, qc/2V, rb/2V).
     elevator, aileron : float
         Symmetric and antisymmetric elevon deflections [deg] (right trailing edge
-        down positive); the normals are rotated exactly about the hinge.
+        down positive). The normals are rotated exactly about the hinge where they
+        meet the freestream; the influence matrix keeps the undeflected normals, as
+        in AVL (its small-deflection model).
 
     Returns
     -------
@@ -463,7 +465,10 @@ def solve_lattice_full(lat, S, b, c, x_ref, alpha=6.0, beta=0.0, rates=(0.0, 0.0
     def freestream(points):
         return u_inf[None, :] + _rotation_velocity(omega_g, points, r_ref)
 
-    aic = normal[:, 2:3] * kernel(rc)
+    # AVL's control model: the deflected normals meet the freestream, the AIC keeps
+    # the undeflected ones
+    undeflected = np.concatenate([nrm, nrm * mirror])
+    aic = undeflected[:, 2:3] * kernel(rc)
     gamma = np.linalg.solve(aic, -np.sum(normal * freestream(rc), axis=1))
     vel = freestream(rv)
     vel[:, 2] += kernel(rv) @ gamma
