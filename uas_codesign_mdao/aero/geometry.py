@@ -46,6 +46,7 @@ DESIGN_HARD_BOUNDS = {
 DESIGN_UNITS = {"taper": None, "sweep_le": "deg", "twist_tip": "deg", "control_fraction": None}
 
 TWIST_LAWS = ("avl", "linear")
+_DEG = np.pi / 180.0  # np.deg2rad rejects complex-step values
 
 
 class DesignOutOfBoundsWarning(UserWarning):
@@ -294,7 +295,7 @@ class Planform:
 
 
 def _tan_deg(angle):
-    return np.tan(np.deg2rad(angle))
+    return np.tan(angle * _DEG)
 
 
 def _section_law(y, taper, sweep_le, opts):
@@ -310,7 +311,7 @@ def _section_law(y, taper, sweep_le, opts):
 
 def _incidence(f, taper, twist_tip, opts):
     """Strip incidence [rad] at outer-wing fraction f (0 on the body)."""
-    gamma = np.deg2rad(twist_tip)
+    gamma = twist_tip * _DEG
     if opts.twist_law == "linear":
         return f * gamma
     c_tip = taper * opts.c_root

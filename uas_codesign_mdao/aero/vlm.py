@@ -34,10 +34,10 @@ import scipy.linalg as sla
 from .geometry import PlanformOptions, build_lattice, planform_properties
 
 _FOUR_PI = 4.0 * np.pi
-# Core of the bound legs, as a fraction of their length: removes the 0/0 of a point
-# on a leg's own line (its own force point, or the next strip's on a straight panel),
-# and changes nothing elsewhere (relative effect < 1e-16 at a strip width's distance).
-_CORE = 1e-6
+_DEG = np.pi / 180.0  # np.deg2rad rejects complex-step values
+# |r1 x r2| below this times |r0|^2 means the point lies on the leg's line (rounding
+# only); any real lattice point off the line is orders of magnitude above it.
+_COLLINEAR = 1e-10
 
 #: Quantities returned by :func:`solve_vlm`, with units ("1/rad" for derivatives).
 VLM_OUTPUTS = {
@@ -107,10 +107,9 @@ def _horseshoe_w(px, py, ax, ay, bx, by, out):
     i2 += t
     np.sqrt(i2, out=i2)
     np.divide(1.0, i2, out=i2)
-    # bound leg: (r0 . (r1/|r1| - r2/|r2|)) / (r1 x r2), with a vanishing core
+    # bound leg: (r0 . (r1/|r1| - r2/|r2|)) / (r1 x r2), zero on the leg's own line
     r0x = bx - ax
     r0y = by - ay
-    core = (_CORE * (r0x * r0x + r0y * r0y)) ** 2
     np.multiply(r1y, i1, out=w)
     np.multiply(r2y, i2, out=t)
     w -= t
@@ -123,10 +122,14 @@ def _horseshoe_w(px, py, ax, ay, bx, by, out):
     np.multiply(r1x, r2y, out=t)
     np.multiply(r1y, r2x, out=r1x)
     t -= r1x  # t = cross
-    w *= t
-    t *= t
-    t += core
+    # A point on the line of a leg (its own force point, or another strip's on a
+    # straight panel) stays on it for every design: the velocity and its derivative
+    # are exactly zero there, which a regularizing core would spoil under the
+    # complex step.
+    collinear = np.abs(t.real) <= _COLLINEAR * (r0x * r0x + r0y * r0y)
+    np.putmask(t, collinear, 1.0)
     w /= t
+    np.putmask(w, collinear, 0.0)
     # semi-infinite legs along +x: from infinity into A, and from B out to infinity
     i2 += 1.0
     i2 /= r2y
@@ -246,7 +249,7 @@ def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
         The quantities of :data:`VLM_OUTPUTS` and ``S``, ``b``, ``AR``, ``mac``,
         ``x_ref``.
     """
-    a = np.deg2rad(alpha)
+    a = alpha * _DEG
     AR = b * b / S
     ca, sa = np.cos(a), np.sin(a)
     ns, nc = lat.shape
@@ -438,7 +441,7 @@ def solve_lattice_full(lat, S, b, c, x_ref, alpha=6.0, beta=0.0, rates=(0.0, 0.0
     frac = lat.deflected.reshape(n)
     h = lat.hinge_axis
     nrm = lat.normal.reshape(n, 3)
-    de, da = np.deg2rad(elevator), np.deg2rad(aileron)
+    de, da = elevator * _DEG, aileron * _DEG
     n_right = _rotate(nrm, h, frac * (de + da))
     n_left = _rotate(nrm, h, frac * (de - da)) * mirror  # mirror of the right's rotation
     # left half: mirror images with the bound leg reversed
@@ -453,7 +456,7 @@ def solve_lattice_full(lat, S, b, c, x_ref, alpha=6.0, beta=0.0, rates=(0.0, 0.0
         return _horseshoe_w(points[:, 0:1], points[:, 1:2], a_pts[None, :, 0],
                             a_pts[None, :, 1], b_pts[None, :, 0], b_pts[None, :, 1], out)
 
-    a, bt = np.deg2rad(alpha), np.deg2rad(beta)
+    a, bt = alpha * _DEG, beta * _DEG
     ca, sa = np.cos(a), np.sin(a)
     u_inf = np.array([ca * np.cos(bt), -np.sin(bt), sa * np.cos(bt)])
     p_s, q_hat, r_s = rates

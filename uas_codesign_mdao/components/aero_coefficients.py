@@ -29,6 +29,24 @@ _INPUTS = {
     "elevon_y_centroid": ("m", 0.347, "y of the right elevon's centroid"),
 }
 
+_DRAG = ["S", "CL", "CL_alpha", "e", "AR"]
+_DEPENDS = {
+    "paper": {
+        "kL": ["S", "CL_alpha"],
+        "kD": _DRAG,
+        "k_l": ["S", "CL_alpha", "control_fraction", "elevon_y_centroid"],
+        "k_m": ["S", "CL_alpha", "control_fraction", "elevon_x_centroid"],
+        "k_n": _DRAG + ["control_fraction", "elevon_y_centroid"],
+    },
+    "vlm": {
+        "kL": ["S", "CL_alpha"],
+        "kD": _DRAG,
+        "k_l": ["S", "b", "Cl_da_body"],
+        "k_m": ["S", "MAC", "Cm_de"],
+        "k_n": ["S", "b", "Cn_da_body"],
+    },
+}
+
 
 class AeroCoefficientsComp(om.ExplicitComponent):
     """Flat-model coefficients (paper eq. 6) of one design.
@@ -69,7 +87,8 @@ class AeroCoefficientsComp(om.ExplicitComponent):
         for name in COEFFICIENT_NAMES:
             self.add_output(name, val=0.1, units=COEFFICIENT_UNITS[name],
                             desc=f"flat-model coefficient {name}")
-        self.declare_partials("*", "*", method="cs")
+        for name, wrt in _DEPENDS[self.options["coefficient_model"]].items():
+            self.declare_partials(name, wrt, method="cs")
         self._scale = None
 
     def _factors(self):

@@ -51,7 +51,16 @@ class GeometryComp(om.ExplicitComponent):
                         desc="x of the right elevon's centroid")
         self.add_output("elevon_y_centroid", val=0.35, units="m",
                         desc="y of the right elevon's centroid")
-        self.declare_partials("*", "*", method="cs")
+        planform = ["taper", "sweep_le"]
+        for name, wrt in {
+            "mesh": planform, "S": ["taper"], "AR": ["taper"], "MAC": ["taper"],
+            "x_le_mac": planform, "x_centroid": planform,
+            "elevon_mask": ["control_fraction"],
+            "elevon_area": ["taper", "control_fraction"],
+            "elevon_x_centroid": ["taper", "sweep_le", "control_fraction"],
+            "elevon_y_centroid": ["taper", "control_fraction"],
+        }.items():
+            self.declare_partials(name, wrt, method="cs")
 
     def compute(self, inputs, outputs):
         opts = planform_options(self.options)

@@ -6,6 +6,7 @@ from ..aero.vlm import VLM_OUTPUTS, solve_vlm
 from ._options import add_design_inputs, declare_planform_options, design_values, planform_options
 
 _UNITS = {"-": None, "1/rad": "1/rad", "m": "m"}
+_CONTROL_OUTPUTS = ("CL_de", "Cm_de", "Cl_da", "Cn_da", "Cl_da_body", "Cn_da_body")
 
 
 class VortexLatticeComp(om.ExplicitComponent):
@@ -53,9 +54,15 @@ class VortexLatticeComp(om.ExplicitComponent):
             from ..aero.avl_backend import _import_optvl
 
             _import_optvl()  # fail at setup, with the install hint, not mid-run
-            self.declare_partials("*", "*", method="fd", step=1e-4, form="central")
+            method = dict(method="fd", step=1e-4, form="central")
         else:
-            self.declare_partials("*", "*", method="cs")
+            method = dict(method="cs")
+        # only the elevon derivatives depend on the elevon's extent
+        for name in VLM_OUTPUTS:
+            wrt = ["taper", "sweep_le", "twist_tip"]
+            if name in _CONTROL_OUTPUTS:
+                wrt.append("control_fraction")
+            self.declare_partials(name, wrt, **method)
 
     def compute(self, inputs, outputs):
         opts = planform_options(self.options)

@@ -1,0 +1,62 @@
+"""Packaging: README's commands, CI, plugin entry points, the public API."""
+
+import pathlib
+import re
+import subprocess
+import sys
+from importlib.metadata import entry_points
+
+import uas_codesign_mdao.api as uas
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+COMPONENTS = ["GeometryComp", "VortexLatticeComp", "AeroCoefficientsComp", "StabilityComp"]
+
+
+def quick_start_blocks():
+    text = (ROOT / "README.md").read_text()
+    section = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    return [b.strip().splitlines() for b in re.findall(r"```bash\n(.*?)```", section, re.S)]
+
+
+def test_readme_quick_start_has_two_bash_blocks_and_ci_runs_them():
+    blocks = quick_start_blocks()
+    assert len(blocks) == 2
+    main_job, tests = blocks
+    assert main_job[0].startswith("pip install")
+    assert any("pytest" in line for line in tests)
+    ci = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()
+          if line.strip() and not line.lstrip().startswith("#")]
+    # every README command appears in CI, in README's order
+    positions = [ci.index(cmd) for cmd in main_job + tests]
+    assert positions == sorted(positions)
+
+
+def test_openmdao_plugin_entry_points():
+    comps = {ep.name: ep for ep in entry_points(group="openmdao_component")}
+    groups = {ep.name: ep for ep in entry_points(group="openmdao_group")}
+    for name in COMPONENTS:
+        assert comps[name].load() is getattr(uas, name)
+    assert groups["AeroGroup"].load() is uas.AeroGroup
+    out = subprocess.run(["openmdao", "list_installed", "-i", "uas_codesign_mdao"],
+                         capture_output=True, text=True, check=True).stdout
+    for name in COMPONENTS + ["AeroGroup"]:
+        assert name in out
+
+
+def test_console_script_is_installed():
+    out = subprocess.run(["uas-codesign", "--help"], capture_output=True, text=True,
+                         check=True).stdout
+    assert "designs" in out and "aero" in out
+
+
+def test_cores_do_not_import_openmdao():
+    code = ("import sys, uas_codesign_mdao.aero, uas_codesign_mdao.flight; "
+            "print('openmdao' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "False"
+
+
+def test_api_reexports():
+    for name in uas.__all__:
+        assert getattr(uas, name) is not None
