@@ -76,7 +76,7 @@ def test_planar_kernel_equals_general_biot_savart():
     n = lat.rc.shape[0] * lat.rc.shape[1]
     rc = lat.rc.reshape(n, 3)
     rv1, rv2 = lat.rv1.reshape(n, 3), lat.rv2.reshape(n, 3)
-    direct, mirror = influence_matrices(rc, rv1, rv2)
+    direct, mirror = influence_matrices(rc, lat.rv1, lat.rv2)
     v = _kernel_3d(rc, rv1[None], rv2[None])
     flip = np.array([1, -1, 1])
     vm = _kernel_3d(rc, (rv2 * flip)[None], (rv1 * flip)[None])

@@ -109,10 +109,12 @@ class PlanformOptions:
 
     @property
     def semispan(self):
+        """Half the span [m]."""
         return 0.5 * self.span
 
     @property
     def body_half_width(self):
+        """Half the body width: y of the body edge [m]."""
         return 0.5 * self.body_width
 
     @property
@@ -259,6 +261,7 @@ class Lattice:
 
     @property
     def shape(self):
+        """(strips, chordwise vortices)."""
         return self.deflected.shape
 
 

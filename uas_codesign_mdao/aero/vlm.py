@@ -26,10 +26,9 @@ nondimensional rate pb/2V, qc/2V, rb/2V, as in AVL).
 All arithmetic is complex-step safe.
 """
 
-import threading
-
 import numpy as np
 import scipy.linalg as sla
+from threadpoolctl import ThreadpoolController
 
 from .geometry import PlanformOptions, build_lattice, planform_properties
 
@@ -69,75 +68,93 @@ VLM_OUTPUTS = {
 }
 
 
-# Pairs (point, vortex) per block of the influence kernel. Blocks keep the kernel's
-# temporaries in cache and, reused from a per-thread workspace, spare the large
-# allocations that glibc would map and unmap on every call.
+# Pairs (point, vortex) per block of the influence kernel: keeps the block's
+# temporaries in cache.
 _BLOCK_PAIRS = 1 << 15
-_workspace = threading.local()
+_blas = None
 
 
-def _buffers(shape, dtype):
-    key = (shape, np.dtype(dtype).char)
-    cache = getattr(_workspace, "cache", None)
-    if cache is None or cache[0] != key:
-        cache = (key, [np.empty(shape, dtype=dtype) for _ in range(8)])
-        _workspace.cache = cache
-    return cache[1]
+def _single_threaded_blas():
+    """Context running BLAS on one thread.
+
+    The factorizations are small; threaded OpenBLAS gains nothing on them and, when
+    the two cores are busy with other work (parallel evaluations), thrashes.
+    """
+    global _blas
+    if _blas is None:
+        _blas = ThreadpoolController()
+    return _blas.limit(limits=1, user_api="blas")
 
 
-def _horseshoe_w(px, py, ax, ay, bx, by, out):
+def _horseshoe_w(px, py, ax, ay, bx, by):
     """Normal velocity at points P induced by unit horseshoes A -> B (planar, legs +x).
 
-    Points are columns ``(M, 1)``, vortices rows ``(1, N)``; the result is written to
-    ``out`` ``(M, N)``. The arithmetic runs in place in a reused workspace.
+    The plain per-horseshoe form, used by the unsplit reference solver; arrays
+    broadcast (points as columns, vortices as rows).
     """
-    r1x, r1y, r2x, r2y, i1, i2, t, w = _buffers(out.shape, out.dtype)
-    np.subtract(px, ax, out=r1x)
-    np.subtract(py, ay, out=r1y)
-    np.subtract(px, bx, out=r2x)
-    np.subtract(py, by, out=r2y)
-    # inverse distances to A and B
-    np.multiply(r1x, r1x, out=i1)
-    np.multiply(r1y, r1y, out=t)
-    i1 += t
-    np.sqrt(i1, out=i1)
-    np.divide(1.0, i1, out=i1)
-    np.multiply(r2x, r2x, out=i2)
-    np.multiply(r2y, r2y, out=t)
-    i2 += t
-    np.sqrt(i2, out=i2)
-    np.divide(1.0, i2, out=i2)
-    # bound leg: (r0 . (r1/|r1| - r2/|r2|)) / (r1 x r2), zero on the leg's own line
-    r0x = bx - ax
-    r0y = by - ay
-    np.multiply(r1y, i1, out=w)
-    np.multiply(r2y, i2, out=t)
-    w -= t
-    w *= r0y
-    np.multiply(r1x, i1, out=i1)  # i1 now r1x/|r1|
-    np.multiply(r2x, i2, out=i2)  # i2 now r2x/|r2|
-    np.subtract(i1, i2, out=t)
-    t *= r0x
-    w += t
-    np.multiply(r1x, r2y, out=t)
-    np.multiply(r1y, r2x, out=r1x)
-    t -= r1x  # t = cross
-    # A point on the line of a leg (its own force point, or another strip's on a
-    # straight panel) stays on it for every design: the velocity and its derivative
-    # are exactly zero there, which a regularizing core would spoil under the
-    # complex step.
-    collinear = np.abs(t.real) <= _COLLINEAR * (r0x * r0x + r0y * r0y)
-    np.putmask(t, collinear, 1.0)
-    w /= t
-    np.putmask(w, collinear, 0.0)
-    # semi-infinite legs along +x: from infinity into A, and from B out to infinity
-    i2 += 1.0
-    i2 /= r2y
-    w += i2
-    i1 += 1.0
-    i1 /= r1y
-    w -= i1
-    np.multiply(w, 1.0 / _FOUR_PI, out=out)
+    r1x, r1y = px - ax, py - ay
+    r2x, r2y = px - bx, py - by
+    n1 = np.sqrt(r1x * r1x + r1y * r1y)
+    n2 = np.sqrt(r2x * r2x + r2y * r2y)
+    r0x, r0y = bx - ax, by - ay
+    dot = r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2)
+    cross = r1x * r2y - r1y * r2x
+    collinear = np.abs(np.real(cross)) <= _COLLINEAR * (r0x * r0x + r0y * r0y)
+    bound = np.where(collinear, 0.0, dot / np.where(collinear, 1.0, cross))
+    trail = (1.0 + r2x / n2) / r2y - (1.0 + r1x / n1) / r1y
+    return (bound + trail) / _FOUR_PI
+
+
+def _lattice_w(px, py, nx, ny, r0x, r0y, out):
+    """Normal velocity at a block of points from all horseshoes of a lattice and mirror.
+
+    Neighbouring strips share their bound-leg end points, so the distances, unit
+    vectors and semi-infinite-leg terms are computed once per lattice node
+    ``(ns + 1, nc)`` and differenced along the span: about half the work of a
+    per-horseshoe kernel.
+
+    Parameters
+    ----------
+    px, py : ndarray (m, 1, 1, 1)
+        Points.
+    nx, ny : ndarray (1, 2, ns + 1, nc)
+        Lattice nodes of the right half (index 0) and of the mirror image (index 1).
+    r0x, r0y : ndarray (ns, nc)
+        Bound legs of the right half.
+    out : ndarray (m, 2, ns, nc)
+        Receives w per unit circulation: right-half horseshoes, then their images.
+    """
+    rx = px - nx
+    ry = py - ny
+    inv = rx * rx
+    inv += ry * ry
+    np.sqrt(inv, out=inv)
+    np.divide(1.0, inv, out=inv)
+    ux = rx * inv
+    uy = np.multiply(ry, inv, out=inv)
+    trail = ux + 1.0
+    trail /= ry
+    # right half: A = node s, B = node s + 1; the image: A' = node s + 1, B' = node s
+    # with its leg B' - A' = (-r0x, r0y)
+    d, m = out[:, 0], out[:, 1]
+    for res, a, b, sx in ((d, slice(None, -1), slice(1, None), 1.0),
+                          (m, slice(1, None), slice(None, -1), -1.0)):
+        k = 0 if sx > 0 else 1
+        dot = (ux[:, k, a] - ux[:, k, b]) * (sx * r0x)
+        dot += (uy[:, k, a] - uy[:, k, b]) * r0y
+        cross = rx[:, k, a] * ry[:, k, b] - ry[:, k, a] * rx[:, k, b]
+        # A point on the line of a leg (its own force point, or another strip's on
+        # a straight panel) stays on it for every design: velocity and derivative
+        # are exactly zero there, which a regularizing core would spoil under the
+        # complex step.
+        collinear = np.abs(cross.real) <= _COLLINEAR * (r0x * r0x + r0y * r0y)
+        np.putmask(cross, collinear, 1.0)
+        dot /= cross
+        np.putmask(dot, collinear, 0.0)
+        # semi-infinite legs along +x: from infinity into A, from B out to infinity
+        dot += trail[:, k, b]
+        dot -= trail[:, k, a]
+        np.multiply(dot, 1.0 / _FOUR_PI, out=res)
     return out
 
 
@@ -148,33 +165,32 @@ def influence_matrices(points, rv1, rv2):
     ----------
     points : ndarray (M, 3)
         Evaluation points on the right half.
-    rv1, rv2 : ndarray (N, 3)
-        Bound-leg ends of the right-half horseshoes.
+    rv1, rv2 : ndarray (ns, nc, 3)
+        Bound-leg ends of the right-half horseshoes; neighbouring strips share ends
+        (``rv2[s] == rv1[s + 1]``), as every lattice of ``make_lattice`` does.
 
     Returns
     -------
-    direct, mirror : ndarray (M, N)
+    direct, mirror : ndarray (M, ns * nc)
         w per unit circulation of horseshoe j and of its mirror image (bound leg
         reversed, so that equal circulation gives equal lift).
     """
-    n = rv1.shape[0]
+    ns, nc = rv1.shape[:2]
+    nodes = np.concatenate([rv1, rv2[-1:]], axis=0)  # (ns + 1, nc, 3)
+    nx = np.stack([nodes[..., 0], nodes[..., 0]])[None]
+    ny = np.stack([nodes[..., 1], -nodes[..., 1]])[None]
+    r0x = rv2[..., 0] - rv1[..., 0]
+    r0y = rv2[..., 1] - rv1[..., 1]
     m = points.shape[0]
-    # one kernel over [direct | mirror] vortices
-    ax = np.concatenate([rv1[:, 0], rv2[:, 0]])[None, :]
-    ay = np.concatenate([rv1[:, 1], -rv2[:, 1]])[None, :]
-    bx = np.concatenate([rv2[:, 0], rv1[:, 0]])[None, :]
-    by = np.concatenate([rv2[:, 1], -rv1[:, 1]])[None, :]
     dtype = np.result_type(points, rv1, float)
-    out = np.empty((m, 2 * n), dtype=dtype)
-    step = max(1, _BLOCK_PAIRS // (2 * n))
-    for i in range(0, m - m % step, step):
-        _horseshoe_w(points[i:i + step, 0:1], points[i:i + step, 1:2], ax, ay, bx, by,
-                     out[i:i + step])
-    rest = m % step
-    if rest:
-        sl = slice(m - rest, m)
-        _horseshoe_w(points[sl, 0:1], points[sl, 1:2], ax, ay, bx, by, out[sl])
-    return out[:, :n], out[:, n:]
+    out = np.empty((m, 2, ns, nc), dtype=dtype)
+    px = points[:, 0, None, None, None]
+    py = points[:, 1, None, None, None]
+    step = max(1, _BLOCK_PAIRS // (2 * ns * nc))
+    for i in range(0, m, step):
+        sl = slice(i, min(m, i + step))
+        _lattice_w(px[sl], py[sl], nx, ny, r0x, r0y, out[sl])
+    return out[:, 0].reshape(m, ns * nc), out[:, 1].reshape(m, ns * nc)
 
 
 def _cross(a, b):
@@ -264,14 +280,15 @@ def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
     r_ref = np.array([x_ref, 0.0, 0.0])
 
     # influence of the right half and its image, at control and force points
-    cd, cm = influence_matrices(rc, rv1, rv2)
-    fd, fm = influence_matrices(rv, rv1, rv2)
+    cd, cm = influence_matrices(rc, lat.rv1, lat.rv2)
+    fd, fm = influence_matrices(rv, lat.rv1, lat.rv2)
     aic_sym = nrm[:, 2:3] * (cd + cm)
     aic_anti = nrm[:, 2:3] * (cd - cm)
     w_sym = fd + fm
     w_anti = fd - fm
-    lu_sym = sla.lu_factor(aic_sym, check_finite=False)
-    lu_anti = sla.lu_factor(aic_anti, check_finite=False)
+    with _single_threaded_blas():
+        lu_sym = sla.lu_factor(aic_sym, check_finite=False)
+        lu_anti = sla.lu_factor(aic_anti, check_finite=False)
 
     # base state and the symmetric / antisymmetric right-hand sides, all at once
     u0 = _freestream(a)
@@ -309,30 +326,19 @@ def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
 
     arm = rv - r_ref
     f0 = _kj_force(gamma0, vel_f0, leg)
-
-    def perturbed(dgam, w_mat, du_f):
-        """Force and moment perturbation on the right half (per unit density)."""
-        dvel = du_f + np.outer(w_mat @ dgam, [0.0, 0.0, 1.0])
-        df = _kj_force(dgam, vel_f0, leg) + _kj_force(gamma0, dvel, leg)
-        return df.sum(axis=0), _cross(arm, df).sum(axis=0)
-
-    zeros = np.zeros_like(rv)
-    du_f = {
-        "alpha": np.broadcast_to(du_alpha, rv.shape),
-        "q": _rotation_velocity(om_q, rv, r_ref),
-        "de": zeros,
-        "beta": np.broadcast_to(du_beta, rv.shape),
-        "p": _rotation_velocity(om_p, rv, r_ref),
-        "r": _rotation_velocity(om_r, rv, r_ref),
-        "da": zeros,
-    }
-    sym_keys = ("alpha", "q", "de")
-    anti_keys = ("beta", "p", "r", "da")
-    d = {}
-    for k, key in enumerate(sym_keys):
-        d[key] = perturbed(dg_sym[:, k], w_sym, du_f[key])
-    for k, key in enumerate(anti_keys):
-        d[key] = perturbed(dg_anti[:, k], w_anti, du_f[key])
+    # all seven perturbations at once: (alpha, q, de | beta, p, r, da)
+    keys = ("alpha", "q", "de", "beta", "p", "r", "da")
+    dgam = np.concatenate([dg_sym, dg_anti], axis=1).T  # (7, n)
+    dvel = np.zeros((7, n, 3), dtype=np.result_type(dgam, rv))
+    dvel[0] += du_alpha
+    dvel[1] = _rotation_velocity(om_q, rv, r_ref)
+    dvel[3] += du_beta
+    dvel[4] = _rotation_velocity(om_p, rv, r_ref)
+    dvel[5] = _rotation_velocity(om_r, rv, r_ref)
+    dvel[:3, :, 2] += (w_sym @ dg_sym).T
+    dvel[3:, :, 2] += (w_anti @ dg_anti).T
+    df = dgam[:, :, None] * _cross(vel_f0, leg)[None] + gamma0[None, :, None] * _cross(dvel, leg)
+    d = dict(zip(keys, zip(df.sum(axis=1), _cross(arm, df).sum(axis=1))))
 
     # whole-aircraft coefficients: symmetric quantities are twice the right half's
     # x, z force and y moment, antisymmetric ones twice its y force, x and z moment
@@ -452,9 +458,8 @@ def solve_lattice_full(lat, S, b, c, x_ref, alpha=6.0, beta=0.0, rates=(0.0, 0.0
     normal = np.concatenate([n_right, n_left])
 
     def kernel(points):
-        out = np.empty((points.shape[0], 2 * n), dtype=np.result_type(points, a_pts, float))
         return _horseshoe_w(points[:, 0:1], points[:, 1:2], a_pts[None, :, 0],
-                            a_pts[None, :, 1], b_pts[None, :, 0], b_pts[None, :, 1], out)
+                            a_pts[None, :, 1], b_pts[None, :, 0], b_pts[None, :, 1])
 
     a, bt = alpha * _DEG, beta * _DEG
     ca, sa = np.cos(a), np.sin(a)

@@ -69,6 +69,7 @@ class AeroCoefficientsComp(om.ExplicitComponent):
     """
 
     def initialize(self):
+        """Declare the options."""
         declare_planform_options(self.options)
         self.options.declare("coefficient_model", default="paper", values=COEFFICIENT_MODELS,
                              desc="'paper': the paper's approximations; 'vlm': torque "
@@ -81,6 +82,7 @@ class AeroCoefficientsComp(om.ExplicitComponent):
                              desc="air density [kg/m**3]")
 
     def setup(self):
+        """Declare inputs, outputs and partials."""
         check_model(self.options["coefficient_model"], self.options["calibration"])
         for name, (units, val, desc) in _INPUTS.items():
             self.add_input(name, val=val, units=units, desc=desc)
@@ -101,6 +103,7 @@ class AeroCoefficientsComp(om.ExplicitComponent):
         return self._scale
 
     def compute(self, inputs, outputs):
+        """Compute the outputs."""
         aero = {name: inputs[name][0] for name in _INPUTS}
         aero["mac"] = aero["MAC"]
         k = flat_model_coefficients(

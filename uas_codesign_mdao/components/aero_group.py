@@ -28,6 +28,7 @@ class AeroGroup(om.Group):
     """
 
     def initialize(self):
+        """Declare the options."""
         declare_planform_options(self.options)
         self.options.declare("alpha", default=6.0, types=float,
                              desc="angle of attack of the cruise point [deg]")
@@ -43,6 +44,7 @@ class AeroGroup(om.Group):
                              allow_none=True, desc="None or 'paper'")
 
     def setup(self):
+        """Add the four subsystems, passing the shared options on."""
         planform = pass_planform_options(self.options)
         design = ["taper", "sweep_le", "twist_tip", "control_fraction"]
         self.add_subsystem("geometry", GeometryComp(**planform), promotes=["*"])

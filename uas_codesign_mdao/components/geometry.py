@@ -30,9 +30,11 @@ class GeometryComp(om.ExplicitComponent):
     """
 
     def initialize(self):
+        """Declare the options."""
         declare_planform_options(self.options)
 
     def setup(self):
+        """Declare inputs, outputs and partials."""
         opts = planform_options(self.options)
         nc, ns = opts.num_chordwise, opts.num_spanwise
         add_design_inputs(self)
@@ -63,6 +65,7 @@ class GeometryComp(om.ExplicitComponent):
             self.declare_partials(name, wrt, method="cs")
 
     def compute(self, inputs, outputs):
+        """Compute the outputs."""
         opts = planform_options(self.options)
         taper, sweep, twist, fc = design_values(inputs)
         lat = build_lattice(taper, sweep, twist, fc, opts)

@@ -28,12 +28,14 @@ class StabilityComp(om.ExplicitComponent):
     """
 
     def initialize(self):
+        """Declare the options."""
         self.options.declare("x_ref", default=0.13, types=float,
                              desc="reference point of the input derivatives [m]")
         self.options.declare("alpha", default=6.0, types=float,
                              desc="angle of attack of the cruise point [deg]")
 
     def setup(self):
+        """Declare inputs, outputs and partials."""
         self.add_input("Cm_alpha_ref", val=-0.46, units="1/rad",
                        desc="pitch stiffness about x_ref")
         self.add_input("Cn_beta_ref", val=0.004, units="1/rad",
@@ -56,6 +58,7 @@ class StabilityComp(om.ExplicitComponent):
                               ["Cm_alpha_ref", "CN_alpha", "MAC", "x_cg", "CL_alpha"])
 
     def compute(self, inputs, outputs):
+        """Compute the outputs."""
         dx = inputs["x_cg"] - self.options["x_ref"]
         ca = np.cos(np.deg2rad(self.options["alpha"]))
         cma = inputs["Cm_alpha_ref"] + dx * inputs["CN_alpha"] / inputs["MAC"]
@@ -64,6 +67,7 @@ class StabilityComp(om.ExplicitComponent):
         outputs["static_margin"] = -cma / inputs["CL_alpha"]
 
     def compute_partials(self, inputs, J):
+        """Analytic partial derivatives."""
         dx = inputs["x_cg"] - self.options["x_ref"]
         ca = np.cos(np.deg2rad(self.options["alpha"]))
         mac, b = inputs["MAC"], inputs["b"]

@@ -36,6 +36,7 @@ class VortexLatticeComp(om.ExplicitComponent):
     """
 
     def initialize(self):
+        """Declare the options."""
         declare_planform_options(self.options)
         self.options.declare("alpha", default=6.0, types=float, lower=-20.0, upper=20.0,
                              desc="angle of attack of the cruise point [deg]")
@@ -47,6 +48,7 @@ class VortexLatticeComp(om.ExplicitComponent):
                              desc="'builtin' vortex lattice or real AVL through optvl")
 
     def setup(self):
+        """Declare inputs, outputs and partials."""
         add_design_inputs(self)
         for name, (unit, desc) in VLM_OUTPUTS.items():
             self.add_output(name, val=0.0, units=_UNITS[unit], desc=desc)
@@ -65,6 +67,7 @@ class VortexLatticeComp(om.ExplicitComponent):
             self.declare_partials(name, wrt, **method)
 
     def compute(self, inputs, outputs):
+        """Compute the outputs."""
         opts = planform_options(self.options)
         design = design_values(inputs)
         if self.options["backend"] == "avl":
