@@ -1,0 +1,234 @@
+"""Forward rigid-body model of the tailless UAS (paper eqs. 5-6, as corrected).
+
+Pure numpy/CasADi/SciPy. Conventions (``../shared/DESIGN.md`` section 6):
+
+* world x, y horizontal, z up, gravity ``-g e_z``; body FLU (x forward along the
+  thrust line, y left, z up); attitude ZXY, ``R = Rz(psi) Rx(phi) Ry(theta)`` maps
+  body to world (theta > 0 is nose down);
+* state ``x = [p (3), psi, phi, theta, v (world, 3), omega_b (3)]``, input
+  ``u = [omega (rotor speed), delta1, delta2]``, thrust ``T = kT omega^2``;
+* ``m p'' = R f_b - m g e_z`` with ``f_b = (T - kD V v_bx) e_x - kL V v_bz e_z``
+  (the lift sign that makes it lift; the paper prints +kL);
+* ``tau_b = V v_bx [k_l (d1 - d2), k_m (d1 + d2), k_n (d1 - d2)] + [0, 0, r_z]``, with
+  ``r_z`` the virtual yaw torque of ``yaw_model='augmented'`` (zero otherwise);
+* ``I omega_b' = tau_b - omega_b x I omega_b``.
+"""
+
+from dataclasses import dataclass, fields
+
+import casadi as ca
+import numpy as np
+from scipy.integrate import solve_ivp
+
+COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n")
+STATE_NAMES = ("x", "y", "z", "psi", "phi", "theta", "vx", "vy", "vz", "wx", "wy", "wz")
+
+
+def _plate_inertia(mass=2.5):
+    """Inertia of a uniform flat plate of the default planform, about x_cg = 0.13 m.
+
+    The paper gives mass 2.5 kg (Gatewing UX5-like) but no inertias; a uniform
+    plate of the default design's planform is the plainest honest estimate.
+    """
+    cr, ct, yb, ys, x_cg = 0.3, 0.141, 0.1, 0.5, 0.13
+    t = np.tan(np.radians(37.499))
+    y = np.linspace(0.0, ys, 4001)
+    chord = np.where(y <= yb, cr, cr + (ct - cr) * (y - yb) / (ys - yb))
+    x_le = np.where(y <= yb, 0.0, (y - yb) * t)
+    area = 2 * np.trapezoid(chord, y)
+    sigma = mass / area
+    ixx = 2 * sigma * np.trapezoid(y ** 2 * chord, y)
+    # int (x - x_cg)^2 dx over the chord
+    x1, x2 = x_le - x_cg, x_le + chord - x_cg
+    iyy = 2 * sigma * np.trapezoid((x2 ** 3 - x1 ** 3) / 3, y)
+    return float(ixx), float(iyy), float(ixx + iyy)
+
+
+_IXX, _IYY, _IZZ = _plate_inertia()
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Mass properties and propulsion of the vehicle.
+
+    Attributes
+    ----------
+    mass : float
+        [kg]; the paper's 2.5 kg.
+    Ixx, Iyy, Izz : float
+        Principal inertias in body axes [kg m^2] (diagonal tensor, paper III.A).
+        Defaults: a uniform plate of the default planform (the paper gives none).
+    kT : float
+        Thrust per rotor speed squared [N/(rad/s)^2] (not given by the paper:
+        25 N at 1000 rad/s).
+    g : float
+        Gravity [m/s^2].
+    """
+
+    mass: float = 2.5
+    Ixx: float = _IXX
+    Iyy: float = _IYY
+    Izz: float = _IZZ
+    kT: float = 2.5e-5
+    g: float = 9.81
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"vehicle.{f.name} must be a finite positive number; "
+                                 f"got {value!r}")
+
+    @property
+    def inertia(self):
+        """Diagonal of the inertia tensor [kg m^2]."""
+        return np.array([self.Ixx, self.Iyy, self.Izz])
+
+
+def coefficient_vector(coefficients):
+    """(kL, kD, k_l, k_m, k_n) from a mapping or a sequence, validated."""
+    if isinstance(coefficients, dict):
+        missing = [n for n in COEFFICIENT_NAMES if n not in coefficients]
+        if missing:
+            raise ValueError(f"coefficients are missing {missing}; need {COEFFICIENT_NAMES}")
+        vec = np.array([float(np.real(coefficients[n])) for n in COEFFICIENT_NAMES])
+    else:
+        vec = np.asarray(coefficients, dtype=float).ravel()
+        if vec.size != 5:
+            raise ValueError(f"coefficients need 5 values {COEFFICIENT_NAMES}; got {vec.size}")
+    if not np.all(np.isfinite(vec)):
+        raise ValueError(f"coefficients must be finite; got {dict(zip(COEFFICIENT_NAMES, vec))}")
+    for name, value in zip(COEFFICIENT_NAMES[:4], vec[:4]):
+        if value <= 0:
+            raise ValueError(f"coefficient {name} must be positive; got {value!r}")
+    return vec
+
+
+def rotation(psi, phi, theta, lib=np):
+    """Body-to-world rotation ``Rz(psi) Rx(phi) Ry(theta)`` as a 3x3 nested list."""
+    cps, sps = lib.cos(psi), lib.sin(psi)
+    cph, sph = lib.cos(phi), lib.sin(phi)
+    cth, sth = lib.cos(theta), lib.sin(theta)
+    return [
+        [cps * cth - sps * sph * sth, -sps * cph, cps * sth + sps * sph * cth],
+        [sps * cth + cps * sph * sth, cps * cph, sps * sth - cps * sph * cth],
+        [-cph * sth, sph, cph * cth],
+    ]
+
+
+def euler_rates(phi, theta, omega, lib=np):
+    """(psi', phi', theta') from body rates for the ZXY sequence (singular at |phi| = 90)."""
+    cph, sph = lib.cos(phi), lib.sin(phi)
+    cth, sth = lib.cos(theta), lib.sin(theta)
+    wx, wy, wz = omega
+    dphi = cth * wx + sth * wz
+    dpsi = (-sth * wx + cth * wz) / cph
+    dtheta = wy - sph * dpsi
+    return dpsi, dphi, dtheta
+
+
+def body_rates(phi, theta, dpsi, dphi, dtheta, lib=np):
+    """Body rates from Euler-angle rates (the inverse of :func:`euler_rates`)."""
+    cph, sph = lib.cos(phi), lib.sin(phi)
+    cth, sth = lib.cos(theta), lib.sin(theta)
+    return (cth * dphi - sth * cph * dpsi, dtheta + sph * dpsi, sth * dphi + cth * cph * dpsi)
+
+
+def _rhs(x, u, r_z, k, veh, lib):
+    psi, phi, theta = x[3], x[4], x[5]
+    v = (x[6], x[7], x[8])
+    w = (x[9], x[10], x[11])
+    R = rotation(psi, phi, theta, lib)
+    vb = [R[0][i] * v[0] + R[1][i] * v[1] + R[2][i] * v[2] for i in range(3)]
+    speed = lib.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+    kL, kD, k_l, k_m, k_n = k
+    thrust = veh.kT * u[0] ** 2
+    fb = (thrust - kD * speed * vb[0], 0.0, -kL * speed * vb[2])
+    acc = [(R[i][0] * fb[0] + R[i][2] * fb[2]) / veh.mass for i in range(3)]
+    acc[2] = acc[2] - veh.g
+    q = speed * vb[0]
+    tau = (k_l * q * (u[1] - u[2]), k_m * q * (u[1] + u[2]), k_n * q * (u[1] - u[2]) + r_z)
+    I = (veh.Ixx, veh.Iyy, veh.Izz)
+    Iw = (I[0] * w[0], I[1] * w[1], I[2] * w[2])
+    gyro = (w[1] * Iw[2] - w[2] * Iw[1], w[2] * Iw[0] - w[0] * Iw[2], w[0] * Iw[1] - w[1] * Iw[0])
+    dw = [(tau[i] - gyro[i]) / I[i] for i in range(3)]
+    deul = euler_rates(phi, theta, w, lib)
+    return list(v) + list(deul) + acc + dw
+
+
+def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0):
+    """dx/dt of the forward model (numpy; x may be (12,) or (12, n) columns).
+
+    Parameters
+    ----------
+    x : array_like (12,) or (12, n)
+        State ``[p, psi, phi, theta, v, omega_b]``.
+    u : array_like (3,) or (3, n)
+        Input ``[omega, delta1, delta2]`` (rotor speed rad/s, deflections rad).
+    coefficients : mapping or sequence
+        kL, kD [kg/m]; k_l, k_m, k_n [kg].
+    vehicle : Vehicle, optional
+    r_z : float or array
+        Virtual yaw torque [N m].
+
+    Returns
+    -------
+    ndarray shaped like x
+    """
+    veh = vehicle or Vehicle()
+    k = coefficient_vector(coefficients)
+    x = np.asarray(x, dtype=float)
+    u = np.asarray(u, dtype=float)
+    return np.array(_rhs(x, u, r_z, k, veh, np), dtype=float)
+
+
+def casadi_dynamics(vehicle=None):
+    """CasADi function ``f(x[12], u[3], r_z, k[5]) -> dx/dt`` of the forward model."""
+    veh = vehicle or Vehicle()
+    x = ca.SX.sym("x", 12)
+    u = ca.SX.sym("u", 3)
+    r_z = ca.SX.sym("r_z")
+    k = ca.SX.sym("k", 5)
+    rhs = _rhs(x, u, r_z, [k[i] for i in range(5)], veh, ca)
+    return ca.Function("uas_dynamics", [x, u, r_z, k], [ca.vertcat(*rhs)],
+                       ["x", "u", "r_z", "k"], ["xdot"])
+
+
+def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_eval=None,
+             rtol=1e-10, atol=1e-10, method="DOP853"):
+    """Integrate the forward model with SciPy's solve_ivp.
+
+    Parameters
+    ----------
+    x0 : array_like (12,)
+        Initial state.
+    u_of_t : callable
+        ``u_of_t(t) -> [omega, delta1, delta2]``.
+    t_span : (float, float)
+        Start and end time [s].
+    coefficients : mapping or sequence
+        kL, kD, k_l, k_m, k_n.
+    vehicle : Vehicle, optional
+    r_z_of_t : callable, optional
+        Virtual yaw torque ``r_z_of_t(t)`` [N m]; none (zero) if omitted.
+    t_eval : array_like, optional
+        Output times.
+    rtol, atol : float
+        Integrator tolerances (the flyability check uses 1e-10).
+    method : str
+        solve_ivp method (DOP853: 8th-order Runge-Kutta).
+
+    Returns
+    -------
+    scipy.integrate.OdeResult
+        ``t`` and ``y`` (12, len(t)).
+    """
+    veh = vehicle or Vehicle()
+    k = coefficient_vector(coefficients)
+
+    def rhs(t, x):
+        r_z = r_z_of_t(t) if r_z_of_t is not None else 0.0
+        return np.array(_rhs(x, np.asarray(u_of_t(t), dtype=float), r_z, k, veh, np))
+
+    return solve_ivp(rhs, t_span, np.asarray(x0, dtype=float), method=method, rtol=rtol,
+                     atol=atol, t_eval=t_eval, dense_output=False)
