@@ -1,0 +1,678 @@
+"""Differentially flat trajectory optimization (paper eqs. 4 and 7, section IV.A).
+
+Pure numpy/CasADi. For one set of flat-model coefficients ``k = (kL, kD, k_l, k_m,
+k_n)`` the optimizer finds the B-spline flat trajectory ``s = [p; psi]`` through the
+mission's targets that minimizes the paper's efficiency (l1) or effectiveness (l2)
+integrand, subject to the flight limits on a dense grid.
+
+Formulation (``../shared/DESIGN.md`` section 7), built once per optimizer with the
+coefficients as NLP parameters:
+
+* decision variables: the 52 spline coefficients (13 per flat output; the clamped
+  end coefficients of p are fixed to the inlet and outlet), the flight time T_f and
+  the ordered normalized times at which the targets are touched;
+* the spline jet at the grid points is *lifted*: its values are extra variables
+  tied to the coefficients by linear equalities. Every nonlinear constraint then
+  depends on one grid point's jet and T_f only, so the Lagrangian's Hessian is
+  block-sparse and IPOPT's Newton steps behave (the dense formulation needed
+  hundreds of iterations);
+* limits at every grid point, tightened by ``margin`` (a fraction of each limit's
+  range) so that they also hold between grid points; altitude band and terrain
+  clearance; targets touched exactly (or within their radius); |v(0)| = |v(T_f)|;
+* trapezoidal objective with the paper's weights w = (1e-4, 1e-2, 1e-3, 1e-1),
+  scaled by its value at the initial guess;
+* IPOPT with exact derivatives (CasADi AD, Hessian included).
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from .bspline import BSplineBasis
+from .dynamics import coefficient_vector, simulate
+from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, YAW_MODELS, flat_map
+from .mission import load_mission
+
+OBJECTIVES = ("efficiency", "effectiveness")
+PAPER_WEIGHTS = (1e-4, 1e-2, 1e-3, 1e-1)
+
+
+class TrajectoryError(RuntimeError):
+    """The trajectory optimization failed (message says why)."""
+
+
+@dataclass
+class Guess:
+    """A starting point: spline coefficients (num_basis, 4), flight time, target taus."""
+
+    coefficients: np.ndarray
+    flight_time: float
+    tau_targets: np.ndarray
+    source: str = "given"
+    x: np.ndarray = None       # full primal vector (warm start), optional
+    lam_x: np.ndarray = None
+    lam_g: np.ndarray = None
+
+
+@dataclass
+class TrajectoryResult:
+    """An optimized (or failed) trajectory.
+
+    Attributes
+    ----------
+    success : bool
+    message : str
+        Solver status.
+    iterations : int
+    solve_time : float
+        Wall time of the NLP solve [s].
+    flight_time : float
+        T_f [s] (J_time).
+    J_energy : float
+        Integral of thrust over the flight [N s].
+    J_omega2 : float
+        Integral of rotor speed squared [rad^2/s].
+    objective_value : float
+        The paper's objective (eq. 7, trapezoid on the solver's grid).
+    target_times : ndarray
+        When each target is touched [s].
+    max_yaw_torque : float
+        Largest |r_z| on a fine grid [N m].
+    coefficients : ndarray (num_basis, 4)
+        Spline coefficients of x, y, z, psi (in normalized time tau).
+    """
+
+    success: bool
+    message: str
+    iterations: int
+    solve_time: float
+    flight_time: float
+    J_energy: float
+    J_omega2: float
+    objective_value: float
+    target_times: np.ndarray
+    max_yaw_torque: float
+    coefficients: np.ndarray
+    tau_targets: np.ndarray
+    design_coefficients: np.ndarray
+    objective: str
+    guess_source: str
+    maxima: dict = field(default_factory=dict)
+    objective_sensitivity: dict = field(default_factory=dict)
+    _optimizer: object = field(default=None, repr=False)
+    _primal: np.ndarray = field(default=None, repr=False)
+    _lam_x: np.ndarray = field(default=None, repr=False)
+    _lam_g: np.ndarray = field(default=None, repr=False)
+
+    def sample(self, t):
+        """States, inputs and aerodynamic angles at times t [s] (SI, angles in rad).
+
+        Returns
+        -------
+        dict
+            ``position`` (n, 3), ``attitude`` (n, 3) as (psi, phi, theta),
+            ``velocity`` (n, 3), ``body_rates`` (n, 3), ``omega``, ``delta1``,
+            ``delta2``, ``yaw_torque``, ``alpha``, ``beta``, ``thrust``, ``speed`` (n,).
+        """
+        return self._optimizer.sample(self.coefficients, self.flight_time,
+                                      self.design_coefficients, t)
+
+    def as_guess(self):
+        """This solution as a warm start for a neighbouring problem."""
+        return Guess(self.coefficients.copy(), self.flight_time, self.tau_targets.copy(),
+                     source="warm", x=self._primal, lam_x=self._lam_x, lam_g=self._lam_g)
+
+    def check(self, num_points=1001):
+        """Worst limit violations on a grid independent of the solver's (0 = none).
+
+        Returns
+        -------
+        dict
+            Violation per limit (in the limit's units: rad, N, N m, m), and the
+            target miss distances ``target_miss`` [m].
+        """
+        return self._optimizer.check(self, num_points)
+
+    def simulate(self, num_points=201, with_yaw_torque=True):
+        """Integrate the forward model with this trajectory's inputs (flyability).
+
+        Returns
+        -------
+        dict
+            ``t``, simulated ``states`` (12, n) and the flat map's ``reference`` (12, n),
+            ``position_error`` [m] and ``attitude_error`` [rad] (max over the flight).
+        """
+        return self._optimizer.simulate(self, num_points, with_yaw_torque)
+
+
+class TrajectoryOptimizer:
+    """The flat trajectory NLP of one mission and objective, built once.
+
+    Parameters
+    ----------
+    mission : Mission, dict, path or None
+        The mission (default: the paper's survey, ``missions/survey.yaml``).
+    objective : {'efficiency', 'effectiveness'}
+        l1 (snap, yaw acceleration, rotor speed squared) or l2 (snap, yaw
+        acceleration, time).
+    num_points : int
+        Grid points for the constraints and the trapezoidal objective.
+    degree, num_breakpoints, tau_end : int, int, float
+        The B-spline basis (paper: 6, 8, 5 -> 13 functions).
+    yaw_model : {'augmented', 'paper'}
+        See :mod:`uas_codesign_mdao.flight.flatness`.
+    margin : float
+        Limits are tightened on the grid by this fraction of their range.
+    weights : tuple of 4 floats
+        (w1, w2, w3, w4) of eq. 7.
+    min_forward_speed : float
+        Lower bound on the body-axis forward speed [m/s] (elevon authority).
+    max_flight_time : float
+        Upper bound on T_f [s].
+    max_iter : int
+        IPOPT iteration limit.
+    solver_options : dict, optional
+        Extra IPOPT options (``print_level``, ``tol``, ...) or CasADi nlpsol options.
+    """
+
+    def __init__(self, mission=None, objective="efficiency", num_points=101, degree=6,
+                 num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
+                 weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
+                 max_iter=1000, lifted=True, solver_options=None):
+        if objective not in OBJECTIVES:
+            raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
+        if yaw_model not in YAW_MODELS:
+            raise ValueError(f"yaw_model must be one of {YAW_MODELS}; got {yaw_model!r}")
+        if isinstance(num_points, bool) or not isinstance(num_points, int) or num_points < 11:
+            raise ValueError(f"num_points must be an integer >= 11; got {num_points!r}")
+        if not 0.0 <= margin < 0.5:
+            raise ValueError(f"margin must lie in [0, 0.5); got {margin!r}")
+        weights = tuple(float(w) for w in weights)
+        if len(weights) != 4 or any(w < 0 for w in weights):
+            raise ValueError(f"weights must be 4 non-negative numbers; got {weights!r}")
+        self.mission = load_mission(mission)
+        self.vehicle = self.mission.vehicle
+        self.objective = objective
+        self.basis = BSplineBasis(degree, num_breakpoints, tau_end)
+        self.num_points = num_points
+        self.yaw_model = yaw_model
+        self.margin = float(margin)
+        self.weights = weights
+        self.min_forward_speed = float(min_forward_speed)
+        self.max_flight_time = float(max_flight_time)
+        self.max_iter = int(max_iter)
+        self.lifted = bool(lifted)
+        self.solver_options = dict(solver_options or {})
+        self._build()
+
+    # ------------------------------------------------------------------ NLP build
+    def _build(self):
+        m = self.mission
+        b = self.basis
+        nb, N = b.num_basis, self.num_points
+        nt = len(m.targets)
+        tau = np.linspace(0.0, b.tau_end, N)
+        self._tau = tau
+        mats = b.matrices(tau, 4)
+        self._mats = mats
+
+        C = ca.SX.sym("C", nb, 4)           # spline coefficients
+        Tf = ca.SX.sym("Tf")
+        taus = ca.SX.sym("tau_t", nt)
+        Ysym = ca.SX.sym("Y", JET_SIZE, N)  # lifted jet (tau derivatives)
+        k = ca.SX.sym("k", 5)
+        s = b.tau_end / Tf
+
+        # jet from the coefficients: rows v, a, j, snap of p (3 each), psi, psi', psi''
+        def jet_of(Cmat):
+            rows = []
+            for d in range(1, 5):
+                rows.append(ca.mtimes(mats[d], Cmat[:, 0:3]).T)
+            for d in range(3):
+                rows.append(ca.mtimes(mats[d], Cmat[:, 3]).T)
+            return ca.vertcat(*rows)
+
+        if self.lifted:
+            Y = Ysym
+            lift = Y - jet_of(C)
+        else:
+            Y = jet_of(C)
+            lift = ca.SX.zeros(0, 1)
+        F = flat_map(self.vehicle)
+        out = F.map(N)(Y, s, k)  # (n_out, N)
+
+        lim = m.limits
+        mg = self.margin
+
+        def band(lo, hi):
+            pad = mg * (hi - lo)
+            return lo + pad, hi - pad
+
+        g, lbg, ubg, names = [], [], [], []
+
+        def add(expr, lo, hi, name):
+            expr = ca.vec(expr)
+            n = expr.numel()
+            g.append(expr)
+            lbg.append(np.broadcast_to(lo, (n,)).astype(float))
+            ubg.append(np.broadcast_to(hi, (n,)).astype(float))
+            names.extend([name] * n)
+
+        if self.lifted:
+            add(lift, 0.0, 0.0, "lift")
+        a_lo, a_hi = band(lim.alpha_min, lim.alpha_max)
+        add(out[INDEX["alpha"], :] / lim.alpha_max, a_lo / lim.alpha_max, a_hi / lim.alpha_max,
+            "alpha")
+        b_lo, b_hi = band(-lim.beta_max, lim.beta_max)
+        add(out[INDEX["beta"], :] / lim.beta_max, b_lo / lim.beta_max, b_hi / lim.beta_max,
+            "beta")
+        t_lo, t_hi = band(lim.thrust_min, lim.thrust_max)
+        add(out[INDEX["thrust"], :] / lim.thrust_max, t_lo / lim.thrust_max,
+            t_hi / lim.thrust_max, "thrust")
+        p_lo, p_hi = band(-lim.bank_max, lim.bank_max)
+        add(out[INDEX["phi"], :] / lim.bank_max, p_lo / lim.bank_max, p_hi / lim.bank_max,
+            "bank")
+        d_lo, d_hi = band(-lim.deflection_max, lim.deflection_max)
+        for name in ("delta1", "delta2"):
+            add(out[INDEX[name], :] / lim.deflection_max, d_lo / lim.deflection_max,
+                d_hi / lim.deflection_max, "deflection")
+        if self.yaw_model == "augmented":
+            r_lo, r_hi = band(-lim.yaw_torque_max, lim.yaw_torque_max)
+            add(out[INDEX["yaw_torque"], :] / lim.yaw_torque_max, r_lo / lim.yaw_torque_max,
+                r_hi / lim.yaw_torque_max, "yaw_torque")
+        add(out[INDEX["vbx"], :] / 10.0, self.min_forward_speed / 10.0, np.inf, "forward_speed")
+        # altitude band and terrain: positions at the grid are linear in C
+        z = ca.mtimes(mats[0], C[:, 2])
+        z_lo, z_hi = band(m.altitude_min, m.altitude_max)
+        add(z / 10.0, z_lo / 10.0, z_hi / 10.0, "altitude")
+        if m.ridges:
+            x = ca.mtimes(mats[0], C[:, 0])
+            y = ca.mtimes(mats[0], C[:, 1])
+            clear = z - m.terrain(x, y, lib=ca) - (m.altitude_min + m.clearance)
+            add(clear / 10.0, 0.0, np.inf, "terrain")
+        # targets at free ordered times
+        for i, tgt in enumerate(m.targets):
+            p_i = b.symbolic(taus[i], C[:, 0:3]).T - np.array(tgt.position)
+            if tgt.radius > 0:
+                add(ca.sumsqr(p_i) / tgt.radius ** 2, -np.inf, 1.0, "target")
+            else:
+                add(p_i / 10.0, 0.0, 0.0, "target")
+        gap = 0.02 * b.tau_end / max(nt, 1)
+        edges = ca.vertcat(0.0, taus, b.tau_end)
+        add(edges[1:] - edges[:-1], gap, np.inf, "order")
+        if m.equal_end_speeds:
+            v0 = ca.mtimes(mats[1][0:1], C[:, 0:3])
+            v1 = ca.mtimes(mats[1][-1:], C[:, 0:3])
+            add((ca.sumsqr(v0) - ca.sumsqr(v1)) / 1e3, 0.0, 0.0, "end_speeds")
+
+        # objective: trapezoid in tau, dt = T_f / tau_end dtau
+        w1, w2, w3, w4 = self.weights
+        trap = np.full(N, tau[1] - tau[0])
+        trap[[0, -1]] *= 0.5
+        snap2 = ca.sum1(Y[9:12, :] ** 2) * s ** 8
+        yawacc2 = Y[14, :] ** 2 * s ** 4
+        if self.objective == "efficiency":
+            integrand = w1 * snap2 + w2 * yawacc2 + w3 * out[INDEX["thrust"], :] / self.vehicle.kT
+            J = ca.mtimes(integrand, trap) * (Tf / b.tau_end)
+        else:
+            integrand = w1 * snap2 + w2 * yawacc2
+            J = ca.mtimes(integrand, trap) * (Tf / b.tau_end) + w4 * Tf
+        energy = ca.mtimes(out[INDEX["thrust"], :], trap) * (Tf / b.tau_end)
+
+        self._names = np.array(names)
+        self._g_lb = np.concatenate(lbg)
+        self._g_ub = np.concatenate(ubg)
+        z_vars = ca.vertcat(ca.vec(C), Tf, taus, ca.vec(Ysym) if self.lifted else ca.SX(0, 1))
+        self._n_c = nb * 4
+        self._n_y = JET_SIZE * N if self.lifted else 0
+        self._nt = nt
+        # variable bounds: clamped ends of p fixed to inlet / outlet
+        lbx = np.full(z_vars.numel(), -np.inf)
+        ubx = np.full(z_vars.numel(), np.inf)
+        for j in range(3):
+            lbx[j * nb] = ubx[j * nb] = m.inlet[j]
+            lbx[j * nb + nb - 1] = ubx[j * nb + nb - 1] = m.outlet[j]
+        lbx[self._n_c] = 1.0
+        ubx[self._n_c] = self.max_flight_time
+        lbx[self._n_c + 1:self._n_c + 1 + nt] = 0.0
+        ubx[self._n_c + 1:self._n_c + 1 + nt] = b.tau_end
+        self._lbx, self._ubx = lbx, ubx
+
+        # scaled problem: z = D zhat; objective / J0 (J0 a parameter)
+        D = ca.SX.sym("D", z_vars.numel())
+        zhat = ca.SX.sym("zhat", z_vars.numel())
+        J0 = ca.SX.sym("J0")
+        gscale = ca.SX.sym("gscale", len(names))
+        params = ca.vertcat(k, D, J0, gscale)
+        subs = ca.substitute([J / J0, ca.vertcat(*g) / gscale], [z_vars], [D * zhat])
+        self._n_params = params.numel()
+        nlp = {"x": zhat, "p": params, "f": subs[0], "g": subs[1]}
+        opts = {
+            "ipopt.print_level": 0,
+            "print_time": False,
+            "ipopt.max_iter": self.max_iter,
+            "ipopt.tol": 1e-6,
+            "ipopt.acceptable_tol": 1e-4,
+            "ipopt.acceptable_iter": 10,
+            "ipopt.mu_strategy": "adaptive",
+            "ipopt.sb": "yes",
+        }
+        for key, value in self.solver_options.items():
+            opts[key if ("." in key or key in _CASADI_NLPSOL_OPTIONS) else f"ipopt.{key}"] = value
+        self._solver = ca.nlpsol("trajectory", "ipopt", nlp, opts)
+        self._eval = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
+                                 ["J", "energy", "out"])
+        # sensitivity of the objective to the parameters (for post-optimality)
+        self._grad_p = ca.Function("dJdk", [z_vars, k], [ca.jacobian(J, k)])
+        self._lift_rows = names.count("lift")
+
+    # ----------------------------------------------------------- guesses & scaling
+    def fourier_guess(self, coefficients):
+        """Fourier series through inlet, targets and outlet, fitted onto the basis.
+
+        Times at the waypoints follow the chord length; the series is a straight
+        line plus as many sine terms as there are targets, which interpolates them
+        exactly. The flight time assumes the speed at which lift balances weight at
+        6 deg angle of attack.
+        """
+        k = coefficient_vector(coefficients)
+        wps = self.mission.waypoints
+        tau_end = self.basis.tau_end
+        seg = np.linalg.norm(np.diff(wps, axis=0), axis=1)
+        tw = tau_end * np.concatenate([[0.0], np.cumsum(seg)]) / seg.sum()
+        inner = tw[1:-1]
+        nt = len(inner)
+
+        def line(t):
+            return wps[0] + np.outer(t / tau_end, wps[-1] - wps[0])
+
+        if nt:
+            A = np.sin(np.outer(inner, np.arange(1, nt + 1)) * np.pi / tau_end)
+            amp = np.linalg.solve(A, wps[1:-1] - line(inner))
+        else:
+            amp = np.zeros((0, 3))
+
+        def path(t):
+            S = np.sin(np.outer(t, np.arange(1, nt + 1)) * np.pi / tau_end)
+            return line(t) + S @ amp
+
+        return self._guess_from_path(path, inner, k, "fourier")
+
+    def spline_guess(self, coefficients):
+        """Fallback: a not-a-knot cubic spline through the waypoints."""
+        k = coefficient_vector(coefficients)
+        wps = self.mission.waypoints
+        tau_end = self.basis.tau_end
+        seg = np.linalg.norm(np.diff(wps, axis=0), axis=1)
+        tw = tau_end * np.concatenate([[0.0], np.cumsum(seg)]) / seg.sum()
+        cs = CubicSpline(tw, wps, axis=0)
+        return self._guess_from_path(cs, tw[1:-1], k, "cubic-spline")
+
+    def _guess_from_path(self, path, tau_targets, k, source):
+        b = self.basis
+        t = np.linspace(0.0, b.tau_end, 401)
+        P = path(t)
+        dP = np.gradient(P, t, axis=0)
+        psi = np.unwrap(np.arctan2(dP[:, 1], dP[:, 0]))
+        length = np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1))
+        speed = np.sqrt(self.vehicle.mass * self.vehicle.g / (k[0] * np.sin(np.radians(6.0))))
+        speed = float(np.clip(speed, 8.0, 40.0))
+        C = b.fit(t, np.column_stack([P, psi]))
+        C[0, :3] = self.mission.inlet
+        C[-1, :3] = self.mission.outlet
+        return Guess(C, length / speed, np.asarray(tau_targets, float), source)
+
+    def _guess_ok(self, guess, k):
+        out = self._evaluate_grid(guess.coefficients, guess.flight_time, k)
+        if not all(np.all(np.isfinite(v)) for v in out.values()):
+            return False
+        lim = self.mission.limits
+        return (np.all(out["vbx"] > 0) and np.all(np.abs(out["phi"]) < np.radians(85))
+                and np.all(out["thrust"] > -lim.thrust_max))
+
+    def initial_guess(self, coefficients):
+        """The checked Fourier guess, or the cubic-spline fallback."""
+        k = coefficient_vector(coefficients)
+        guess = self.fourier_guess(k)
+        if self._guess_ok(guess, k):
+            return guess
+        fallback = self.spline_guess(k)
+        return fallback if self._guess_ok(fallback, k) else guess
+
+    def _jet_numeric(self, C, mats):
+        rows = [mats[d] @ C[:, 0:3] for d in range(1, 5)] + [
+            (mats[d] @ C[:, 3])[:, None] for d in range(3)]
+        return np.hstack(rows)  # (n, 15)
+
+    def _evaluate_grid(self, C, Tf, k, tau=None):
+        mats = self._mats if tau is None else self.basis.matrices(tau, 4)
+        jet = self._jet_numeric(C, mats)
+        F = flat_map(self.vehicle)
+        out = np.array(F.map(jet.shape[0])(jet.T, self.basis.tau_end / Tf, k))
+        return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}
+
+    def _primal(self, guess):
+        C = guess.coefficients
+        Y = self._jet_numeric(C, self._mats).T if self.lifted else np.zeros((0, 0))
+        return np.concatenate([C.ravel(order="F"), [guess.flight_time], guess.tau_targets,
+                               Y.ravel(order="F")])
+
+    def _scales(self, z0):
+        nb = self.basis.num_basis
+        D = np.ones_like(z0)
+        C = z0[:self._n_c].reshape(nb, 4, order="F")
+        for j in range(4):
+            D[j * nb:(j + 1) * nb] = max(np.max(np.abs(C[:, j])), 1.0)
+        D[self._n_c] = max(z0[self._n_c], 1.0)
+        gscale = np.ones(len(self._names))
+        if self.lifted:
+            Y = z0[self._n_c + 1 + self._nt:].reshape(JET_SIZE, -1, order="F")
+            # one scale per derivative order (x, y, z alike: a level guess has z rows
+            # of zeros), floored so that no lifted variable is blown up
+            ys = np.empty(JET_SIZE)
+            for d in range(4):
+                ys[3 * d:3 * d + 3] = max(np.max(np.abs(Y[3 * d:3 * d + 3])), 1.0)
+            ys[12:] = np.maximum(np.max(np.abs(Y[12:]), axis=1), 1.0)
+            D[self._n_c + 1 + self._nt:] = np.tile(ys, self.num_points)
+            gscale[:self._lift_rows] = np.tile(ys, self.num_points)
+        return D, gscale
+
+    # -------------------------------------------------------------------- solve
+    def solve(self, coefficients, initial_guess=None):
+        """Optimize the trajectory for one set of design coefficients.
+
+        Parameters
+        ----------
+        coefficients : mapping or sequence
+            kL, kD [kg/m]; k_l, k_m, k_n [kg].
+        initial_guess : Guess or TrajectoryResult, optional
+            Warm start (default: the checked Fourier guess).
+
+        Returns
+        -------
+        TrajectoryResult
+            ``success`` is False when IPOPT did not converge; nothing is raised.
+        """
+        k = coefficient_vector(coefficients)
+        if isinstance(initial_guess, TrajectoryResult):
+            initial_guess = initial_guess.as_guess()
+        guess = initial_guess or self.initial_guess(k)
+        z0 = guess.x if guess.x is not None else self._primal(guess)
+        D, gscale = self._scales(self._primal(guess) if guess.x is None else z0)
+        J0 = float(self._eval(z0, k)[0])
+        J0 = abs(J0) / 10.0 if np.isfinite(J0) and abs(J0) > 0 else 1.0
+        p = np.concatenate([k, D, [J0], gscale])
+        args = dict(x0=z0 / D, p=p, lbx=self._lbx / D, ubx=self._ubx / D,
+                    lbg=self._g_lb, ubg=self._g_ub)
+        if guess.lam_g is not None and guess.lam_x is not None:
+            args.update(lam_x0=guess.lam_x, lam_g0=guess.lam_g)
+        t0 = time.perf_counter()
+        sol = self._solver(**args)
+        elapsed = time.perf_counter() - t0
+        stats = self._solver.stats()
+        z = np.array(sol["x"]).ravel() * D
+        return self._result(z, k, stats, elapsed, guess.source, J0,
+                            np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel(),
+                            np.array(sol["lam_p"]).ravel())
+
+    def _result(self, z, k, stats, elapsed, source, J0, lam_x, lam_g, lam_p):
+        nb = self.basis.num_basis
+        C = z[:self._n_c].reshape(nb, 4, order="F")
+        Tf = float(z[self._n_c])
+        taus = z[self._n_c + 1:self._n_c + 1 + self._nt]
+        J, _, _ = self._eval(z, k)
+        fine = np.linspace(0.0, self.basis.tau_end, 2001)
+        out = self._evaluate_grid(C, Tf, k, fine)
+        dt = Tf / self.basis.tau_end * (fine[1] - fine[0])
+        energy = float(np.trapezoid(out["thrust"], dx=dt))
+        omega2 = float(np.trapezoid(out["thrust"] / self.vehicle.kT, dx=dt))
+        ok = stats.get("success", False) and all(
+            np.all(np.isfinite(v)) for v in out.values())
+        maxima = {
+            "alpha": float(np.max(out["alpha"])),
+            "beta": float(np.max(np.abs(out["beta"]))),
+            "thrust": float(np.max(out["thrust"])),
+            "bank": float(np.max(np.abs(out["phi"]))),
+            "deflection": float(max(np.max(np.abs(out["delta1"])),
+                                    np.max(np.abs(out["delta2"])))),
+            "yaw_torque": float(np.max(np.abs(out["yaw_torque"]))),
+        }
+        # post-optimality: the optimal objective's sensitivity to the parameters k
+        # (the scaled NLP's lam_p, times the objective scale)
+        sens = dict(zip(("kL", "kD", "k_l", "k_m", "k_n"), (-lam_p[:5] * J0).tolist()))
+        return TrajectoryResult(
+            success=bool(ok), message=str(stats.get("return_status", "unknown")),
+            iterations=int(stats.get("iter_count", -1)), solve_time=elapsed,
+            flight_time=Tf, J_energy=energy, J_omega2=omega2, objective_value=float(J),
+            target_times=taus * Tf / self.basis.tau_end,
+            max_yaw_torque=maxima["yaw_torque"], coefficients=C, tau_targets=taus,
+            design_coefficients=k, objective=self.objective, guess_source=source,
+            maxima=maxima, objective_sensitivity=sens, _optimizer=self, _primal=z,
+            _lam_x=lam_x, _lam_g=lam_g)
+
+    # --------------------------------------------------------- post-processing
+    def sample(self, C, Tf, k, t):
+        """Flat-map evaluation of a trajectory at times t [s] (see TrajectoryResult)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if np.any(t < -1e-9) or np.any(t > Tf * (1 + 1e-9)):
+            raise ValueError(f"t must lie in [0, flight_time = {Tf:.6g}] s")
+        tau = np.clip(t * self.basis.tau_end / Tf, 0.0, self.basis.tau_end)
+        out = self._evaluate_grid(C, Tf, k, tau)
+        s = self.basis.tau_end / Tf
+        pos = self.basis.matrix(tau) @ C[:, 0:3]
+        vel = self.basis.matrix(tau, 1) @ C[:, 0:3] * s
+        return {
+            "position": pos,
+            "attitude": np.column_stack([out["psi"], out["phi"], out["theta"]]),
+            "velocity": vel,
+            "body_rates": np.column_stack([out["wx"], out["wy"], out["wz"]]),
+            "omega": out["omega"], "delta1": out["delta1"], "delta2": out["delta2"],
+            "yaw_torque": out["yaw_torque"], "alpha": out["alpha"], "beta": out["beta"],
+            "thrust": out["thrust"], "speed": out["speed"],
+        }
+
+    def check(self, result, num_points=1001):
+        """Worst violation of every limit on an independent grid (see TrajectoryResult)."""
+        m, lim = self.mission, self.mission.limits
+        t = np.linspace(0.0, result.flight_time, num_points)
+        smp = result.sample(t)
+
+        def over(values, lo, hi):
+            return float(max(np.max(lo - values, initial=0.0), np.max(values - hi, initial=0.0),
+                             0.0))
+
+        z = smp["position"][:, 2]
+        floor = m.altitude_min + (m.terrain(smp["position"][:, 0], smp["position"][:, 1])
+                                  + m.clearance if m.ridges else 0.0)
+        viol = {
+            "alpha": over(smp["alpha"], lim.alpha_min, lim.alpha_max),
+            "beta": over(smp["beta"], -lim.beta_max, lim.beta_max),
+            "thrust": over(smp["thrust"], lim.thrust_min, lim.thrust_max),
+            "bank": over(smp["attitude"][:, 1], -lim.bank_max, lim.bank_max),
+            "deflection": max(over(smp["delta1"], -lim.deflection_max, lim.deflection_max),
+                              over(smp["delta2"], -lim.deflection_max, lim.deflection_max)),
+            "altitude": max(float(np.max(floor - z, initial=0.0)),
+                            float(np.max(z - m.altitude_max, initial=0.0)), 0.0),
+        }
+        if self.yaw_model == "augmented":
+            viol["yaw_torque"] = over(smp["yaw_torque"], -lim.yaw_torque_max,
+                                      lim.yaw_torque_max)
+        ends = result.sample([0.0, result.flight_time])
+        viol["inlet"] = float(np.linalg.norm(ends["position"][0] - np.array(m.inlet)))
+        viol["outlet"] = float(np.linalg.norm(ends["position"][1] - np.array(m.outlet)))
+        if m.equal_end_speeds:
+            viol["end_speeds"] = float(abs(ends["speed"][0] - ends["speed"][1]))
+        hits = result.sample(result.target_times)["position"] if m.targets else np.zeros((0, 3))
+        miss = [max(0.0, float(np.linalg.norm(p - np.array(tg.position))) - tg.radius)
+                for p, tg in zip(hits, m.targets)]
+        viol["target_miss"] = max(miss, default=0.0)
+        return viol
+
+    def simulate(self, result, num_points=201, with_yaw_torque=True):
+        """Forward simulation of a result's inputs (see TrajectoryResult.simulate)."""
+        Tf = result.flight_time
+
+        def state(t):
+            smp = result.sample(np.clip(np.atleast_1d(t), 0.0, Tf))
+            return np.column_stack([smp["position"], smp["attitude"], smp["velocity"],
+                                    smp["body_rates"]]).T
+
+        def u_of_t(t):
+            smp = result.sample([min(max(t, 0.0), Tf)])
+            return np.array([smp["omega"][0], smp["delta1"][0], smp["delta2"][0]])
+
+        def rz_of_t(t):
+            return result.sample([min(max(t, 0.0), Tf)])["yaw_torque"][0]
+
+        t_eval = np.linspace(0.0, Tf, num_points)
+        reference = state(t_eval)
+        sol = simulate(reference[:, 0], u_of_t, (0.0, Tf), result.design_coefficients,
+                       self.vehicle, rz_of_t if with_yaw_torque else None, t_eval)
+        states = sol.y
+        n = states.shape[1]
+        pos_err = float(np.max(np.linalg.norm(states[:3] - reference[:3, :n], axis=0)))
+        att = states[3:6] - reference[3:6, :n]
+        att_err = float(np.max(np.abs(np.angle(np.exp(1j * att)))))
+        return {"t": sol.t, "states": states, "reference": reference,
+                "position_error": pos_err if sol.success else np.inf,
+                "attitude_error": att_err if sol.success else np.inf,
+                "integrator_success": bool(sol.success)}
+
+
+_CASADI_NLPSOL_OPTIONS = {"print_time", "expand", "error_on_fail", "verbose", "record_time"}
+
+_OPTIMIZERS = {}
+
+
+def get_optimizer(mission=None, objective="efficiency", **options):
+    """A cached TrajectoryOptimizer (the NLP is built once per settings per process)."""
+    m = load_mission(mission)
+    key = (m, objective, tuple(sorted((k, repr(v)) for k, v in options.items())))
+    if key not in _OPTIMIZERS:
+        _OPTIMIZERS[key] = TrajectoryOptimizer(m, objective, **options)
+    return _OPTIMIZERS[key]
+
+
+def solve_trajectory(coefficients, mission=None, objective="efficiency", initial_guess=None,
+                     **options):
+    """Optimize the flat trajectory of one design.
+
+    Parameters
+    ----------
+    coefficients : mapping or sequence
+        kL, kD [kg/m]; k_l, k_m, k_n [kg].
+    mission : Mission, dict, path or None
+        Default: the paper's survey mission.
+    objective : {'efficiency', 'effectiveness'}
+    initial_guess : Guess or TrajectoryResult, optional
+    **options
+        :class:`TrajectoryOptimizer` options.
+
+    Returns
+    -------
+    TrajectoryResult
+    """
+    return get_optimizer(mission, objective, **options).solve(coefficients, initial_guess)
