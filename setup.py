@@ -9,7 +9,10 @@ EXTRAS = {
 }
 EXTRAS["all"] = sorted({req for reqs in EXTRAS.values() for req in reqs})
 
-COMPONENTS = ["GeometryComp", "VortexLatticeComp", "AeroCoefficientsComp", "StabilityComp"]
+COMPONENTS = [
+    "GeometryComp", "VortexLatticeComp", "AeroCoefficientsComp", "StabilityComp",
+    "TrajectoryComp",
+]
 GROUPS = ["AeroGroup"]
 
 setup(

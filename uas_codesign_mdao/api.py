@@ -17,7 +17,19 @@ from .components import (
     AeroGroup,
     GeometryComp,
     StabilityComp,
+    TrajectoryComp,
     VortexLatticeComp,
+)
+from .flight import (
+    BSplineBasis,
+    Mission,
+    MissionError,
+    TrajectoryOptimizer,
+    TrajectoryResult,
+    Vehicle,
+    load_mission,
+    simulate,
+    solve_trajectory,
 )
 
 __all__ = [
@@ -25,5 +37,7 @@ __all__ = [
     "DesignOutOfBoundsWarning", "PlanformOptions", "analyze_design", "build_lattice",
     "flat_model_coefficients", "planform_properties",
     "AeroCoefficientsComp", "AeroGroup", "GeometryComp", "StabilityComp",
-    "VortexLatticeComp",
+    "TrajectoryComp", "VortexLatticeComp",
+    "BSplineBasis", "Mission", "MissionError", "TrajectoryOptimizer", "TrajectoryResult",
+    "Vehicle", "load_mission", "simulate", "solve_trajectory",
 ]

@@ -4,7 +4,8 @@ from .aero_coefficients import AeroCoefficientsComp
 from .aero_group import AeroGroup
 from .geometry import GeometryComp
 from .stability import StabilityComp
+from .trajectory import TrajectoryComp
 from .vlm import VortexLatticeComp
 
 __all__ = ["AeroCoefficientsComp", "AeroGroup", "GeometryComp", "StabilityComp",
-           "VortexLatticeComp"]
+           "TrajectoryComp", "VortexLatticeComp"]

@@ -1,1 +1,33 @@
-"""Flight core (flat trajectory optimization); pure numpy/CasADi, no OpenMDAO."""
+"""Flight core: forward model, B-splines, flat map, missions, trajectory optimization.
+
+Pure numpy/CasADi/SciPy; nothing here imports OpenMDAO.
+"""
+
+from .bspline import BSplineBasis
+from .dynamics import (
+    COEFFICIENT_NAMES,
+    Vehicle,
+    casadi_dynamics,
+    coefficient_vector,
+    simulate,
+    state_derivative,
+)
+from .flatness import FLAT_OUTPUTS, YAW_MODELS, flat_map
+from .mission import Limits, Mission, MissionError, Ridge, Target, load_mission
+from .trajectory import (
+    OBJECTIVES,
+    PAPER_WEIGHTS,
+    Guess,
+    TrajectoryOptimizer,
+    TrajectoryResult,
+    get_optimizer,
+    solve_trajectory,
+)
+
+__all__ = [
+    "BSplineBasis", "COEFFICIENT_NAMES", "FLAT_OUTPUTS", "Guess", "Limits", "Mission",
+    "MissionError", "OBJECTIVES", "PAPER_WEIGHTS", "Ridge", "Target", "TrajectoryOptimizer",
+    "TrajectoryResult", "Vehicle", "YAW_MODELS", "casadi_dynamics", "coefficient_vector",
+    "flat_map", "get_optimizer", "load_mission", "simulate", "solve_trajectory",
+    "state_derivative",
+]

@@ -251,10 +251,10 @@ def _check_geometry(m):
                 f"{path}: altitude {p[2]} m outside the allowed band [{floor:.3g}, "
                 f"{m.altitude_max}] m (ground, terrain clearance and ceiling)")
     wps = m.waypoints
+    order = ["inlet"] + [f"targets[{i}].position" for i in range(len(m.targets))] + ["outlet"]
     for i in range(1, len(wps)):
         if np.linalg.norm(wps[i] - wps[i - 1]) < 1e-6:
-            raise MissionError(f"{points[min(i, len(points) - 1)][0]}: coincides with the "
-                               "previous waypoint")
+            raise MissionError(f"{order[i]}: coincides with the previous waypoint")
 
 
 def load_mission(source=None):

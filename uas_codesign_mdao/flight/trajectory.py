@@ -101,6 +101,8 @@ class TrajectoryResult:
     objective: str
     guess_source: str
     maxima: dict = field(default_factory=dict)
+    limit_overshoot: float = float("nan")
+    margin: float = float("nan")
     objective_sensitivity: dict = field(default_factory=dict)
     _optimizer: object = field(default=None, repr=False)
     _primal: np.ndarray = field(default=None, repr=False)
@@ -174,6 +176,12 @@ class TrajectoryOptimizer:
         Upper bound on T_f [s].
     max_iter : int
         IPOPT iteration limit.
+    lifted : bool
+        Lift the grid jets into variables (block-sparse Hessian; recommended).
+    limit_tolerance : float
+        Largest accepted overshoot of any limit between grid points, as a fraction
+        of the limit's range, checked on ``check_points`` points; beyond it the margin
+        is tightened and the problem re-solved, up to ``max_refinements`` times.
     solver_options : dict, optional
         Extra IPOPT options (``print_level``, ``tol``, ...) or CasADi nlpsol options.
     """
@@ -181,7 +189,8 @@ class TrajectoryOptimizer:
     def __init__(self, mission=None, objective="efficiency", num_points=101, degree=6,
                  num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
-                 max_iter=1000, lifted=True, solver_options=None):
+                 max_iter=1000, lifted=True, limit_tolerance=1e-3, max_refinements=3,
+                 check_points=1001, solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -205,6 +214,9 @@ class TrajectoryOptimizer:
         self.max_flight_time = float(max_flight_time)
         self.max_iter = int(max_iter)
         self.lifted = bool(lifted)
+        self.limit_tolerance = float(limit_tolerance)
+        self.max_refinements = int(max_refinements)
+        self.check_points = int(check_points)
         self.solver_options = dict(solver_options or {})
         self._build()
 
@@ -245,49 +257,37 @@ class TrajectoryOptimizer:
         out = F.map(N)(Y, s, k)  # (n_out, N)
 
         lim = m.limits
-        mg = self.margin
+        g, lbg, ubg, pads, names = [], [], [], [], []
 
-        def band(lo, hi):
-            pad = mg * (hi - lo)
-            return lo + pad, hi - pad
-
-        g, lbg, ubg, names = [], [], [], []
-
-        def add(expr, lo, hi, name):
-            expr = ca.vec(expr)
+        def add(expr, lo, hi, name, scale=1.0, tighten=False):
+            """Constraint rows lo <= expr <= hi, divided by scale; tightened limits
+            move inwards by the margin times their range at solve time."""
+            expr = ca.vec(expr) / scale
             n = expr.numel()
             g.append(expr)
-            lbg.append(np.broadcast_to(lo, (n,)).astype(float))
-            ubg.append(np.broadcast_to(hi, (n,)).astype(float))
+            lbg.append(np.full(n, lo / scale, dtype=float))
+            ubg.append(np.full(n, hi / scale, dtype=float))
+            pads.append(np.full(n, (hi - lo) / scale if tighten else 0.0))
             names.extend([name] * n)
 
         if self.lifted:
             add(lift, 0.0, 0.0, "lift")
-        a_lo, a_hi = band(lim.alpha_min, lim.alpha_max)
-        add(out[INDEX["alpha"], :] / lim.alpha_max, a_lo / lim.alpha_max, a_hi / lim.alpha_max,
-            "alpha")
-        b_lo, b_hi = band(-lim.beta_max, lim.beta_max)
-        add(out[INDEX["beta"], :] / lim.beta_max, b_lo / lim.beta_max, b_hi / lim.beta_max,
-            "beta")
-        t_lo, t_hi = band(lim.thrust_min, lim.thrust_max)
-        add(out[INDEX["thrust"], :] / lim.thrust_max, t_lo / lim.thrust_max,
-            t_hi / lim.thrust_max, "thrust")
-        p_lo, p_hi = band(-lim.bank_max, lim.bank_max)
-        add(out[INDEX["phi"], :] / lim.bank_max, p_lo / lim.bank_max, p_hi / lim.bank_max,
-            "bank")
-        d_lo, d_hi = band(-lim.deflection_max, lim.deflection_max)
+        band = dict(tighten=True)
+        add(out[INDEX["alpha"], :], lim.alpha_min, lim.alpha_max, "alpha", lim.alpha_max, **band)
+        add(out[INDEX["beta"], :], -lim.beta_max, lim.beta_max, "beta", lim.beta_max, **band)
+        add(out[INDEX["thrust"], :], lim.thrust_min, lim.thrust_max, "thrust", lim.thrust_max,
+            **band)
+        add(out[INDEX["phi"], :], -lim.bank_max, lim.bank_max, "bank", lim.bank_max, **band)
         for name in ("delta1", "delta2"):
-            add(out[INDEX[name], :] / lim.deflection_max, d_lo / lim.deflection_max,
-                d_hi / lim.deflection_max, "deflection")
+            add(out[INDEX[name], :], -lim.deflection_max, lim.deflection_max, "deflection",
+                lim.deflection_max, **band)
         if self.yaw_model == "augmented":
-            r_lo, r_hi = band(-lim.yaw_torque_max, lim.yaw_torque_max)
-            add(out[INDEX["yaw_torque"], :] / lim.yaw_torque_max, r_lo / lim.yaw_torque_max,
-                r_hi / lim.yaw_torque_max, "yaw_torque")
-        add(out[INDEX["vbx"], :] / 10.0, self.min_forward_speed / 10.0, np.inf, "forward_speed")
+            add(out[INDEX["yaw_torque"], :], -lim.yaw_torque_max, lim.yaw_torque_max,
+                "yaw_torque", lim.yaw_torque_max, **band)
+        add(out[INDEX["vbx"], :], self.min_forward_speed, np.inf, "forward_speed", 10.0)
         # altitude band and terrain: positions at the grid are linear in C
         z = ca.mtimes(mats[0], C[:, 2])
-        z_lo, z_hi = band(m.altitude_min, m.altitude_max)
-        add(z / 10.0, z_lo / 10.0, z_hi / 10.0, "altitude")
+        add(z, m.altitude_min, m.altitude_max, "altitude", 10.0, **band)
         if m.ridges:
             x = ca.mtimes(mats[0], C[:, 0])
             y = ca.mtimes(mats[0], C[:, 1])
@@ -325,6 +325,7 @@ class TrajectoryOptimizer:
         self._names = np.array(names)
         self._g_lb = np.concatenate(lbg)
         self._g_ub = np.concatenate(ubg)
+        self._g_pad = np.concatenate(pads)
         z_vars = ca.vertcat(ca.vec(C), Tf, taus, ca.vec(Ysym) if self.lifted else ca.SX(0, 1))
         self._n_c = nb * 4
         self._n_y = JET_SIZE * N if self.lifted else 0
@@ -500,13 +501,54 @@ class TrajectoryOptimizer:
         if isinstance(initial_guess, TrajectoryResult):
             initial_guess = initial_guess.as_guess()
         guess = initial_guess or self.initial_guess(k)
+        source = guess.source
+        margin = self.margin
+        elapsed, iterations = 0.0, 0
+        # Limits are imposed on the grid; where the optimum overshoots between grid
+        # points (checked on an independent fine grid), tighten the margin and
+        # re-solve from the solution (a few warm iterations).
+        for attempt in range(self.max_refinements + 1):
+            result = self._solve_once(k, guess, margin)
+            elapsed += result.solve_time
+            iterations += result.iterations
+            if not result.success:
+                break
+            overshoot = self.relative_violation(result.check(self.check_points))
+            result.limit_overshoot = overshoot
+            if overshoot <= self.limit_tolerance:
+                break
+            if attempt == self.max_refinements:
+                result.success = False
+                result.message = (f"limits exceeded between grid points by {overshoot:.2%} of "
+                                  f"their range after {attempt} margin refinements")
+                break
+            margin = min(2.0 * margin + overshoot, 0.2)
+            guess = result.as_guess()
+        result.solve_time = elapsed
+        result.iterations = iterations
+        result.margin = margin
+        result.guess_source = source
+        return result
+
+    def relative_violation(self, violations):
+        """Largest limit violation as a fraction of its limit's range."""
+        lim, m = self.mission.limits, self.mission
+        ranges = {
+            "alpha": lim.alpha_max - lim.alpha_min, "beta": 2 * lim.beta_max,
+            "thrust": lim.thrust_max - lim.thrust_min, "bank": 2 * lim.bank_max,
+            "deflection": 2 * lim.deflection_max, "yaw_torque": 2 * lim.yaw_torque_max,
+            "altitude": m.altitude_max - m.altitude_min,
+        }
+        return max(violations.get(name, 0.0) / span for name, span in ranges.items())
+
+    def _solve_once(self, k, guess, margin):
         z0 = guess.x if guess.x is not None else self._primal(guess)
         D, gscale = self._scales(self._primal(guess) if guess.x is None else z0)
         J0 = float(self._eval(z0, k)[0])
         J0 = abs(J0) / 10.0 if np.isfinite(J0) and abs(J0) > 0 else 1.0
         p = np.concatenate([k, D, [J0], gscale])
         args = dict(x0=z0 / D, p=p, lbx=self._lbx / D, ubx=self._ubx / D,
-                    lbg=self._g_lb, ubg=self._g_ub)
+                    lbg=self._g_lb + margin * self._g_pad, ubg=self._g_ub - margin * self._g_pad)
         if guess.lam_g is not None and guess.lam_x is not None:
             args.update(lam_x0=guess.lam_x, lam_g0=guess.lam_g)
         t0 = time.perf_counter()

@@ -1,0 +1,158 @@
+"""Trajectory optimization: flyability, limits on an independent grid, coupling, failures."""
+
+import numpy as np
+import pytest
+
+from uas_codesign_mdao.flight import get_optimizer, solve_trajectory
+from uas_codesign_mdao.flight.trajectory import TrajectoryOptimizer
+
+#: the aero chain's default-design coefficients (paper model, 12 x 40 lattice)
+AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
+#: the research prototype's set: kL 0.49 with the paper's other published values
+PROTO = dict(kL=0.49, kD=2.66e-4, k_l=4.29e-2, k_m=1.46e-2, k_n=2.3e-3)
+PAPER = dict(kL=6.14e-2, kD=2.66e-4, k_l=4.29e-2, k_m=1.46e-2, k_n=2.3e-3)
+
+
+@pytest.fixture(scope="module")
+def solutions():
+    out = {}
+    for objective in ("efficiency", "effectiveness"):
+        for name, k in (("aero", AERO), ("proto", PROTO)):
+            out[objective, name] = solve_trajectory(k, objective=objective)
+    return out
+
+
+@pytest.mark.parametrize("objective", ["efficiency", "effectiveness"])
+@pytest.mark.parametrize("name", ["aero", "proto"])
+def test_default_mission_solves_and_every_constraint_holds_on_a_fine_grid(solutions, objective,
+                                                                        name):
+    res = solutions[objective, name]
+    assert res.success, res.message
+    viol = res.check(1001)
+    for key in ("alpha", "beta", "thrust", "bank", "deflection", "yaw_torque", "altitude"):
+        assert viol[key] <= 1e-3 * 25, (key, viol[key])  # within 0.1 % of any limit's range
+    assert viol["target_miss"] < 1e-6
+    assert viol["inlet"] < 1e-9 and viol["outlet"] < 1e-9
+    assert viol["end_speeds"] < 1e-6
+    # the targets are touched in order
+    assert np.all(np.diff(res.target_times) > 0)
+    assert 0 < res.target_times[0] and res.target_times[-1] < res.flight_time
+
+
+@pytest.mark.parametrize("objective", ["efficiency", "effectiveness"])
+@pytest.mark.parametrize("name", ["aero", "proto"])
+def test_optimized_trajectories_are_flyable(solutions, objective, name):
+    """Integrate eqs. 5-6 with the returned inputs and r_z from x(0) (DOP853, 1e-10)."""
+    res = solutions[objective, name]
+    sim = res.simulate(num_points=101)
+    assert sim["integrator_success"]
+    assert sim["position_error"] < 1e-3
+    assert np.degrees(sim["attitude_error"]) < 1e-3
+    # without the yaw row the same inputs miss
+    assert res.simulate(num_points=21, with_yaw_torque=False)["position_error"] > 1.0
+
+
+def test_reproduces_the_prototype_optima(solutions):
+    """DESIGN.md section 7: prototype optima with kL = 0.49 (68.7 N s / 29.0 s; 11.8 s)."""
+    eff = solutions["efficiency", "proto"]
+    assert eff.J_energy == pytest.approx(68.7, rel=0.02)
+    assert eff.flight_time == pytest.approx(29.0, rel=0.04)
+    fast = solutions["effectiveness", "proto"]
+    assert fast.flight_time == pytest.approx(11.8, rel=0.01)
+    assert fast.J_energy == pytest.approx(101.7, rel=0.01)
+    # the two objectives trade energy against time
+    assert eff.J_energy < fast.J_energy and eff.flight_time > fast.flight_time
+    # efficiency climbs towards the ceiling and comes back down (gliding pays)
+    z = eff.sample(np.linspace(0, eff.flight_time, 201))["position"][:, 2]
+    assert z.max() > 20.0
+
+
+def test_coupling_lift_and_drag_move_the_efficiency_optimum(solutions):
+    base = solutions["efficiency", "aero"]
+    opt = get_optimizer(objective="efficiency")
+    more_lift = opt.solve(dict(AERO, kL=1.25 * AERO["kL"]), initial_guess=base)
+    more_drag = opt.solve(dict(AERO, kD=1.5 * AERO["kD"]), initial_guess=base)
+    assert more_lift.success and more_drag.success
+    assert more_lift.J_energy < base.J_energy < more_drag.J_energy
+
+
+def test_warm_start_converges_in_a_few_iterations(solutions):
+    base = solutions["effectiveness", "aero"]
+    opt = get_optimizer(objective="effectiveness")
+    near = dict(AERO, kL=1.02 * AERO["kL"])
+    warm = opt.solve(near, initial_guess=base)
+    cold = opt.solve(near)
+    assert warm.success and cold.success
+    assert warm.iterations < cold.iterations / 2
+    assert warm.flight_time == pytest.approx(cold.flight_time, rel=1e-5)
+
+
+def test_objective_sensitivity_matches_resolves(solutions):
+    """Post-optimality: d J*/d k = -lam_p, against central differences of re-solves."""
+    base = solutions["effectiveness", "aero"]
+    opt = get_optimizer(objective="effectiveness")
+    for name, rel in (("kL", 0.01), ("kD", 0.05)):
+        h = 1e-3 * AERO[name]
+        up = opt.solve(dict(AERO, **{name: AERO[name] + h}), initial_guess=base)
+        down = opt.solve(dict(AERO, **{name: AERO[name] - h}), initial_guess=base)
+        fd = (up.objective_value - down.objective_value) / (2 * h)
+        assert base.objective_sensitivity[name] == pytest.approx(fd, rel=rel)
+    # more lift makes the fastest survey faster, more drag slower
+    assert base.objective_sensitivity["kL"] < 0 < base.objective_sensitivity["kD"]
+
+
+def test_sample_units_and_shapes(solutions):
+    res = solutions["effectiveness", "aero"]
+    t = np.linspace(0, res.flight_time, 7)
+    smp = res.sample(t)
+    assert smp["position"].shape == (7, 3) and smp["attitude"].shape == (7, 3)
+    np.testing.assert_allclose(smp["position"][0], (0, 0, 5), atol=1e-9)
+    np.testing.assert_allclose(smp["position"][-1], (0, 100, 5), atol=1e-9)
+    # thrust and rotor speed agree through kT; speed is the velocity's norm
+    np.testing.assert_allclose(smp["thrust"], 2.5e-5 * smp["omega"] ** 2, rtol=1e-10)
+    np.testing.assert_allclose(smp["speed"], np.linalg.norm(smp["velocity"], axis=1))
+    assert np.all(np.abs(smp["alpha"]) < np.radians(15.01))
+    with pytest.raises(ValueError, match=r"t must lie in \[0, flight_time"):
+        res.sample([res.flight_time + 1.0])
+
+
+def test_energy_integral_matches_the_sampled_thrust(solutions):
+    res = solutions["efficiency", "aero"]
+    t = np.linspace(0, res.flight_time, 4001)
+    assert res.J_energy == pytest.approx(np.trapezoid(res.sample(t)["thrust"], t), rel=1e-5)
+
+
+def test_paper_coefficients_fly_only_on_thrust():
+    """DESIGN.md section 5: kL = 6.14e-2 lifts 3.1 N at cruise; the thrust carries it.
+
+    Measured: the solve does not fail (as the prototype's did); it converges to a
+    slow, steeply banked flight in which the propeller holds the aircraft up.
+    """
+    res = solve_trajectory(PAPER, objective="effectiveness")
+    assert res.success, res.message
+    smp = res.sample(np.linspace(0, res.flight_time, 201))
+    lift_at_cruise = PAPER["kL"] * 22.0 ** 2 * np.sin(np.radians(6.0))
+    assert lift_at_cruise == pytest.approx(3.1, abs=0.05)
+    assert np.mean(smp["thrust"]) > 0.5 * 2.5 * 9.81
+    assert res.flight_time > 2 * 14.3  # far slower than the physical wing
+
+
+def test_hopeless_design_fails_cleanly():
+    opt = TrajectoryOptimizer(objective="effectiveness", max_iter=150)
+    res = opt.solve(dict(kL=0.02, kD=2.0, k_l=0.05, k_m=0.05, k_n=0.001))
+    assert not res.success
+    assert res.message and res.iterations > 0
+
+
+def test_bad_options_and_coefficients():
+    with pytest.raises(ValueError, match=r"objective must be one of"):
+        TrajectoryOptimizer(objective="fastest")
+    with pytest.raises(ValueError, match=r"yaw_model must be one of"):
+        TrajectoryOptimizer(yaw_model="rudder")
+    with pytest.raises(ValueError, match=r"num_points must be an integer >= 11"):
+        TrajectoryOptimizer(num_points=5)
+    opt = get_optimizer(objective="effectiveness")
+    with pytest.raises(ValueError, match=r"coefficient kD must be positive"):
+        opt.solve(dict(AERO, kD=0.0))
+    with pytest.raises(ValueError, match=r"coefficients must be finite"):
+        opt.solve(dict(AERO, k_n=float("nan")))
