@@ -148,10 +148,10 @@ def _rhs(x, u, r_z, k, veh, lib):
     acc[2] = acc[2] - veh.g
     q = speed * vb[0]
     tau = (k_l * q * (u[1] - u[2]), k_m * q * (u[1] + u[2]), k_n * q * (u[1] - u[2]) + r_z)
-    I = (veh.Ixx, veh.Iyy, veh.Izz)
-    Iw = (I[0] * w[0], I[1] * w[1], I[2] * w[2])
+    inertia = (veh.Ixx, veh.Iyy, veh.Izz)
+    Iw = (inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2])
     gyro = (w[1] * Iw[2] - w[2] * Iw[1], w[2] * Iw[0] - w[0] * Iw[2], w[0] * Iw[1] - w[1] * Iw[0])
-    dw = [(tau[i] - gyro[i]) / I[i] for i in range(3)]
+    dw = [(tau[i] - gyro[i]) / inertia[i] for i in range(3)]
     deul = euler_rates(phi, theta, w, lib)
     return list(v) + list(deul) + acc + dw
 

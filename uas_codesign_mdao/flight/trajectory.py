@@ -123,7 +123,7 @@ class TrajectoryResult:
                                       self.design_coefficients, t)
 
     def as_guess(self):
-        """This solution as a warm start for a neighbouring problem."""
+        """Return this solution as a warm start for a neighbouring problem."""
         return Guess(self.coefficients.copy(), self.flight_time, self.tau_targets.copy(),
                      source="warm", x=self._primal, lam_x=self._lam_x, lam_g=self._lam_g)
 
@@ -176,6 +176,9 @@ class TrajectoryOptimizer:
         Upper bound on T_f [s].
     max_iter : int
         IPOPT iteration limit.
+    max_time : float
+        Wall-time limit of one solve [s]: a solve that does not converge fails in
+        bounded time, so a design loop never hangs.
     lifted : bool
         Lift the grid jets into variables (block-sparse Hessian; recommended).
     limit_tolerance : float
@@ -189,8 +192,8 @@ class TrajectoryOptimizer:
     def __init__(self, mission=None, objective="efficiency", num_points=101, degree=6,
                  num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
-                 max_iter=1000, lifted=True, limit_tolerance=1e-3, max_refinements=3,
-                 check_points=1001, solver_options=None):
+                 max_iter=500, max_time=120.0, lifted=True, limit_tolerance=1e-3, max_refinements=3,
+                 check_points=1001, grid="uniform", grid_clustering=0.5, solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -213,10 +216,19 @@ class TrajectoryOptimizer:
         self.min_forward_speed = float(min_forward_speed)
         self.max_flight_time = float(max_flight_time)
         self.max_iter = int(max_iter)
+        if not max_time > 0:
+            raise ValueError(f"max_time must be positive [s]; got {max_time!r}")
+        self.max_time = float(max_time)
         self.lifted = bool(lifted)
         self.limit_tolerance = float(limit_tolerance)
         self.max_refinements = int(max_refinements)
         self.check_points = int(check_points)
+        if grid not in ("uniform", "clustered"):
+            raise ValueError(f"grid must be 'uniform' or 'clustered'; got {grid!r}")
+        if not 0.0 <= grid_clustering <= 1.0:
+            raise ValueError(f"grid_clustering must lie in [0, 1]; got {grid_clustering!r}")
+        self.grid = grid
+        self.grid_clustering = float(grid_clustering)
         self.solver_options = dict(solver_options or {})
         self._build()
 
@@ -226,7 +238,7 @@ class TrajectoryOptimizer:
         b = self.basis
         nb, N = b.num_basis, self.num_points
         nt = len(m.targets)
-        tau = np.linspace(0.0, b.tau_end, N)
+        tau = self._grid(N, b.tau_end)
         self._tau = tau
         mats = b.matrices(tau, 4)
         self._mats = mats
@@ -260,8 +272,8 @@ class TrajectoryOptimizer:
         g, lbg, ubg, pads, names = [], [], [], [], []
 
         def add(expr, lo, hi, name, scale=1.0, tighten=False):
-            """Constraint rows lo <= expr <= hi, divided by scale; tightened limits
-            move inwards by the margin times their range at solve time."""
+            # rows lo <= expr <= hi, divided by scale; tightened limits move inwards
+            # by the margin times their range at solve time
             expr = ca.vec(expr) / scale
             n = expr.numel()
             g.append(expr)
@@ -310,8 +322,8 @@ class TrajectoryOptimizer:
 
         # objective: trapezoid in tau, dt = T_f / tau_end dtau
         w1, w2, w3, w4 = self.weights
-        trap = np.full(N, tau[1] - tau[0])
-        trap[[0, -1]] *= 0.5
+        dtau = np.diff(tau)
+        trap = np.concatenate([[0.5 * dtau[0]], 0.5 * (dtau[:-1] + dtau[1:]), [0.5 * dtau[-1]]])
         snap2 = ca.sum1(Y[9:12, :] ** 2) * s ** 8
         yawacc2 = Y[14, :] ** 2 * s ** 4
         if self.objective == "efficiency":
@@ -358,17 +370,32 @@ class TrajectoryOptimizer:
             "ipopt.tol": 1e-6,
             "ipopt.acceptable_tol": 1e-4,
             "ipopt.acceptable_iter": 10,
-            "ipopt.mu_strategy": "adaptive",
+            # measured: monotone converges in half the iterations on effectiveness
+            # and fails on efficiency, where adaptive succeeds
+            "ipopt.mu_strategy": "monotone" if self.objective == "effectiveness" else "adaptive",
+            "ipopt.max_wall_time": self.max_time,
             "ipopt.sb": "yes",
         }
         for key, value in self.solver_options.items():
             opts[key if ("." in key or key in _CASADI_NLPSOL_OPTIONS) else f"ipopt.{key}"] = value
         self._solver = ca.nlpsol("trajectory", "ipopt", nlp, opts)
+        # the same scaled NLP as plain functions, for other solvers (benchmarks)
+        self._nlp_functions = ca.Function("nlp_fg", [zhat, params], [subs[0], subs[1]],
+                                          ["x", "p"], ["f", "g"])
         self._eval = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
                                  ["J", "energy", "out"])
         # sensitivity of the objective to the parameters (for post-optimality)
         self._grad_p = ca.Function("dJdk", [z_vars, k], [ca.jacobian(J, k)])
         self._lift_rows = names.count("lift")
+
+    def _grid(self, n, tau_end):
+        if self.grid == "uniform":
+            return np.linspace(0.0, tau_end, n)
+        # cosine clustering at the ends, blended with uniform spacing: the clamped
+        # ends are where the spline's high derivatives change fastest
+        u = np.linspace(0.0, 1.0, n)
+        c = 0.5 * (1.0 - np.cos(np.pi * u))
+        return tau_end * ((1.0 - self.grid_clustering) * u + self.grid_clustering * c)
 
     # ----------------------------------------------------------- guesses & scaling
     def fourier_guess(self, coefficients):
@@ -541,14 +568,28 @@ class TrajectoryOptimizer:
         }
         return max(violations.get(name, 0.0) / span for name, span in ranges.items())
 
-    def _solve_once(self, k, guess, margin):
+    def problem_data(self, k, guess, margin=None):
+        """The scaled NLP's data for one solve: x0, p, bounds, and the scales D, J0.
+
+        Returns
+        -------
+        dict
+            ``x0, p, lbx, ubx, lbg, ubg`` (IPOPT's arguments) and ``D``, ``J0``.
+        """
+        margin = self.margin if margin is None else margin
         z0 = guess.x if guess.x is not None else self._primal(guess)
         D, gscale = self._scales(self._primal(guess) if guess.x is None else z0)
         J0 = float(self._eval(z0, k)[0])
         J0 = abs(J0) / 10.0 if np.isfinite(J0) and abs(J0) > 0 else 1.0
         p = np.concatenate([k, D, [J0], gscale])
-        args = dict(x0=z0 / D, p=p, lbx=self._lbx / D, ubx=self._ubx / D,
-                    lbg=self._g_lb + margin * self._g_pad, ubg=self._g_ub - margin * self._g_pad)
+        return dict(x0=z0 / D, p=p, lbx=self._lbx / D, ubx=self._ubx / D,
+                    lbg=self._g_lb + margin * self._g_pad, ubg=self._g_ub - margin * self._g_pad,
+                    D=D, J0=J0)
+
+    def _solve_once(self, k, guess, margin):
+        data = self.problem_data(k, guess, margin)
+        D, J0 = data.pop("D"), data.pop("J0")
+        args = data
         if guess.lam_g is not None and guess.lam_x is not None:
             args.update(lam_x0=guess.lam_x, lam_g0=guess.lam_g)
         t0 = time.perf_counter()

@@ -1,0 +1,128 @@
+"""Benchmark: the nested trajectory solve, ours against the paper's way of solving it.
+
+For the default survey mission and several coefficient sets, both objectives, this
+prints in one run:
+
+* ours: IPOPT with exact derivatives (Hessian included) on the lifted NLP, cold from
+  the Fourier guess, and warm from a neighbouring design's solution (kL 3 % off);
+* the baseline: the paper's way (fmincon's SQP with finite-difference gradients),
+  here SciPy's SLSQP without analytic Jacobians, on the same NLP without lifting
+  (57 variables), from the same Fourier guess;
+* median wall time per solve, iterations, objective, and the ratio baseline / ours.
+
+Targets (issue 3): median <= 2 s cold and <= 1 s warm on one core, >= 5x faster
+than the finite-difference SQP, same optimum within 0.1 %.
+
+Run: ``python3 benchmarks/bench_trajectory.py [--quick] [--no-baseline]``
+"""
+
+import argparse
+import time
+
+import numpy as np
+from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
+
+from uas_codesign_mdao.flight import TrajectoryOptimizer
+
+SETS = {
+    "A aero default": dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613),
+    "B prototype": dict(kL=0.49, kD=2.66e-4, k_l=4.29e-2, k_m=1.46e-2, k_n=2.3e-3),
+    "C kL x0.8": dict(kL=0.4142, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613),
+    "D kL x1.2 kD x1.5": dict(kL=0.6214, kD=0.0379, k_l=0.1257, k_m=0.0855, k_n=0.00613),
+    "E vlm torques": dict(kL=0.5178, kD=0.02527, k_l=0.0167, k_m=0.0087, k_n=-0.00124),
+}
+
+
+def slsqp_baseline(opt, k, max_iter=300):
+    """SLSQP with finite-difference gradients on the unlifted NLP (the paper's way)."""
+    guess = opt.initial_guess(k)
+    kvec = np.array([k[n] for n in ("kL", "kD", "k_l", "k_m", "k_n")])
+    data = opt.problem_data(kvec, guess)
+    fg = opt._nlp_functions
+    x0, p = np.asarray(data["x0"]).ravel(), data["p"]
+    lbx, ubx = data["lbx"], data["ubx"]
+    free = lbx < ubx
+    xfix = x0.copy()
+    xfix[~free] = lbx[~free]
+    lbg, ubg = data["lbg"], data["ubg"]
+    eq = np.isclose(lbg, ubg)
+    lo = ~eq & np.isfinite(lbg)
+    hi = ~eq & np.isfinite(ubg)
+
+    def full(y):
+        x = xfix.copy()
+        x[free] = y
+        return x
+
+    cache = {}
+
+    def evaluate(y):
+        key = y.tobytes()
+        if key not in cache:
+            f, g = fg(full(y), p)
+            cache.clear()
+            cache[key] = (float(f), np.array(g).ravel())
+        return cache[key]
+
+    cons = [
+        {"type": "eq", "fun": lambda y: evaluate(y)[1][eq] - lbg[eq]},
+        {"type": "ineq", "fun": lambda y: np.concatenate(
+            [evaluate(y)[1][lo] - lbg[lo], ubg[hi] - evaluate(y)[1][hi]])},
+    ]
+    bounds = list(zip(np.where(np.isfinite(lbx[free]), lbx[free], None),
+                      np.where(np.isfinite(ubx[free]), ubx[free], None)))
+    t0 = time.perf_counter()
+    res = minimize(lambda y: evaluate(y)[0], x0[free], method="SLSQP", bounds=bounds,
+                   constraints=cons, options={"maxiter": max_iter, "ftol": 1e-9})
+    elapsed = time.perf_counter() - t0
+    z = full(res.x) * data["D"]
+    J = float(opt._eval(z, kvec)[0])
+    return res.success, res.nit, elapsed, J
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--quick", action="store_true", help="two coefficient sets only")
+    parser.add_argument("--no-baseline", action="store_true", help="skip SLSQP")
+    args = parser.parse_args()
+    sets = dict(list(SETS.items())[:2]) if args.quick else SETS
+    with threadpool_limits(1):  # one core, as the targets say
+        for objective in ("effectiveness", "efficiency"):
+            t0 = time.perf_counter()
+            opt = TrajectoryOptimizer(objective=objective)
+            build = time.perf_counter() - t0
+            base = None if args.no_baseline else TrajectoryOptimizer(objective=objective,
+                                                                      lifted=False)
+            print(f"\n== {objective} (NLP build {build:.1f} s, once per process) ==")
+            print(f"{'set':<18} | {'cold s':>7} {'its':>4} | {'warm s':>6} {'its':>4} | "
+                  f"{'objective':>10} {'T_f s':>7} {'E N s':>7} | {'SLSQP-FD s':>10} {'its':>4}"
+                  f" {'objective':>10} | {'ratio':>6}")
+            cold_t, warm_t, ratios = [], [], []
+            for name, k in sets.items():
+                cold = opt.solve(k)
+                near = dict(k, kL=1.03 * k["kL"])
+                neighbour = opt.solve(near, initial_guess=cold) if cold.success else None
+                warm = opt.solve(k, initial_guess=neighbour) if neighbour is not None else None
+                cold_t.append(cold.solve_time)
+                if warm is not None:
+                    warm_t.append(warm.solve_time)
+                line = (f"{name:<18} | {cold.solve_time:7.2f} {cold.iterations:4d} | "
+                        + (f"{warm.solve_time:6.2f} {warm.iterations:4d}" if warm else
+                           f"{'-':>6} {'-':>4}")
+                        + f" | {cold.objective_value:10.5f} {cold.flight_time:7.3f} "
+                          f"{cold.J_energy:7.2f}" + ("" if cold.success else " FAILED"))
+                if base is not None:
+                    ok, nit, t_b, J_b = slsqp_baseline(base, k)
+                    gap = (J_b - cold.objective_value) / abs(cold.objective_value)
+                    ratios.append(t_b / cold.solve_time)
+                    line += (f" | {t_b:10.2f} {nit:4d} {J_b:10.5f} | {t_b / cold.solve_time:5.1f}x"
+                             + ("" if ok else " (SLSQP failed)") + f"  gap {gap:+.2%}")
+                print(line, flush=True)
+            print(f"median cold {np.median(cold_t):.2f} s, warm "
+                  f"{np.median(warm_t) if warm_t else float('nan'):.2f} s"
+                  + (f", SLSQP-FD / ours median {np.median(ratios):.1f}x" if ratios else ""))
+
+
+if __name__ == "__main__":
+    main()
