@@ -164,3 +164,17 @@ def test_bad_options_and_coefficients():
         opt.solve(dict(AERO, kD=0.0))
     with pytest.raises(ValueError, match=r"coefficients must be finite"):
         opt.solve(dict(AERO, k_n=float("nan")))
+
+
+def test_steady_ends_option_enters_and_leaves_in_straight_flight():
+    """Optional boundary condition (not the paper's): straight, unaccelerated ends.
+
+    Measured on the aero set: the efficiency optimum moves by +0.2 % in energy and
+    IPOPT needs about half the iterations.
+    """
+    opt = get_optimizer(objective="efficiency", steady_ends=True)
+    res = opt.solve(AERO)
+    assert res.success, res.message
+    ends = res.sample([0.0, res.flight_time])
+    np.testing.assert_allclose(ends["attitude"][:, 1], 0.0, atol=1e-8)  # wings level
+    assert res.J_energy == pytest.approx(276.6, rel=0.01)

@@ -193,7 +193,8 @@ class TrajectoryOptimizer:
                  num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
                  max_iter=500, max_time=120.0, lifted=True, limit_tolerance=1e-3, max_refinements=3,
-                 check_points=1001, grid="uniform", grid_clustering=0.5, solver_options=None):
+                 check_points=1001, grid="uniform", grid_clustering=0.5, steady_ends=False,
+                 solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -228,6 +229,7 @@ class TrajectoryOptimizer:
         if not 0.0 <= grid_clustering <= 1.0:
             raise ValueError(f"grid_clustering must lie in [0, 1]; got {grid_clustering!r}")
         self.grid = grid
+        self.steady_ends = bool(steady_ends)
         self.grid_clustering = float(grid_clustering)
         self.solver_options = dict(solver_options or {})
         self._build()
@@ -319,6 +321,11 @@ class TrajectoryOptimizer:
             v0 = ca.mtimes(mats[1][0:1], C[:, 0:3])
             v1 = ca.mtimes(mats[1][-1:], C[:, 0:3])
             add((ca.sumsqr(v0) - ca.sumsqr(v1)) / 1e3, 0.0, 0.0, "end_speeds")
+        if self.steady_ends:
+            # enter and leave in steady straight flight: no acceleration, no turn
+            for row in (0, -1):
+                add(ca.mtimes(mats[2][row:row + 1], C[:, 0:3]), 0.0, 0.0, "steady_ends", 10.0)
+                add(ca.mtimes(mats[1][row:row + 1], C[:, 3]), 0.0, 0.0, "steady_ends")
 
         # objective: trapezoid in tau, dt = T_f / tau_end dtau
         w1, w2, w3, w4 = self.weights
