@@ -13,10 +13,8 @@ PROTO = dict(kL=0.49, kD=2.66e-4, k_l=4.29e-2, k_m=1.46e-2, k_n=2.3e-3)
 PAPER = dict(kL=6.14e-2, kD=2.66e-4, k_l=4.29e-2, k_m=1.46e-2, k_n=2.3e-3)
 
 
-# Cold efficiency solves are the open problem of this formulation (see the issue's
-# notes): with the prototype's set (kL 0.49, kD 2.66e-4) IPOPT does not converge from
-# the Fourier guess, so only the aero chain's set is solved for efficiency here.
-CASES = [("efficiency", "aero"), ("effectiveness", "aero"), ("effectiveness", "proto")]
+CASES = [("efficiency", "aero"), ("efficiency", "proto"), ("effectiveness", "aero"),
+         ("effectiveness", "proto")]
 
 
 @pytest.fixture(scope="module")
@@ -54,9 +52,10 @@ def test_optimized_trajectories_are_flyable(solutions, objective, name):
     assert res.simulate(num_points=21, with_yaw_torque=False)["position_error"] > 1.0
 
 
-def test_reproduces_the_prototype_optima(solutions):
-    """DESIGN.md section 7: the prototype's effectiveness optimum with kL = 0.49."""
-    fast = solutions["effectiveness", "proto"]
+def test_reproduces_the_prototype_optimum_with_the_papers_free_ends():
+    """DESIGN.md section 7: the prototype's effectiveness optimum, kL = 0.49, free ends."""
+    fast = get_optimizer(objective="effectiveness", level_ends=False).solve(PROTO)
+    assert fast.success, fast.message
     assert fast.flight_time == pytest.approx(11.8, rel=0.01)
     assert fast.J_energy == pytest.approx(101.7, rel=0.01)
     # full thrust: the fastest survey is thrust-limited
@@ -67,12 +66,14 @@ def test_efficiency_trades_time_for_energy(solutions):
     eff, fast = solutions["efficiency", "aero"], solutions["effectiveness", "aero"]
     assert eff.J_energy < 0.85 * fast.J_energy
     assert eff.flight_time > 1.2 * fast.flight_time
-    # measured optima with the aero chain's default-design coefficients
-    assert eff.J_energy == pytest.approx(276.6, rel=0.01)
-    assert fast.flight_time == pytest.approx(14.34, rel=0.005)
+    # measured optima with the aero chain's default-design coefficients, level ends
+    assert eff.J_energy == pytest.approx(279.5, rel=0.01)
+    assert fast.flight_time == pytest.approx(15.03, rel=0.005)
     # efficiency climbs and comes back down: altitude stores energy
     z = eff.sample(np.linspace(0, eff.flight_time, 201))["position"][:, 2]
-    assert z.max() > 10.0
+    assert z.max() > 8.0
+    proto = solutions["efficiency", "proto"]
+    assert proto.J_energy == pytest.approx(73.7, rel=0.02)
 
 
 def test_coupling_lift_and_drag_move_the_efficiency_optimum(solutions):
@@ -130,19 +131,25 @@ def test_energy_integral_matches_the_sampled_thrust(solutions):
     assert res.J_energy == pytest.approx(np.trapezoid(res.sample(t)["thrust"], t), rel=1e-5)
 
 
-def test_paper_coefficients_fly_only_on_thrust():
-    """DESIGN.md section 5: kL = 6.14e-2 lifts 3.1 N at cruise; the thrust carries it.
+def test_paper_coefficients_need_far_more_speed():
+    """DESIGN.md section 5: kL = 6.14e-2 lifts only 3.1 N at 22 m/s and 6 deg.
 
-    Measured: the solve does not fail (as the prototype's did); it converges to a
-    slow, steeply banked flight in which the propeller holds the aircraft up.
+    Measured: the solve does not fail (the prototype's did). Level flight at
+    alpha <= 15 deg needs about 40 m/s on lift alone (38.6 with the thrust's
+    share), and with their tiny drag (kD = 2.66e-4) speed is cheap, so the fastest
+    survey flies at a mean 73 m/s on a 3 km detour and takes 43 s, three times the
+    physical wing's 15 s.
     """
     res = solve_trajectory(PAPER, objective="effectiveness")
     assert res.success, res.message
-    smp = res.sample(np.linspace(0, res.flight_time, 201))
+    smp = res.sample(np.linspace(0, res.flight_time, 401))
     lift_at_cruise = PAPER["kL"] * 22.0 ** 2 * np.sin(np.radians(6.0))
     assert lift_at_cruise == pytest.approx(3.1, abs=0.05)
-    assert np.mean(smp["thrust"]) > 0.5 * 2.5 * 9.81
-    assert res.flight_time > 2 * 14.3  # far slower than the physical wing
+    level_speed = np.sqrt(2.5 * 9.81 / (PAPER["kL"] * np.sin(np.radians(15)) *
+                                        np.cos(np.radians(15))))
+    assert level_speed == pytest.approx(40.0, abs=0.5)
+    assert np.mean(smp["speed"]) > level_speed
+    assert res.flight_time > 2 * 15.03
 
 
 def test_hopeless_design_fails_cleanly():
@@ -166,15 +173,19 @@ def test_bad_options_and_coefficients():
         opt.solve(dict(AERO, k_n=float("nan")))
 
 
-def test_steady_ends_option_enters_and_leaves_in_straight_flight():
-    """Optional boundary condition (not the paper's): straight, unaccelerated ends.
+def test_level_ends_cost_little_against_the_papers_free_ends(solutions):
+    """Our default enters and leaves wings level and not rotating (a departure).
 
-    Measured on the aero set: the efficiency optimum moves by +0.2 % in energy and
-    IPOPT needs about half the iterations.
+    With the paper's free end attitude the efficiency optimum banks steeply inside
+    the first and last grid interval and cold solves fail on most coefficient sets;
+    on the aero set, where the free-end problem does converge, level ends cost
+    about 1 % of energy.
     """
-    opt = get_optimizer(objective="efficiency", steady_ends=True)
-    res = opt.solve(AERO)
-    assert res.success, res.message
-    ends = res.sample([0.0, res.flight_time])
-    np.testing.assert_allclose(ends["attitude"][:, 1], 0.0, atol=1e-8)  # wings level
-    assert res.J_energy == pytest.approx(276.6, rel=0.01)
+    level = solutions["efficiency", "aero"]
+    free = get_optimizer(objective="efficiency", level_ends=False).solve(AERO)
+    assert free.success, free.message
+    assert free.J_energy == pytest.approx(276.6, rel=0.005)
+    assert 0 < level.J_energy / free.J_energy - 1 < 0.02
+    ends = level.sample([0.0, level.flight_time])
+    np.testing.assert_allclose(ends["attitude"][:, 1], 0.0, atol=1e-6)
+    np.testing.assert_allclose(ends["body_rates"], 0.0, atol=1e-6)

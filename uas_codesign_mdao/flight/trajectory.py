@@ -181,6 +181,14 @@ class TrajectoryOptimizer:
         bounded time, so a design loop never hangs.
     lifted : bool
         Lift the grid jets into variables (block-sparse Hessian; recommended).
+    level_ends : bool
+        Enter and leave wings level and not rotating (default). The paper leaves the
+        end attitude free; then the efficiency optimum banks steeply at both ends,
+        inside the first and last grid interval, where the yaw torque reaches
+        5-14 N m between grid points (limit 0.1), and cold solves fail on most
+        coefficient sets. ``False`` gives the paper's formulation.
+    grid : {'uniform', 'clustered'}
+        Constraint grid in tau; 'clustered' packs points towards the ends.
     limit_tolerance : float
         Largest accepted overshoot of any limit between grid points, as a fraction
         of the limit's range, checked on ``check_points`` points; beyond it the margin
@@ -193,7 +201,7 @@ class TrajectoryOptimizer:
                  num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
                  max_iter=500, max_time=120.0, lifted=True, limit_tolerance=1e-3, max_refinements=3,
-                 check_points=1001, grid="uniform", grid_clustering=0.5, steady_ends=False,
+                 check_points=1001, grid="uniform", grid_clustering=0.5, level_ends=True,
                  solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
@@ -229,7 +237,7 @@ class TrajectoryOptimizer:
         if not 0.0 <= grid_clustering <= 1.0:
             raise ValueError(f"grid_clustering must lie in [0, 1]; got {grid_clustering!r}")
         self.grid = grid
-        self.steady_ends = bool(steady_ends)
+        self.level_ends = bool(level_ends)
         self.grid_clustering = float(grid_clustering)
         self.solver_options = dict(solver_options or {})
         self._build()
@@ -321,11 +329,12 @@ class TrajectoryOptimizer:
             v0 = ca.mtimes(mats[1][0:1], C[:, 0:3])
             v1 = ca.mtimes(mats[1][-1:], C[:, 0:3])
             add((ca.sumsqr(v0) - ca.sumsqr(v1)) / 1e3, 0.0, 0.0, "end_speeds")
-        if self.steady_ends:
-            # enter and leave in steady straight flight: no acceleration, no turn
-            for row in (0, -1):
-                add(ca.mtimes(mats[2][row:row + 1], C[:, 0:3]), 0.0, 0.0, "steady_ends", 10.0)
-                add(ca.mtimes(mats[1][row:row + 1], C[:, 3]), 0.0, 0.0, "steady_ends")
+        if self.level_ends:
+            # enter and leave wings level and not rotating (velocity direction still
+            # free): without it the optimum starts and ends inside one grid interval
+            # in a steep bank it rolls out of, far beyond the yaw-torque limit there
+            for name in ("phi", "wx", "wy", "wz"):
+                add(out[INDEX[name], [0, N - 1]], 0.0, 0.0, "level_ends")
 
         # objective: trapezoid in tau, dt = T_f / tau_end dtau
         w1, w2, w3, w4 = self.weights
@@ -385,7 +394,9 @@ class TrajectoryOptimizer:
         }
         for key, value in self.solver_options.items():
             opts[key if ("." in key or key in _CASADI_NLPSOL_OPTIONS) else f"ipopt.{key}"] = value
+        self._nlp, self._opts = nlp, opts
         self._solver = ca.nlpsol("trajectory", "ipopt", nlp, opts)
+        self._warm_solver = None  # built on the first warm start (IPOPT options are fixed)
         # the same scaled NLP as plain functions, for other solvers (benchmarks)
         self._nlp_functions = ca.Function("nlp_fg", [zhat, params], [subs[0], subs[1]],
                                           ["x", "p"], ["f", "g"])
@@ -556,7 +567,7 @@ class TrajectoryOptimizer:
                 result.message = (f"limits exceeded between grid points by {overshoot:.2%} of "
                                   f"their range after {attempt} margin refinements")
                 break
-            margin = min(2.0 * margin + overshoot, 0.2)
+            margin = min(margin + 1.5 * overshoot, 0.2)
             guess = result.as_guess()
         result.solve_time = elapsed
         result.iterations = iterations
@@ -593,19 +604,35 @@ class TrajectoryOptimizer:
                     lbg=self._g_lb + margin * self._g_pad, ubg=self._g_ub - margin * self._g_pad,
                     D=D, J0=J0)
 
+    def _warm(self):
+        if self._warm_solver is None:
+            opts = dict(self._opts)
+            opts.update({"ipopt.warm_start_init_point": "yes",
+                         "ipopt.warm_start_bound_push": 1e-6,
+                         "ipopt.warm_start_mult_bound_push": 1e-6,
+                         "ipopt.mu_init": 1e-5})
+            self._warm_solver = ca.nlpsol("trajectory_warm", "ipopt", self._nlp, opts)
+        return self._warm_solver
+
     def _solve_once(self, k, guess, margin):
         data = self.problem_data(k, guess, margin)
         D, J0 = data.pop("D"), data.pop("J0")
+        gscale = data["p"][5 + len(D) + 1:]
         args = data
+        solver = self._solver
         if guess.lam_g is not None and guess.lam_x is not None:
-            args.update(lam_x0=guess.lam_x, lam_g0=guess.lam_g)
+            # multipliers are kept unscaled and mapped into this solve's scaling; a
+            # warm start with them needs IPOPT's warm-start options (its own solver)
+            args.update(lam_x0=guess.lam_x * D / J0, lam_g0=guess.lam_g * gscale / J0)
+            solver = self._warm()
         t0 = time.perf_counter()
-        sol = self._solver(**args)
+        sol = solver(**args)
         elapsed = time.perf_counter() - t0
-        stats = self._solver.stats()
+        stats = solver.stats()
         z = np.array(sol["x"]).ravel() * D
         return self._result(z, k, stats, elapsed, guess.source, J0,
-                            np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel(),
+                            np.array(sol["lam_x"]).ravel() * J0 / D,
+                            np.array(sol["lam_g"]).ravel() * J0 / gscale,
                             np.array(sol["lam_p"]).ravel())
 
     def _result(self, z, k, stats, elapsed, source, J0, lam_x, lam_g, lam_p):
