@@ -187,8 +187,6 @@ class TrajectoryOptimizer:
         inside the first and last grid interval, where the yaw torque reaches
         5-14 N m between grid points (limit 0.1), and cold solves fail on most
         coefficient sets. ``False`` gives the paper's formulation.
-    grid : {'uniform', 'clustered'}
-        Constraint grid in tau; 'clustered' packs points towards the ends.
     limit_tolerance : float
         Largest accepted overshoot of any limit between grid points, as a fraction
         of the limit's range, checked on ``check_points`` points; beyond it the margin
@@ -201,7 +199,7 @@ class TrajectoryOptimizer:
                  num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
                  max_iter=500, max_time=120.0, lifted=True, limit_tolerance=1e-3, max_refinements=3,
-                 check_points=1001, grid="uniform", grid_clustering=0.5, level_ends=True,
+                 check_points=1001, level_ends=True,
                  solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
@@ -232,13 +230,7 @@ class TrajectoryOptimizer:
         self.limit_tolerance = float(limit_tolerance)
         self.max_refinements = int(max_refinements)
         self.check_points = int(check_points)
-        if grid not in ("uniform", "clustered"):
-            raise ValueError(f"grid must be 'uniform' or 'clustered'; got {grid!r}")
-        if not 0.0 <= grid_clustering <= 1.0:
-            raise ValueError(f"grid_clustering must lie in [0, 1]; got {grid_clustering!r}")
-        self.grid = grid
         self.level_ends = bool(level_ends)
-        self.grid_clustering = float(grid_clustering)
         self.solver_options = dict(solver_options or {})
         self._build()
 
@@ -248,7 +240,7 @@ class TrajectoryOptimizer:
         b = self.basis
         nb, N = b.num_basis, self.num_points
         nt = len(m.targets)
-        tau = self._grid(N, b.tau_end)
+        tau = np.linspace(0.0, b.tau_end, N)
         self._tau = tau
         mats = b.matrices(tau, 4)
         self._mats = mats
@@ -402,18 +394,7 @@ class TrajectoryOptimizer:
                                           ["x", "p"], ["f", "g"])
         self._eval = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
                                  ["J", "energy", "out"])
-        # sensitivity of the objective to the parameters (for post-optimality)
-        self._grad_p = ca.Function("dJdk", [z_vars, k], [ca.jacobian(J, k)])
         self._lift_rows = names.count("lift")
-
-    def _grid(self, n, tau_end):
-        if self.grid == "uniform":
-            return np.linspace(0.0, tau_end, n)
-        # cosine clustering at the ends, blended with uniform spacing: the clamped
-        # ends are where the spline's high derivatives change fastest
-        u = np.linspace(0.0, 1.0, n)
-        c = 0.5 * (1.0 - np.cos(np.pi * u))
-        return tau_end * ((1.0 - self.grid_clustering) * u + self.grid_clustering * c)
 
     # ----------------------------------------------------------- guesses & scaling
     def fourier_guess(self, coefficients):
