@@ -17,3 +17,11 @@ def test_aero_chain_example():
     assert 25.0 < pitch < 32.0
     assert 0.0 < yaw < 10.0
     assert "AVL" in out
+
+
+def test_survey_trajectory_example():
+    out = subprocess.run([sys.executable, str(ROOT / "examples" / "survey_trajectory.py")],
+                         capture_output=True, text=True, check=True).stdout
+    assert out.count("success=True") == 2
+    errors = [float(x) for x in re.findall(r"position error ([\d.e+-]+) m", out)]
+    assert len(errors) == 2 and max(errors) < 1e-3
