@@ -147,3 +147,27 @@ def test_bad_coefficients_are_named():
         state_derivative(np.ones(12), [1, 0, 0], dict(K, kL=-1.0))
     with pytest.raises(ValueError, match=r"coefficients are missing \['k_n'\]"):
         state_derivative(np.ones(12), [1, 0, 0], {k: v for k, v in K.items() if k != "k_n"})
+
+
+def test_compiled_flat_map_equals_the_interpreted_one(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    from uas_codesign_mdao.flight.flatness import flat_map, numeric_flat_map
+
+    compiled, symbolic = numeric_flat_map(), flat_map()
+    rng = np.random.default_rng(5)
+    jet = rng.normal(size=(15, 50))
+    jet[0] += 20.0
+    np.testing.assert_allclose(np.array(compiled.map(50)(jet, 0.4, KV)),
+                               np.array(symbolic.map(50)(jet, 0.4, KV)), rtol=1e-12, atol=1e-12)
+    # a compiler is on CI and on the development machines: the copy must be compiled
+    assert compiled.class_name() != symbolic.class_name()
+    # without a compiler (or when disabled) the interpreted map is used
+    code = ("from uas_codesign_mdao.flight.flatness import numeric_flat_map as f; "
+            "print(f().class_name())")
+    env = dict(os.environ, UAS_CODESIGN_NO_COMPILE="1", XDG_CACHE_HOME=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True).stdout.strip()
+    assert out == symbolic.class_name()

@@ -23,10 +23,17 @@ outputs (velocity to snap of p, and psi with two derivatives):
 The jet enters in derivatives with respect to the normalized spline time tau with
 the time scale ``s = tau_end / T_f`` as an input, so the map is built once and the
 flight time can be a decision variable. The function is built once per vehicle and
-cached.
+cached; numeric evaluation uses a compiled copy when a C compiler exists
+(:func:`numeric_flat_map`).
 """
 
 import functools
+import hashlib
+import os
+import pathlib
+import shutil
+import subprocess
+import tempfile
 
 import casadi as ca
 import numpy as np
@@ -132,6 +139,48 @@ def flat_map(vehicle=None):
     return ca.Function("flat_map", [jt, s, k], [out], ["jet_tau", "s", "k"], ["out"])
 
 
+def _cache_dir():
+    root = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return pathlib.Path(root) / "uas-codesign-mdao"
+
+
+@functools.lru_cache(maxsize=8)
+def numeric_flat_map(vehicle=None):
+    """The flat map for numeric evaluation: compiled to C when a compiler exists.
+
+    The generated C (a few hundred lines) is compiled once with the system's C
+    compiler into a per-user cache (``$XDG_CACHE_HOME/uas-codesign-mdao``), keyed by a
+    hash of the source, and loaded with ``casadi.external``; it evaluates about twice
+    as fast as CasADi's interpreter. Without a compiler, or with the environment
+    variable ``UAS_CODESIGN_NO_COMPILE=1``, the interpreted function is returned. (The
+    NLP itself inlines the symbolic map; compiling the whole NLP is impractical: its
+    C source is 86 MB.)
+    """
+    F = flat_map(vehicle)
+    compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
+    if os.environ.get("UAS_CODESIGN_NO_COMPILE") == "1" or compiler is None:
+        return F
+    gen = ca.CodeGenerator("flat_map.c", {"with_header": False})
+    gen.add(F)
+    source = gen.dump()
+    digest = hashlib.sha256(source.encode()).hexdigest()[:16]
+    cache = _cache_dir()
+    library = cache / f"flat_map_{digest}.so"
+    try:
+        if not library.exists():
+            cache.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryDirectory(dir=cache) as tmp:
+                c_file = pathlib.Path(tmp) / "flat_map.c"
+                c_file.write_text(source)
+                built = pathlib.Path(tmp) / library.name
+                subprocess.run([compiler, "-O2", "-shared", "-fPIC", "-o", str(built),
+                                str(c_file)], check=True, capture_output=True, timeout=120)
+                os.replace(built, library)  # atomic: concurrent builders do not collide
+        return ca.external("flat_map", str(library))
+    except (OSError, subprocess.SubprocessError, RuntimeError):
+        return F  # no working compiler: interpret
+
+
 def evaluate(jet_tau, s, coefficients, vehicle=None):
     """Numeric flat map at many points.
 
@@ -147,7 +196,7 @@ def evaluate(jet_tau, s, coefficients, vehicle=None):
     -------
     dict of name -> ndarray (n,)
     """
-    F = flat_map(vehicle)
+    F = numeric_flat_map(vehicle)
     jet_tau = np.atleast_2d(np.asarray(jet_tau, dtype=float))
     out = np.array(F.map(jet_tau.shape[0])(jet_tau.T, s, np.asarray(coefficients, float)))
     return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}

@@ -33,7 +33,7 @@ from scipy.interpolate import CubicSpline
 
 from .bspline import BSplineBasis
 from .dynamics import coefficient_vector, simulate
-from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, YAW_MODELS, flat_map
+from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, YAW_MODELS, flat_map, numeric_flat_map
 from .mission import load_mission
 
 OBJECTIVES = ("efficiency", "effectiveness")
@@ -477,7 +477,7 @@ class TrajectoryOptimizer:
     def _evaluate_grid(self, C, Tf, k, tau=None):
         mats = self._mats if tau is None else self.basis.matrices(tau, 4)
         jet = self._jet_numeric(C, mats)
-        F = flat_map(self.vehicle)
+        F = numeric_flat_map(self.vehicle)
         out = np.array(F.map(jet.shape[0])(jet.T, self.basis.tau_end / Tf, k))
         return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}
 
