@@ -17,11 +17,17 @@ coefficients as NLP parameters:
   block-sparse and IPOPT's Newton steps behave (the dense formulation needed
   hundreds of iterations);
 * limits at every grid point, tightened by ``margin`` (a fraction of each limit's
-  range) so that they also hold between grid points; altitude band and terrain
-  clearance; targets touched exactly (or within their radius); |v(0)| = |v(T_f)|;
+  range); after the solve a 1001-point check finds any overshoot between grid
+  points, and the margin is raised and the problem re-solved from the solution;
+  altitude band and terrain clearance; targets touched exactly (or within their
+  radius); |v(0)| = |v(T_f)|; by default (a departure from the paper, see
+  ``level_ends``) wings level and not rotating at the inlet and outlet;
 * trapezoidal objective with the paper's weights w = (1e-4, 1e-2, 1e-3, 1e-1),
   scaled by its value at the initial guess;
-* IPOPT with exact derivatives (CasADi AD, Hessian included).
+* IPOPT with exact derivatives (CasADi AD, Hessian included); the barrier
+  strategy is 'monotone' for effectiveness and 'adaptive' for efficiency (measured);
+  warm starts reuse the multipliers through a second solver with IPOPT's warm-start
+  options.
 """
 
 import time
