@@ -189,3 +189,14 @@ def test_level_ends_cost_little_against_the_papers_free_ends(solutions):
     ends = level.sample([0.0, level.flight_time])
     np.testing.assert_allclose(ends["attitude"][:, 1], 0.0, atol=1e-6)
     np.testing.assert_allclose(ends["body_rates"], 0.0, atol=1e-6)
+
+
+def test_efficiency_warmed_up_from_the_effectiveness_optimum(solutions):
+    opt = get_optimizer(objective="efficiency", warmup="effectiveness")
+    res = opt.solve(AERO)
+    assert res.success, res.message
+    assert res.guess_source == "effectiveness optimum"
+    assert res.iterations < 80
+    assert res.J_energy == pytest.approx(solutions["efficiency", "aero"].J_energy, rel=0.01)
+    with pytest.raises(ValueError, match=r"applies to objective='efficiency' only"):
+        TrajectoryOptimizer(objective="effectiveness", warmup="effectiveness")
