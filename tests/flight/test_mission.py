@@ -1,5 +1,6 @@
 """Mission files: the default survey, and one clear message per bad field."""
 
+import importlib.resources
 import math
 
 import pytest
@@ -23,9 +24,9 @@ def test_default_survey_mission():
 
 
 def _base():
-    with open(load_mission.__globals__["importlib"].resources.files("uas_codesign_mdao")
-              .joinpath("missions/survey.yaml")) as fh:
-        return yaml.safe_load(fh)
+    text = importlib.resources.files("uas_codesign_mdao").joinpath(
+        "missions/survey.yaml").read_text()
+    return yaml.safe_load(text)
 
 
 @pytest.mark.parametrize("edit, message", [
