@@ -57,6 +57,11 @@ def test_cores_do_not_import_openmdao():
     assert out.strip() == "False"
 
 
-def test_api_reexports():
+def test_api_reexports_the_cores_and_components():
+    import uas_codesign_mdao.aero as aero
+    import uas_codesign_mdao.components as components
+    import uas_codesign_mdao.flight as flight
+
     for name in uas.__all__:
-        assert getattr(uas, name) is not None
+        source = next(m for m in (aero, components, flight) if hasattr(m, name))
+        assert getattr(uas, name) is getattr(source, name), name

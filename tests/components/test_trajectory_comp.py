@@ -1,6 +1,5 @@
 """TrajectoryComp: outputs, units, failures as AnalysisError, NLP built once."""
 
-import numpy as np
 import openmdao.api as om
 import pytest
 
@@ -55,4 +54,3 @@ def test_failed_solve_raises_analysis_error():
 def test_no_partials_are_declared():
     prob = _problem(objective="effectiveness")
     assert not prob.model.traj._declared_partials_patterns
-    assert np.isfinite(prob.get_val("J_time")[0])

@@ -304,16 +304,12 @@ def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
     ep = nrm - (nrm @ h)[:, None] * h[None, :]
     dn = _cross(h[None, :], ep) * lat.deflected.reshape(n, 1)
 
-    rhs_sym0 = -(nrm @ u0)
-    gamma0 = sla.lu_solve(lu_sym, rhs_sym0, check_finite=False)
-    w0_f = w_sym @ gamma0
-    vel_f0 = u0[None, :] + np.outer(w0_f, [0.0, 0.0, 1.0])
-
     du_q_c = _rotation_velocity(om_q, rc, r_ref)
     du_p_c = _rotation_velocity(om_p, rc, r_ref)
     du_r_c = _rotation_velocity(om_r, rc, r_ref)
+    # base state first, then alpha, q, elevator: one solve with the symmetric LU
     rhs_sym = np.stack(
-        [-(nrm @ du_alpha), -np.sum(nrm * du_q_c, axis=1), -(dn @ u0)],
+        [-(nrm @ u0), -(nrm @ du_alpha), -np.sum(nrm * du_q_c, axis=1), -(dn @ u0)],
         axis=1,
     )
     rhs_anti = np.stack(
@@ -321,8 +317,10 @@ def solve_lattice(lat, S, b, c, x_ref, alpha=6.0):
          -(dn @ u0)],
         axis=1,
     )
-    dg_sym = sla.lu_solve(lu_sym, rhs_sym, check_finite=False)
+    sol_sym = sla.lu_solve(lu_sym, rhs_sym, check_finite=False)
+    gamma0, dg_sym = sol_sym[:, 0], sol_sym[:, 1:]
     dg_anti = sla.lu_solve(lu_anti, rhs_anti, check_finite=False)
+    vel_f0 = u0[None, :] + np.outer(w_sym @ gamma0, [0.0, 0.0, 1.0])
 
     arm = rv - r_ref
     f0 = _kj_force(gamma0, vel_f0, leg)

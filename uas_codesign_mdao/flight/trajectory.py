@@ -262,7 +262,6 @@ class TrajectoryOptimizer:
         nb, N = b.num_basis, self.num_points
         nt = len(m.targets)
         tau = np.linspace(0.0, b.tau_end, N)
-        self._tau = tau
         mats = b.matrices(tau, 4)
         self._mats = mats
 
@@ -369,7 +368,6 @@ class TrajectoryOptimizer:
         self._g_pad = np.concatenate(pads)
         z_vars = ca.vertcat(ca.vec(C), Tf, taus, ca.vec(Ysym) if self.lifted else ca.SX(0, 1))
         self._n_c = nb * 4
-        self._n_y = JET_SIZE * N if self.lifted else 0
         self._nt = nt
         # variable bounds: clamped ends of p fixed to inlet / outlet
         lbx = np.full(z_vars.numel(), -np.inf)
@@ -600,7 +598,8 @@ class TrajectoryOptimizer:
         Returns
         -------
         dict
-            ``x0, p, lbx, ubx, lbg, ubg`` (IPOPT's arguments) and ``D``, ``J0``.
+            ``x0, p, lbx, ubx, lbg, ubg`` (IPOPT's arguments) and the scales ``D``,
+            ``J0``, ``gscale``.
         """
         margin = self.margin if margin is None else margin
         z0 = guess.x if guess.x is not None else self._primal(guess)
@@ -610,7 +609,7 @@ class TrajectoryOptimizer:
         p = np.concatenate([k, D, [J0], gscale])
         return dict(x0=z0 / D, p=p, lbx=self._lbx / D, ubx=self._ubx / D,
                     lbg=self._g_lb + margin * self._g_pad, ubg=self._g_ub - margin * self._g_pad,
-                    D=D, J0=J0)
+                    D=D, J0=J0, gscale=gscale)
 
     def _warm(self):
         if self._warm_solver is None:
@@ -624,8 +623,7 @@ class TrajectoryOptimizer:
 
     def _solve_once(self, k, guess, margin):
         data = self.problem_data(k, guess, margin)
-        D, J0 = data.pop("D"), data.pop("J0")
-        gscale = data["p"][5 + len(D) + 1:]
+        D, J0, gscale = data.pop("D"), data.pop("J0"), data.pop("gscale")
         args = data
         solver = self._solver
         if guess.lam_g is not None and guess.lam_x is not None:
