@@ -5,6 +5,8 @@ prints in one run:
 
 * ours: IPOPT with exact derivatives (Hessian included) on the lifted NLP, cold from
   the Fourier guess, and warm from a neighbouring design's solution (kL 3 % off);
+* ours with CasADi's own (interpreted) Jacobian and Hessian instead of the structured,
+  compiled grid-point blocks (``derivatives='casadi'``), cold, to show what they buy;
 * the baseline: the paper's way (fmincon's SQP with finite-difference gradients),
   here SciPy's SLSQP without analytic Jacobians, on the same NLP without lifting
   (57 variables), from the same Fourier guess;
@@ -34,11 +36,15 @@ SETS = {
 }
 
 
-def slsqp_baseline(opt, k, max_iter=300):
-    """SLSQP with finite-difference gradients on the unlifted NLP (the paper's way)."""
+def slsqp_baseline(opt, k, margin, max_iter=300):
+    """SLSQP with finite-difference gradients on the unlifted NLP (the paper's way).
+
+    It solves once, with the limit margin our solve ended with after its fine-grid
+    refinements, so both optima belong to the same NLP (and SLSQP's time is one solve).
+    """
     guess = opt.initial_guess(k)
     kvec = np.array([k[n] for n in ("kL", "kD", "k_l", "k_m", "k_n")])
-    data = opt.problem_data(kvec, guess)
+    data = opt.problem_data(kvec, guess, margin=margin)
     fg = opt._nlp_functions
     x0, p = np.asarray(data["x0"]).ravel(), data["p"]
     lbx, ubx = data["lbx"], data["ubx"]
@@ -85,20 +91,25 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="two coefficient sets only")
     parser.add_argument("--no-baseline", action="store_true", help="skip SLSQP")
+    parser.add_argument("--objective", choices=("effectiveness", "efficiency"),
+                        help="one objective only (default: both)")
     args = parser.parse_args()
     sets = dict(list(SETS.items())[:2]) if args.quick else SETS
     with threadpool_limits(1):  # one core, as the targets say
-        for objective in ("effectiveness", "efficiency"):
+        for objective in [args.objective] if args.objective else ("effectiveness",
+                                                                   "efficiency"):
             t0 = time.perf_counter()
             opt = TrajectoryOptimizer(objective=objective)
             build = time.perf_counter() - t0
             base = None if args.no_baseline else TrajectoryOptimizer(objective=objective,
                                                                       lifted=False)
+            plain = TrajectoryOptimizer(objective=objective, derivatives="casadi")
             print(f"\n== {objective} (NLP build {build:.1f} s, once per process) ==")
             print(f"{'set':<18} | {'cold s':>7} {'its':>4} | {'warm s':>6} {'its':>4} | "
-                  f"{'objective':>10} {'T_f s':>7} {'E N s':>7} | {'SLSQP-FD s':>10} {'its':>4}"
+                  f"{'objective':>10} {'T_f s':>7} {'E N s':>7} | {'AD s':>5} | "
+                  f"{'SLSQP-FD s':>10} {'its':>4}"
                   f" {'objective':>10} | {'ratio':>6}")
-            cold_t, warm_t, ratios = [], [], []
+            cold_t, warm_t, ratios, plain_t = [], [], [], []
             for name, k in sets.items():
                 cold = opt.solve(k)
                 near = dict(k, kL=1.03 * k["kL"])
@@ -112,15 +123,19 @@ def main():
                            f"{'-':>6} {'-':>4}")
                         + f" | {cold.objective_value:10.5f} {cold.flight_time:7.3f} "
                           f"{cold.J_energy:7.2f}" + ("" if cold.success else " FAILED"))
+                ad = plain.solve(k)
+                plain_t.append(ad.solve_time)
+                line += f" | {ad.solve_time:5.2f}"
                 if base is not None:
-                    ok, nit, t_b, J_b = slsqp_baseline(base, k)
+                    ok, nit, t_b, J_b = slsqp_baseline(base, k, cold.margin)
                     gap = (J_b - cold.objective_value) / abs(cold.objective_value)
                     ratios.append(t_b / cold.solve_time)
                     line += (f" | {t_b:10.2f} {nit:4d} {J_b:10.5f} | {t_b / cold.solve_time:5.1f}x"
                              + ("" if ok else " (SLSQP failed)") + f"  gap {gap:+.2%}")
                 print(line, flush=True)
             print(f"median cold {np.median(cold_t):.2f} s, warm "
-                  f"{np.median(warm_t) if warm_t else float('nan'):.2f} s"
+                  f"{np.median(warm_t) if warm_t else float('nan'):.2f} s, CasADi AD cold "
+                  f"{np.median(plain_t):.2f} s ({np.median(plain_t) / np.median(cold_t):.1f}x)"
                   + (f", SLSQP-FD / ours median {np.median(ratios):.1f}x" if ratios else ""))
 
 

@@ -196,7 +196,7 @@ def test_efficiency_warmed_up_from_the_effectiveness_optimum(solutions):
     res = opt.solve(AERO)
     assert res.success, res.message
     assert res.guess_source == "effectiveness optimum"
-    assert res.iterations < 80
+    assert res.iterations < 100  # warm-up included (measured 68)
     assert res.J_energy == pytest.approx(solutions["efficiency", "aero"].J_energy, rel=0.01)
     with pytest.raises(ValueError, match=r"applies to objective='efficiency' only"):
         TrajectoryOptimizer(objective="effectiveness", warmup="effectiveness")

@@ -148,37 +148,53 @@ def _cache_dir():
 def numeric_flat_map(vehicle=None):
     """The flat map for numeric evaluation: compiled to C when a compiler exists.
 
-    The generated C (a few hundred lines) is compiled once with the system's C
-    compiler into a per-user cache (``$XDG_CACHE_HOME/uas-codesign-mdao``), keyed by a
-    hash of the source, and loaded with ``casadi.external``; it evaluates about twice
-    as fast as CasADi's interpreter. Without a compiler, or with the environment
-    variable ``UAS_CODESIGN_NO_COMPILE=1``, the interpreted function is returned. (The
-    NLP itself inlines the symbolic map; compiling the whole NLP is impractical: its
-    C source is 86 MB.)
+    See :func:`compiled`; the compiled map evaluates about twice as fast as CasADi's
+    interpreter. (The NLP inlines the symbolic map for its functions and Jacobian; its
+    Hessian uses a compiled grid-point block, see ``TrajectoryOptimizer``.)
     """
-    F = flat_map(vehicle)
+    return compiled(flat_map(vehicle))
+
+
+def compiled(function):
+    """A CasADi SX function compiled to C, or the function itself without a compiler.
+
+    The generated C is compiled once with the system's C compiler (``$CC``, else gcc
+    or cc) into a per-user cache (``$XDG_CACHE_HOME/uas-codesign-mdao``), keyed by a
+    hash of the source, and loaded with ``casadi.external``. Without a compiler, with
+    a failing one, or with the environment variable ``UAS_CODESIGN_NO_COMPILE=1``, the
+    interpreted function is returned: the same numbers, slower.
+
+    Parameters
+    ----------
+    function : casadi.Function
+
+    Returns
+    -------
+    casadi.Function
+    """
     compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
     if os.environ.get("UAS_CODESIGN_NO_COMPILE") == "1" or compiler is None:
-        return F
-    gen = ca.CodeGenerator("flat_map.c", {"with_header": False})
-    gen.add(F)
+        return function
+    name = function.name()
+    gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+    gen.add(function)
     source = gen.dump()
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
     cache = _cache_dir()
-    library = cache / f"flat_map_{digest}.so"
+    library = cache / f"{name}_{digest}.so"
     try:
         if not library.exists():
             cache.mkdir(parents=True, exist_ok=True)
             with tempfile.TemporaryDirectory(dir=cache) as tmp:
-                c_file = pathlib.Path(tmp) / "flat_map.c"
+                c_file = pathlib.Path(tmp) / f"{name}.c"
                 c_file.write_text(source)
                 built = pathlib.Path(tmp) / library.name
-                subprocess.run([compiler, "-O2", "-shared", "-fPIC", "-o", str(built),
-                                str(c_file)], check=True, capture_output=True, timeout=120)
+                subprocess.run([compiler, "-O1", "-shared", "-fPIC", "-o", str(built),
+                                str(c_file)], check=True, capture_output=True, timeout=300)
                 os.replace(built, library)  # atomic: concurrent builders do not collide
-        return ca.external("flat_map", str(library))
+        return ca.external(name, str(library))
     except (OSError, subprocess.SubprocessError, RuntimeError):
-        return F  # no working compiler: interpret
+        return function  # no working compiler: interpret
 
 
 def evaluate(jet_tau, s, coefficients, vehicle=None):

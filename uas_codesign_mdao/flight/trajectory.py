@@ -24,7 +24,8 @@ coefficients as NLP parameters:
   ``level_ends``) wings level and not rotating at the inlet and outlet;
 * trapezoidal objective with the paper's weights w = (1e-4, 1e-2, 1e-3, 1e-1),
   scaled by its value at the initial guess;
-* IPOPT with exact derivatives (CasADi AD, Hessian included); the barrier
+* IPOPT with exact derivatives, Hessian included: CasADi AD of one grid point's
+  block, compiled to C and mapped over the grid (``derivatives='structured'``); the barrier
   strategy is 'monotone' for effectiveness and 'adaptive' for efficiency (measured);
   warm starts reuse the multipliers through a second solver with IPOPT's warm-start
   options.
@@ -39,11 +40,20 @@ from scipy.interpolate import CubicSpline
 
 from .bspline import BSplineBasis
 from .dynamics import coefficient_vector, simulate
-from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, YAW_MODELS, flat_map, numeric_flat_map
+from .flatness import (
+    FLAT_OUTPUTS,
+    INDEX,
+    JET_SIZE,
+    YAW_MODELS,
+    compiled,
+    flat_map,
+    numeric_flat_map,
+)
 from .mission import load_mission
 
 OBJECTIVES = ("efficiency", "effectiveness")
 PAPER_WEIGHTS = (1e-4, 1e-2, 1e-3, 1e-1)
+DERIVATIVES = ("structured", "casadi")
 
 
 class TrajectoryError(RuntimeError):
@@ -189,8 +199,10 @@ class TrajectoryOptimizer:
         Lift the grid jets into variables (block-sparse Hessian; recommended).
     warmup : {None, 'effectiveness'}
         For efficiency: start cold solves from the effectiveness optimum (primal
-        only) instead of the Fourier guess. Measured on five coefficient sets: 38-52
-        iterations every time (1.5-2.4 s) against 47-240 from the Fourier guess.
+        only) instead of the Fourier guess; the warm-up's time and iterations are
+        counted in the result. Measured on five coefficient sets: 68-85 iterations in
+        all every time, against 47-208 from the Fourier guess (same optima to 3e-5):
+        no faster in the median, much faster in the worst case.
     level_ends : bool
         Enter and leave wings level and not rotating (default). The paper leaves the
         end attitude free; then the efficiency optimum banks steeply at both ends,
@@ -201,6 +213,11 @@ class TrajectoryOptimizer:
         Largest accepted overshoot of any limit between grid points, as a fraction
         of the limit's range, checked on ``check_points`` points; beyond it the margin
         is tightened and the problem re-solved, up to ``max_refinements`` times.
+    derivatives : {'structured', 'casadi'}
+        How IPOPT's constraint Jacobian and Lagrangian Hessian are evaluated (lifted
+        NLP only): 'structured' (default) assembles them from one compiled grid-point
+        block (``_structured_derivatives``); 'casadi' uses CasADi's AD of the inlined
+        NLP, interpreted. The same numbers; 'structured' is several times faster.
     solver_options : dict, optional
         Extra IPOPT options (``print_level``, ``tol``, ...) or CasADi nlpsol options.
     """
@@ -209,7 +226,7 @@ class TrajectoryOptimizer:
                  num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
                  max_iter=500, max_time=120.0, lifted=True, limit_tolerance=1e-3, max_refinements=3,
-                 check_points=1001, level_ends=True, warmup=None,
+                 check_points=1001, level_ends=True, warmup=None, derivatives="structured",
                  solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
@@ -246,12 +263,16 @@ class TrajectoryOptimizer:
         if warmup and objective != "efficiency":
             raise ValueError("warmup='effectiveness' applies to objective='efficiency' only")
         self.warmup = warmup
+        if derivatives not in DERIVATIVES:
+            raise ValueError(f"derivatives must be one of {DERIVATIVES}; got {derivatives!r}")
+        self.derivatives = derivatives
         # what an effectiveness twin needs to pose the same problem (warm-up)
         self._shared_options = dict(
             num_points=num_points, degree=degree, num_breakpoints=num_breakpoints,
             tau_end=tau_end, yaw_model=yaw_model, margin=margin, weights=weights,
             min_forward_speed=min_forward_speed, max_flight_time=max_flight_time,
-            max_iter=max_iter, max_time=max_time, level_ends=level_ends)
+            max_iter=max_iter, max_time=max_time, level_ends=level_ends,
+            derivatives=derivatives)
         self.solver_options = dict(solver_options or {})
         self._build()
 
@@ -292,8 +313,11 @@ class TrajectoryOptimizer:
 
         lim = m.limits
         g, lbg, ubg, pads, names = [], [], [], [], []
+        # where each row comes from, for the structured Hessian: (flat-map output,
+        # grid point, 1 / scale) for rows on the map's outputs, else -1 (the "rest")
+        self._row_source = []
 
-        def add(expr, lo, hi, name, scale=1.0, tighten=False):
+        def add(expr, lo, hi, name, scale=1.0, tighten=False, source=None):
             # rows lo <= expr <= hi, divided by scale; tightened limits move inwards
             # by the margin times their range at solve time
             expr = ca.vec(expr) / scale
@@ -303,22 +327,31 @@ class TrajectoryOptimizer:
             ubg.append(np.full(n, hi / scale, dtype=float))
             pads.append(np.full(n, (hi - lo) / scale if tighten else 0.0))
             names.extend([name] * n)
+            if source is None:
+                self._row_source.extend([(-1, -1, 0.0)] * n)
+            else:
+                row, points = source
+                self._row_source.extend((row, i, 1.0 / scale) for i in points)
+
+        def add_out(output, lo, hi, name, scale=1.0, tighten=False, points=None):
+            points = list(range(N)) if points is None else list(points)
+            add(out[INDEX[output], points], lo, hi, name, scale, tighten,
+                source=(INDEX[output], points))
 
         if self.lifted:
             add(lift, 0.0, 0.0, "lift")
         band = dict(tighten=True)
-        add(out[INDEX["alpha"], :], lim.alpha_min, lim.alpha_max, "alpha", lim.alpha_max, **band)
-        add(out[INDEX["beta"], :], -lim.beta_max, lim.beta_max, "beta", lim.beta_max, **band)
-        add(out[INDEX["thrust"], :], lim.thrust_min, lim.thrust_max, "thrust", lim.thrust_max,
-            **band)
-        add(out[INDEX["phi"], :], -lim.bank_max, lim.bank_max, "bank", lim.bank_max, **band)
+        add_out("alpha", lim.alpha_min, lim.alpha_max, "alpha", lim.alpha_max, **band)
+        add_out("beta", -lim.beta_max, lim.beta_max, "beta", lim.beta_max, **band)
+        add_out("thrust", lim.thrust_min, lim.thrust_max, "thrust", lim.thrust_max, **band)
+        add_out("phi", -lim.bank_max, lim.bank_max, "bank", lim.bank_max, **band)
         for name in ("delta1", "delta2"):
-            add(out[INDEX[name], :], -lim.deflection_max, lim.deflection_max, "deflection",
-                lim.deflection_max, **band)
+            add_out(name, -lim.deflection_max, lim.deflection_max, "deflection",
+                    lim.deflection_max, **band)
         if self.yaw_model == "augmented":
-            add(out[INDEX["yaw_torque"], :], -lim.yaw_torque_max, lim.yaw_torque_max,
-                "yaw_torque", lim.yaw_torque_max, **band)
-        add(out[INDEX["vbx"], :], self.min_forward_speed, np.inf, "forward_speed", 10.0)
+            add_out("yaw_torque", -lim.yaw_torque_max, lim.yaw_torque_max, "yaw_torque",
+                    lim.yaw_torque_max, **band)
+        add_out("vbx", self.min_forward_speed, np.inf, "forward_speed", 10.0)
         # altitude band and terrain: positions at the grid are linear in C
         z = ca.mtimes(mats[0], C[:, 2])
         add(z, m.altitude_min, m.altitude_max, "altitude", 10.0, **band)
@@ -346,20 +379,15 @@ class TrajectoryOptimizer:
             # free): without it the optimum starts and ends inside one grid interval
             # in a steep bank it rolls out of, far beyond the yaw-torque limit there
             for name in ("phi", "wx", "wy", "wz"):
-                add(out[INDEX[name], [0, N - 1]], 0.0, 0.0, "level_ends")
+                add_out(name, 0.0, 0.0, "level_ends", points=[0, N - 1])
 
         # objective: trapezoid in tau, dt = T_f / tau_end dtau
         w1, w2, w3, w4 = self.weights
         dtau = np.diff(tau)
         trap = np.concatenate([[0.5 * dtau[0]], 0.5 * (dtau[:-1] + dtau[1:]), [0.5 * dtau[-1]]])
-        snap2 = ca.sum1(Y[9:12, :] ** 2) * s ** 8
-        yawacc2 = Y[14, :] ** 2 * s ** 4
-        if self.objective == "efficiency":
-            integrand = w1 * snap2 + w2 * yawacc2 + w3 * out[INDEX["thrust"], :] / self.vehicle.kT
-            J = ca.mtimes(integrand, trap) * (Tf / b.tau_end)
-        else:
-            integrand = w1 * snap2 + w2 * yawacc2
-            J = ca.mtimes(integrand, trap) * (Tf / b.tau_end) + w4 * Tf
+        J = ca.mtimes(self._integrand(Y, s, out[INDEX["thrust"], :]), trap) * (Tf / b.tau_end)
+        if self.objective == "effectiveness":
+            J = J + w4 * Tf
         energy = ca.mtimes(out[INDEX["thrust"], :], trap) * (Tf / b.tau_end)
 
         self._names = np.array(names)
@@ -405,6 +433,9 @@ class TrajectoryOptimizer:
         }
         for key, value in self.solver_options.items():
             opts[key if ("." in key or key in _CASADI_NLPSOL_OPTIONS) else f"ipopt.{key}"] = value
+        if self.lifted and self.derivatives == "structured":
+            opts["jac_g"], opts["hess_lag"] = self._structured_derivatives(
+                zhat, params, subs[1], trap)
         self._nlp, self._opts = nlp, opts
         self._solver = ca.nlpsol("trajectory", "ipopt", nlp, opts)
         self._warm_solver = None  # built on the first warm start (IPOPT options are fixed)
@@ -414,6 +445,139 @@ class TrajectoryOptimizer:
         self._eval = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
                                  ["J", "energy", "out"])
         self._lift_rows = names.count("lift")
+
+    def _integrand(self, jet, s, thrust):
+        """Eq. 7's integrand at grid points (columns of the tau-jet), per unit time."""
+        w1, w2, w3, _ = self.weights
+        snap2 = ca.sum1(jet[9:12, :] ** 2) * s ** 8
+        yawacc2 = jet[14, :] ** 2 * s ** 4
+        value = w1 * snap2 + w2 * yawacc2
+        if self.objective == "efficiency":
+            value = value + w3 * thrust / self.vehicle.kT
+        return value
+
+    def _grid_blocks(self):
+        """The per-grid-point pieces of the lifted NLP, for its structured derivatives.
+
+        Every flat-map row and every objective term depends on one grid point's jet
+        and T_f only, u = (jet, T_f). Returns the point's symbols, the flat-map outputs
+        the constraints use, and, per constraint row, where it comes from.
+        """
+        source = np.array(self._row_source, dtype=float).reshape(-1, 3)
+        used = sorted({int(r) for r in source[:, 0] if r >= 0})
+        y, Tf, k = ca.SX.sym("y", JET_SIZE), ca.SX.sym("Tf"), ca.SX.sym("k", 5)
+        s = self.basis.tau_end / Tf
+        out = flat_map(self.vehicle)(y, s, k)
+        iT, iY = self._n_c, self._n_c + 1 + self._nt
+        # z index of u entry a at grid point i: T_f (a = 15) precedes the jets
+        u_index = np.concatenate([iY + np.arange(JET_SIZE), [iT]])
+
+        def z_of(a, points):
+            return u_index[a] + np.where(a < JET_SIZE, JET_SIZE * points, 0)
+
+        return dict(source=source, used=used, slot={r: n for n, r in enumerate(used)},
+                    y=y, Tf=Tf, k=k, s=s, out=out, u=ca.vertcat(y, Tf), z_of=z_of,
+                    iT=iT, iY=iY)
+
+    @staticmethod
+    def _scatter(shape, rows, cols):
+        """Sparsity with entries (rows, cols), and a 0/1 matrix mapping values onto it."""
+        sp = ca.Sparsity.triplet(shape[0], shape[1], rows.tolist(), cols.tolist())
+        sr, sc = (np.array(v, dtype=int) for v in sp.get_triplet())
+        # nonzeros are stored column-major: their linear indices are sorted
+        nzi = np.searchsorted(sr + shape[0] * sc, rows + shape[0] * cols)
+        gather = ca.DM(ca.Sparsity.triplet(sp.nnz(), len(rows), nzi.tolist(),
+                                           list(range(len(rows)))), 1.0)
+        return sp, sr, sc, gather
+
+    def _structured_derivatives(self, zhat, params, g_scaled, trap):
+        """IPOPT's constraint Jacobian and Lagrangian Hessian, assembled from grid blocks.
+
+        CasADi's own derivatives of the inlined NLP interpret about 2 million
+        operations for the Hessian and 0.7 million for the Jacobian. Here one grid
+        point's block (the Hessian's 16 x 16, about 19k operations) is a CasADi
+        function compiled to C like the flat map (:func:`~.flatness.compiled`), mapped
+        over the grid and scattered into place; the few other constraints (targets,
+        terrain, end speeds, linear rows) keep CasADi's derivatives. Both equal
+        CasADi's to rounding (tested); the Hessian is 9x faster to evaluate.
+
+        Returns
+        -------
+        (casadi.Function, casadi.Function)
+            ``jac_g(x, p) -> (g, jac_g_x)`` and ``hess_lag(x, p, lam_f, lam_g) -> triu``.
+        """
+        N, nz, ng = self.num_points, zhat.numel(), g_scaled.numel()
+        G = self._grid_blocks()
+        source, used, slot, z_of = G["source"], G["used"], G["slot"], G["z_of"]
+        n_mu = len(used)
+        out_rows = np.flatnonzero(source[:, 0] >= 0)
+        rest = np.flatnonzero(source[:, 0] < 0)
+
+        x, p = ca.MX.sym("x", nz), ca.MX.sym("p", params.numel())
+        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
+        D, J0, gscale = p[5:5 + nz], p[5 + nz], p[6 + nz:]
+        z = D * x
+        jets = ca.reshape(z[G["iY"]:], JET_SIZE, N)
+        Dl = lambda idx: D[np.asarray(idx, dtype=int).tolist()]  # noqa: E731
+
+        # the rest: CasADi's derivatives, rows of the flat map zeroed
+        g_rest = ca.SX.zeros(ng)
+        g_rest[rest.tolist()] = g_scaled[rest.tolist()]
+        lam_s = ca.SX.sym("lam_g", ng)
+        J_rest = ca.Function("jac_rest", [zhat, params], [ca.jacobian(g_rest, zhat)])(x, p)
+        L_rest = ca.dot(lam_s[rest.tolist()], g_scaled[rest.tolist()])
+        H_rest = ca.Function("hess_rest", [zhat, params, lam_s],
+                             [ca.triu(ca.hessian(L_rest, zhat)[0])])(x, p, lam_g)
+
+        # Jacobian rows of the flat-map constraints: d out_j / d u at their points
+        Jp = ca.jacobian(G["out"][used], G["u"])
+        jr, jc = (np.array(v, dtype=int) for v in Jp.sparsity().get_triplet())
+        jac_block = compiled(ca.Function("jac_point", [G["y"], G["Tf"], G["k"]],
+                                         [ca.vertcat(*Jp.nonzeros())]))
+        # entries: for each flat-map row r, the block entries of its output
+        by_out = {o: np.flatnonzero(jr == slot[o]) for o in used}
+        e_rows, e_cols, e_src = [], [], []
+        ne_j = len(jr)
+        for r in out_rows:
+            o, i = int(source[r, 0]), int(source[r, 1])
+            e = by_out[o]
+            e_rows.append(np.full(len(e), r))
+            e_cols.append(z_of(jc[e], i))
+            e_src.append(e + ne_j * i)
+        e_rows, e_cols, e_src = (np.concatenate(v) for v in (e_rows, e_cols, e_src))
+        sp, sr, sc, gather = self._scatter((ng, nz), e_rows, e_cols)
+        pick = ca.DM(ca.Sparsity.triplet(len(e_src), ne_j * N, list(range(len(e_src))),
+                                         e_src.tolist()), 1.0)
+        weight = source[:, 2]  # 1 / the row's scale
+        Jb = ca.vec(jac_block.map(N)(jets, z[G["iT"]], p[:5]))
+        values = ca.mtimes(ca.mtimes(gather, pick), Jb) * weight[sr] / gscale[sr.tolist()] \
+            * Dl(sc)
+        g_fun = ca.Function("g", [zhat, params], [g_scaled])
+        jac_g = ca.Function("nlp_jac_g", [x, p], [g_fun(x, p), ca.MX(sp, values) + J_rest],
+                            ["x", "p"], ["g", "jac_g_x"])
+
+        # Hessian: L_i = mu . out(u) + c T_f / tau_end integrand(u) per grid point
+        mu, c = ca.SX.sym("mu", n_mu), ca.SX.sym("c")
+        L = ca.dot(mu, G["out"][used]) + c * G["Tf"] / self.basis.tau_end * self._integrand(
+            G["y"], G["s"], G["out"][INDEX["thrust"]])
+        H = ca.triu(ca.hessian(L, G["u"])[0])
+        hr, hc = (np.array(v, dtype=int) for v in H.sparsity().get_triplet())
+        hess_block = compiled(ca.Function("hess_point", [G["y"], G["Tf"], G["k"], mu, c],
+                                          [ca.vertcat(*H.nonzeros())]))
+        pts = np.repeat(np.arange(N), len(hr))
+        za, zb = z_of(np.tile(hr, N), pts), z_of(np.tile(hc, N), pts)
+        sp, sr, sc, gather = self._scatter((nz, nz), np.minimum(za, zb), np.maximum(za, zb))
+        # multipliers of the flat-map rows over their scales, per output and point
+        mu_index = [slot[int(source[r, 0])] + n_mu * int(source[r, 1]) for r in out_rows]
+        gather_mu = ca.DM(ca.Sparsity.triplet(n_mu * N, ng, mu_index, out_rows.tolist()),
+                          source[out_rows, 2])
+        Hb = hess_block.map(N)(jets, z[G["iT"]], p[:5],
+                               ca.reshape(ca.mtimes(gather_mu, lam_g / gscale), n_mu, N),
+                               lam_f / J0 * ca.DM(trap).T)
+        values = ca.mtimes(gather, ca.vec(Hb)) * Dl(sr) * Dl(sc)
+        hess_lag = ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [ca.MX(sp, values) + H_rest],
+                               ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+        return jac_g, hess_lag
 
     # ----------------------------------------------------------- guesses & scaling
     def fourier_guess(self, coefficients):
@@ -545,16 +709,18 @@ class TrajectoryOptimizer:
         k = coefficient_vector(coefficients)
         if isinstance(initial_guess, TrajectoryResult):
             initial_guess = initial_guess.as_guess()
+        elapsed, iterations = 0.0, 0
         if initial_guess is None and self.warmup:
             fast = get_optimizer(self.mission, "effectiveness", **self._shared_options)
             first = fast.solve(k)
+            # the warm-up is part of this solve's cost
+            elapsed, iterations = first.solve_time, first.iterations
             if first.success:
                 initial_guess = Guess(first.coefficients, first.flight_time, first.tau_targets,
                                       source="effectiveness optimum")
         guess = initial_guess or self.initial_guess(k)
         source = guess.source
         margin = self.margin
-        elapsed, iterations = 0.0, 0
         # Limits are imposed on the grid; where the optimum overshoots between grid
         # points (checked on an independent fine grid), tighten the margin and
         # re-solve from the solution (a few warm iterations).
@@ -668,7 +834,7 @@ class TrajectoryOptimizer:
         sens = dict(zip(("kL", "kD", "k_l", "k_m", "k_n"), (-lam_p[:5] * J0).tolist()))
         return TrajectoryResult(
             success=bool(ok), message=str(stats.get("return_status", "unknown")),
-            iterations=int(stats.get("iter_count", -1)), solve_time=elapsed,
+            iterations=_iterations(stats, self.max_iter), solve_time=elapsed,
             flight_time=Tf, J_energy=energy, J_omega2=omega2, objective_value=float(J),
             target_times=taus * Tf / self.basis.tau_end,
             max_yaw_torque=maxima["yaw_torque"], coefficients=C, tau_targets=taus,
@@ -763,6 +929,13 @@ class TrajectoryOptimizer:
                 "position_error": pos_err if sol.success else np.inf,
                 "attitude_error": att_err if sol.success else np.inf,
                 "integrator_success": bool(sol.success)}
+
+
+def _iterations(stats, max_iter):
+    # IPOPT leaves iter_count unset (garbage) when it stops before iterating, e.g. on
+    # an invalid option
+    count = int(stats.get("iter_count", 0))
+    return count if 0 <= count <= max_iter else 0
 
 
 _CASADI_NLPSOL_OPTIONS = {"print_time", "expand", "error_on_fail", "verbose", "record_time"}
