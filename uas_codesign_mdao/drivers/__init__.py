@@ -1,1 +1,5 @@
-"""OpenMDAO drivers of the co-design outer loop."""
+"""OpenMDAO drivers: multi-objective Bayesian optimization."""
+
+from .mobo_driver import MultiObjectiveBayesianDriver
+
+__all__ = ["MultiObjectiveBayesianDriver"]

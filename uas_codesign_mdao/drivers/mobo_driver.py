@@ -1,0 +1,585 @@
+"""Multi-objective Bayesian optimization as an OpenMDAO driver.
+
+The outer loop of the co-design method (paper sections II.B and IV.A,
+``../shared/DESIGN.md`` section 8), usable on any problem with bounded continuous
+design variables, two or more objectives and inequality constraints:
+
+1. a maximin Latin hypercube of ``n_initial`` designs (or the user's ``doe_points``);
+2. per infill: universal Kriging (SMT, linear trend, Matern 5/2) of every objective and
+   constraint, and of the success indicator once an evaluation has failed; a genetic
+   algorithm (pymoo) maximizes log EHVI (exact, any number of objectives) plus the log
+   probabilities of feasibility and of success, or those probabilities alone while no
+   feasible design is known; the winner is evaluated;
+3. NSGA-II on the surrogate means predicts the front; ``n_validate`` designs spread
+   along it are evaluated on the true model.
+
+Every evaluation is a recorded driver case (``success`` and ``msg`` honest, the case
+name says ``doe``, ``infill`` or ``validation``) and a pair of records in an
+append-only, fsync'ed ledger; ``restart_from`` continues a crashed run from it.
+"""
+
+import pathlib
+import time
+
+import numpy as np
+from openmdao.core.driver import Driver
+from scipy.special import log_ndtr
+
+from . import _om_compat as compat
+from .acquisition import log_ehvi, log_probability_of_feasibility
+from .doe import maximin_lhs
+from .ledger import Ledger, write_checkpoint
+from .pareto import box_decomposition, hypervolume, non_dominated
+from .surrogate import KrigingSurrogate
+
+PHASES = ("doe", "infill", "validation")
+
+
+class MultiObjectiveBayesianDriver(Driver):
+    """Multi-objective Bayesian optimization (EHVI x PoF on universal Kriging).
+
+    Results after ``run_driver``:
+
+    Attributes
+    ----------
+    pareto : dict
+        Feasible non-dominated evaluated designs: ``'X'`` (design variable name ->
+        array (n, size), physical units), ``'F'`` (objective name -> array), ``'index'``
+        (evaluation numbers).
+    predicted_front : dict
+        NSGA-II on the surrogates: ``'X'``, ``'F'`` (predicted means).
+    validated_front : dict
+        The designs chosen from the predicted front, evaluated: ``'X'``, ``'F'``,
+        ``'success'``, ``'feasible'``, ``'index'``.
+    ref_point : ndarray
+        Hypervolume reference point used (given, or derived from the DoE).
+    hv_history : list of float
+        Hypervolume of the evaluated feasible front after the DoE and every infill.
+    timing : list of dict
+        Per iteration: seconds spent in ``fit``, ``acquisition``, ``evaluation``.
+    evaluations : list of dict
+        Every evaluation: ``index``, ``phase``, ``x`` (unit cube), ``F``, ``G``
+        (constraints as g <= 0), ``success``, ``msg``.
+    """
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.supports._read_only = False
+        self.supports["optimization"] = True
+        self.supports["inequality_constraints"] = True
+        self.supports["two_sided_constraints"] = True
+        self.supports["equality_constraints"] = False
+        self.supports["linear_constraints"] = True
+        self.supports["multiple_objectives"] = True
+        self.supports["integer_design_vars"] = False
+        self.supports["gradients"] = False
+        self.supports["active_set"] = False
+        self.supports["distributed_design_vars"] = False
+        self.supports._read_only = True
+        self.pareto = {}
+        self.predicted_front = {}
+        self.validated_front = {}
+        self.ref_point = None
+        self.hv_history = []
+        self.timing = []
+        self.evaluations = []
+        self.cite = ("Multi-objective Bayesian optimization with expected hypervolume "
+                     "improvement (Emmerich et al. 2006), universal Kriging by SMT "
+                     "(Saves et al. 2024), GA and NSGA-II by pymoo (Blank & Deb 2020).")
+
+    def _declare_options(self):
+        declare = self.options.declare
+        declare("n_initial", default=None, types=int, allow_none=True, lower=2,
+                desc="Size of the maximin Latin hypercube DoE; None: 11 d - 5")
+        declare("doe_points", default=None, allow_none=True,
+                desc="Initial designs in physical units replacing the LHS: a dict of "
+                     "design variable name -> array (n, size), or an array (n, d)")
+        declare("max_infill", default=100, types=int, desc="Number of infill evaluations")
+        declare("batch_size", default=1, types=int, lower=1,
+                desc="Designs proposed per iteration (Kriging believer beyond the first)")
+        declare("seed", default=0, types=int, desc="Seed of every random choice")
+        declare("ref_point", default=None, allow_none=True,
+                desc="Hypervolume reference point (one value per objective entry); None: "
+                     "the DoE's worst value plus 10 % of its range, per objective")
+        declare("poly", default="linear", values=["constant", "linear", "quadratic"],
+                desc="Kriging trend (SMT poly)")
+        declare("corr", default="matern52", values=["matern52"],
+                desc="Kriging kernel (SMT corr)")
+        declare("n_start", default=5, types=int, lower=1,
+                desc="Likelihood multistarts of the first full fit of each surrogate")
+        declare("refit_every", default=5, types=int, lower=1,
+                desc="Re-estimate hyperparameters every this many iterations (one start "
+                     "from the previous ones); in between only the posterior is updated")
+        declare("hyper_opt", default="Cobyla", values=["Cobyla", "TNC"],
+                desc="SMT likelihood optimizer")
+        declare("acquisition", default="ehvi", values=["ehvi"],
+                desc="Acquisition function (exact expected hypervolume improvement)")
+        declare("constraint_handling", default="pof", values=["pof"],
+                desc="Constraints enter as the probability of feasibility")
+        declare("ga_pop_size", default=100, types=int, lower=4,
+                desc="Acquisition GA population (paper: 1000)")
+        declare("ga_generations", default=50, types=int, lower=1,
+                desc="Acquisition GA generations (paper: 100)")
+        declare("n_candidates", default=2000, types=int, lower=1,
+                desc="Random candidates whose best seed the GA population")
+        declare("front_pop_size", default=100, types=int, lower=4,
+                desc="NSGA-II population for the predicted front")
+        declare("front_generations", default=100, types=int, lower=1,
+                desc="NSGA-II generations for the predicted front")
+        declare("n_validate", default=5, types=int, lower=0,
+                desc="Designs of the predicted front evaluated on the true model")
+        declare("ledger_file", default=None, allow_none=True, types=(str, pathlib.Path),
+                desc="Evaluation ledger (JSON lines); None: mobo_ledger.jsonl in the "
+                     "problem's outputs directory. A checkpoint is written beside it.")
+        declare("restart_from", default=None, allow_none=True, types=(str, pathlib.Path),
+                desc="Ledger of a crashed run to continue (same problem and settings)")
+        declare("verbose", default=False, types=bool, desc="Print one line per iteration")
+
+    def _get_name(self):
+        return "MultiObjectiveBayesian"
+
+    def _get_recorder_metadata(self, case_name):
+        return compat.recorder_metadata(self, case_name)
+
+    # ----------------------------------------------------------------- set-up
+    def _layout(self):
+        """Flatten design variables, objectives and constraints; validate them."""
+        dvs, objs, cons = compat.responses_meta(self)
+        if not dvs:
+            raise RuntimeError(f"{self.msginfo}: the problem has no design variables")
+        lower, upper, self._dv_slices = [], [], {}
+        start = 0
+        for name, meta in dvs.items():
+            size = int(meta["size"])
+            lo = np.broadcast_to(np.asarray(meta["lower"], float), (size,))
+            hi = np.broadcast_to(np.asarray(meta["upper"], float), (size,))
+            bad = ~(np.isfinite(lo) & np.isfinite(hi)) | (np.abs(lo) >= 1e29) | (
+                np.abs(hi) >= 1e29)
+            if np.any(bad):
+                raise ValueError(f"{self.msginfo}: design variable {name!r} needs finite lower "
+                                 f"and upper bounds; got lower={meta['lower']}, "
+                                 f"upper={meta['upper']}")
+            if np.any(hi <= lo):
+                raise ValueError(f"{self.msginfo}: design variable {name!r} needs lower < "
+                                 f"upper; got {lo} and {hi}")
+            lower.append(lo)
+            upper.append(hi)
+            self._dv_slices[name] = slice(start, start + size)
+            start += size
+        self._lower, self._upper = np.concatenate(lower), np.concatenate(upper)
+        self._dv_units = {name: meta["units"] for name, meta in dvs.items()}
+        self._obj_slices, start = {}, 0
+        for name, meta in objs.items():
+            self._obj_slices[name] = slice(start, start + int(meta["size"]))
+            start += int(meta["size"])
+        if start < 2:
+            raise ValueError(f"{self.msginfo}: needs two or more objectives; got "
+                             f"{list(objs) or 'none'}")
+        self._n_obj = start
+        # constraints as rows g <= 0: (name, sign, bound) per side
+        self._con_rows = []
+        for name, meta in cons.items():
+            if meta.get("equals") is not None:
+                raise ValueError(f"{self.msginfo}: equality constraint {name!r} is not "
+                                 "supported (use two inequalities, or eliminate it)")
+            size = int(meta["size"])
+            for sign, key in ((1.0, "upper"), (-1.0, "lower")):
+                bound = meta.get(key)
+                if bound is None:
+                    continue
+                bound = np.broadcast_to(np.asarray(bound, float), (size,))
+                if np.all(np.abs(bound) >= 1e29):
+                    continue
+                self._con_rows.append((name, sign, bound.copy()))
+        self._n_con = sum(b.size for _, _, b in self._con_rows)
+        opts = self.options
+        dim = self._lower.size
+        n_initial = opts["n_initial"] if opts["n_initial"] is not None else 11 * dim - 5
+        if opts["max_infill"] < 0:
+            raise ValueError(f"{self.msginfo}: max_infill must be >= 0; got {opts['max_infill']}")
+        if n_initial + opts["max_infill"] <= 0:
+            raise ValueError(f"{self.msginfo}: the evaluation budget must be positive")
+        self._doe_unit = self._initial_designs(n_initial)
+        ref = opts["ref_point"]
+        if ref is not None:
+            ref = np.asarray(ref, dtype=float).ravel()
+            if ref.size != self._n_obj or not np.all(np.isfinite(ref)):
+                raise ValueError(f"{self.msginfo}: ref_point needs {self._n_obj} finite values "
+                                 f"(one per objective entry); got {opts['ref_point']!r}")
+        self._given_ref = ref
+
+    def _initial_designs(self, n_initial):
+        points = self.options["doe_points"]
+        dim = self._lower.size
+        if points is None:
+            return maximin_lhs(n_initial, dim, self.options["seed"])
+        if isinstance(points, dict):
+            missing = set(self._dv_slices) - set(points)
+            if missing:
+                raise ValueError(f"{self.msginfo}: doe_points lacks {sorted(missing)}")
+            cols = [np.asarray(points[name], float).reshape(len(points[name]), -1)
+                    for name in self._dv_slices]
+            X = np.hstack(cols)
+        else:
+            X = np.atleast_2d(np.asarray(points, dtype=float))
+        if X.ndim != 2 or X.shape[1] != dim or X.shape[0] < 2:
+            raise ValueError(f"{self.msginfo}: doe_points must hold at least 2 designs of "
+                             f"{dim} values; got shape {X.shape}")
+        U = (X - self._lower) / (self._upper - self._lower)
+        if np.any(U < -1e-12) or np.any(U > 1 + 1e-12):
+            raise ValueError(f"{self.msginfo}: doe_points lie outside the design variable "
+                             "bounds")
+        return np.clip(U, 0.0, 1.0)
+
+    def _signature(self):
+        opts = self.options
+        keys = ("max_infill", "batch_size", "seed", "poly", "corr", "n_start", "refit_every",
+                "hyper_opt", "acquisition", "constraint_handling", "ga_pop_size",
+                "ga_generations", "n_candidates", "front_pop_size", "front_generations",
+                "n_validate")
+        return {
+            "design_vars": {n: [s.start, s.stop] for n, s in self._dv_slices.items()},
+            "lower": self._lower, "upper": self._upper,
+            "objectives": {n: [s.start, s.stop] for n, s in self._obj_slices.items()},
+            "constraints": [[n, sgn, b] for n, sgn, b in self._con_rows],
+            "doe": self._doe_unit, "ref_point": self._given_ref,
+            **{k: opts[k] for k in keys},
+        }
+
+    # ------------------------------------------------------------- evaluation
+    def _to_physical(self, u):
+        return self._lower + np.asarray(u) * (self._upper - self._lower)
+
+    def _design_dict(self, x):
+        return {name: x[s] for name, s in self._dv_slices.items()}
+
+    def _evaluate(self, u, phase, iteration):
+        """Evaluate one design (unit cube), or take it from the resumed ledger."""
+        index = len(self.evaluations)
+        done = self._ledger.done.get(index)
+        if done is not None:
+            rec = done
+            F = np.array([np.nan if v is None else v for v in rec["F"]], dtype=float)
+            G = np.array([np.nan if v is None else v for v in rec["G"]], dtype=float)
+            u = np.asarray(self._ledger.started[index]["x"], dtype=float)
+            entry = dict(index=index, phase=rec["phase"], x=u, F=F, G=G,
+                         success=bool(rec["success"]), msg=rec["msg"], resumed=True)
+            self.evaluations.append(entry)
+            return entry
+        started = self._ledger.started.get(index)
+        if started is not None:
+            # the design in flight when the previous run stopped: evaluate it again
+            u = np.asarray(started["x"], dtype=float)
+        self._ledger.append({"event": "start", "index": index, "phase": phase,
+                             "iteration": iteration, "x": u})
+        x = self._to_physical(u)
+        prob = compat.problem_of(self)
+        for name, value in self._design_dict(x).items():
+            prob.set_val(name, value, units=self._dv_units[name])
+        ok, msg, values = compat.run_recorded_case(self, f"{self._get_name()}_{phase}",
+                                                   self._read_responses)
+        if ok:
+            F, G = values
+        else:
+            F, G = np.full(self._n_obj, np.nan), np.full(self._n_con, np.nan)
+        entry = dict(index=index, phase=phase, x=np.asarray(u, float), F=F, G=G,
+                     success=ok, msg=msg, resumed=False)
+        self._ledger.append({"event": "done", "index": index, "phase": phase, "F": F, "G": G,
+                             "success": ok, "msg": msg})
+        self.evaluations.append(entry)
+        return entry
+
+    def _read_responses(self):
+        F = np.full(self._n_obj, np.nan)
+        G = np.full(self._n_con, np.nan)
+        objs = compat.values_of(self, "objective")
+        for name, s in self._obj_slices.items():
+            F[s] = objs[name]
+        cons = compat.values_of(self, "constraint")
+        row = 0
+        for name, sign, bound in self._con_rows:
+            G[row:row + bound.size] = sign * (cons[name] - bound)
+            row += bound.size
+        problem = None
+        if not (np.all(np.isfinite(F)) and np.all(np.isfinite(G))):
+            problem = "non-finite objective or constraint values"
+        return (F, G), problem
+
+    # ---------------------------------------------------------------- helpers
+    def _arrays(self, evaluations=None):
+        ev = self.evaluations if evaluations is None else evaluations
+        X = np.array([e["x"] for e in ev]).reshape(len(ev), -1)
+        F = np.array([e["F"] for e in ev]).reshape(len(ev), self._n_obj)
+        G = np.array([e["G"] for e in ev]).reshape(len(ev), self._n_con)
+        ok = np.array([e["success"] for e in ev], dtype=bool)
+        return X, F, G, ok
+
+    def _feasible(self, G, ok):
+        return ok & np.all(np.nan_to_num(G, nan=1.0) <= 0.0, axis=1)
+
+    def _front(self):
+        X, F, G, ok = self._arrays()
+        feas = np.flatnonzero(self._feasible(G, ok))
+        return feas[non_dominated(F[feas])] if feas.size else feas
+
+    def _hv(self):
+        idx = self._front()
+        _, F, _, _ = self._arrays()
+        return hypervolume(F[idx], self.ref_point) if idx.size else 0.0
+
+    def _derive_ref_point(self):
+        if self._given_ref is not None:
+            return self._given_ref
+        _, F, G, ok = self._arrays()
+        good = ok if not np.any(self._feasible(G, ok)) else self._feasible(G, ok)
+        if not np.any(good):
+            good = ok
+        if not np.any(good):
+            raise RuntimeError(f"{self.msginfo}: every DoE evaluation failed; no reference "
+                               "point can be derived (give ref_point, or check the model)")
+        worst, best = F[good].max(axis=0), F[good].min(axis=0)
+        return worst + 0.1 * np.maximum(worst - best, 1e-12)
+
+    # -------------------------------------------------------------- surrogates
+    def _fit(self, iteration, data=None):
+        """Fit (or update) every surrogate; returns the models and the success model."""
+        X, F, G, ok = self._arrays() if data is None else data
+        full = iteration % self.options["refit_every"] == 0
+        models = self._models
+        Y = np.hstack([F, G])
+        for j in range(Y.shape[1]):
+            models[j].fit(X[ok], Y[ok, j], full=full or models[j].theta is None)
+        if not np.all(ok):
+            self._success_model.fit(X, ok.astype(float),
+                                    full=full or self._success_model.theta is None)
+            use_success = True
+        else:
+            use_success = False
+        return use_success
+
+    def _predict(self, U, use_success):
+        preds = [m.predict(U) for m in self._models]
+        mu = np.column_stack([p[0] for p in preds])
+        sd = np.column_stack([p[1] for p in preds])
+        log_ok = np.zeros(U.shape[0])
+        if use_success:
+            m, s = self._success_model.predict(U)
+            log_ok = log_ndtr((m - 0.5) / np.maximum(s, 1e-9))
+        return mu, sd, log_ok
+
+    def _acquisition(self, front_F, use_success):
+        n_obj = self._n_obj
+        if front_F is not None and len(front_F):
+            lower, upper = box_decomposition(front_F, self.ref_point)
+        else:
+            lower = upper = None
+
+        def value(U):
+            mu, sd, log_ok = self._predict(U, use_success)
+            score = log_probability_of_feasibility(mu[:, n_obj:], sd[:, n_obj:]) + log_ok
+            if lower is not None:
+                score = score + log_ehvi(mu[:, :n_obj], sd[:, :n_obj], lower, upper)
+            return score
+
+        return value
+
+    def _maximize(self, value, rng, exclude):
+        """GA (pymoo) on the unit cube, seeded by the best random candidates."""
+        from pymoo.algorithms.soo.nonconvex.ga import GA
+        from pymoo.core.problem import Problem
+        from pymoo.optimize import minimize
+
+        dim = self._lower.size
+        opts = self.options
+        cand = rng.random((opts["n_candidates"], dim))
+        scores = value(cand)
+        order = np.argsort(-np.nan_to_num(scores, nan=-np.inf))
+        pop = cand[order[:opts["ga_pop_size"]]]
+
+        class _Acq(Problem):
+            def __init__(self):
+                super().__init__(n_var=dim, n_obj=1, xl=0.0, xu=1.0)
+
+            def _evaluate(self, x, out, *args, **kwargs):
+                out["F"] = -np.nan_to_num(value(x), nan=-1e300, neginf=-1e300)[:, None]
+
+        res = minimize(_Acq(), GA(pop_size=opts["ga_pop_size"], sampling=pop,
+                                  eliminate_duplicates=False),
+                       ("n_gen", opts["ga_generations"]), seed=int(rng.integers(2 ** 31)),
+                       verbose=False)
+        best = np.clip(np.atleast_2d(res.X)[0], 0.0, 1.0)
+        # never propose an evaluated design again (a surrogate with zero variance
+        # there makes it worthless): fall back to the best distinct candidate
+        if exclude.size and np.min(np.linalg.norm(exclude - best, axis=1)) < 1e-9:
+            for i in order:
+                if np.min(np.linalg.norm(exclude - cand[i], axis=1)) >= 1e-9:
+                    return cand[i]
+        return best
+
+    # -------------------------------------------------------------------- run
+    def run(self):
+        """Run the DoE, the infill loop and the front validation.
+
+        Returns
+        -------
+        bool
+            Failure flag: True when no feasible design was found.
+        """
+        self.result.reset()
+        self.iter_count = 0
+        opts = self.options
+        self._layout()
+        self.evaluations, self.hv_history, self.timing = [], [], []
+        prob = compat.problem_of(self)
+        path = opts["restart_from"] or opts["ledger_file"] or (
+            pathlib.Path(prob.get_outputs_dir(mkdir=True)) / "mobo_ledger.jsonl")
+        self._ledger = Ledger(path, self._signature(), resume=opts["restart_from"] is not None)
+        self.ledger_file = pathlib.Path(path)
+        self._checkpoint = self.ledger_file.with_suffix(".checkpoint.json")
+        seed = opts["seed"]
+        n_models = self._n_obj + self._n_con
+        self._models = [KrigingSurrogate(opts["n_start"], opts["hyper_opt"], opts["poly"],
+                                         opts["corr"], seed=seed + j) for j in range(n_models)]
+        self._success_model = KrigingSurrogate(opts["n_start"], opts["hyper_opt"],
+                                               opts["poly"], opts["corr"], seed=seed + n_models)
+
+        t0 = time.perf_counter()
+        for u in self._doe_unit:
+            self._evaluate(u, "doe", 0)
+        self.ref_point = self._derive_ref_point()
+        self.hv_history.append(self._hv())
+        self.timing.append(dict(iteration=0, fit=0.0, acquisition=0.0,
+                                evaluation=time.perf_counter() - t0))
+        self._report(0)
+
+        remaining, iteration = opts["max_infill"], 0
+        while remaining > 0:
+            iteration += 1
+            rng = np.random.default_rng([seed, iteration])
+            q = min(opts["batch_size"], remaining)
+            t_fit = time.perf_counter()
+            X, F, G, ok = self._arrays()
+            use_success = self._fit(iteration)
+            t_acq = time.perf_counter()
+            fit_time = t_acq - t_fit
+            batch = []
+            front = self._front()
+            front_F = F[front] if front.size else None
+            exclude = X.copy()
+            for b in range(q):
+                if b > 0:
+                    # Kriging believer: the proposed design's predicted means join the
+                    # data (hyperparameters kept) before the next proposal
+                    mu, _, _ = self._predict(batch[-1][None], use_success)
+                    X = np.vstack([X, batch[-1]])
+                    F = np.vstack([F, mu[:, :self._n_obj]])
+                    G = np.vstack([G, mu[:, self._n_obj:]])
+                    ok = np.append(ok, True)
+                    t_b = time.perf_counter()
+                    self._fit(1, data=(X, F, G, ok))  # iteration 1: never a full refit
+                    fit_time += time.perf_counter() - t_b
+                    feas = np.flatnonzero(self._feasible(G, ok))
+                    front_F = F[feas[non_dominated(F[feas])]] if feas.size else None
+                value = self._acquisition(front_F, use_success)
+                u = self._maximize(value, rng, exclude)
+                exclude = np.vstack([exclude, u])
+                batch.append(u)
+            t_eval = time.perf_counter()
+            for u in batch:
+                self._evaluate(u, "infill", iteration)
+            remaining -= q
+            self.hv_history.append(self._hv())
+            self.timing.append(dict(iteration=iteration, fit=fit_time,
+                                    acquisition=t_eval - t_acq - (fit_time - (t_acq - t_fit)),
+                                    evaluation=time.perf_counter() - t_eval))
+            self._save_checkpoint(iteration)
+            self._report(iteration)
+
+        self._predict_and_validate(iteration + 1)
+        self._collect()
+        self._save_checkpoint(iteration + 1, final=True)
+        return self.pareto["index"].size == 0
+
+    def _report(self, iteration):
+        if self.options["verbose"]:
+            t = self.timing[-1]
+            print(f"[MOBO] iteration {iteration:3d}  evaluations {len(self.evaluations):4d}  "
+                  f"hypervolume {self.hv_history[-1]:.6g}  fit {t['fit']:.2f} s  "
+                  f"acquisition {t['acquisition']:.2f} s  evaluation {t['evaluation']:.2f} s",
+                  flush=True)
+
+    def _save_checkpoint(self, iteration, final=False):
+        write_checkpoint(self._checkpoint, {
+            "iteration": iteration, "final": final, "evaluations": len(self.evaluations),
+            "ref_point": self.ref_point, "hv_history": self.hv_history, "timing": self.timing,
+            "theta": [m.theta for m in self._models]})
+
+    def _predict_and_validate(self, iteration):
+        """NSGA-II on the surrogate means; evaluate a spread of the predicted front."""
+        from pymoo.algorithms.moo.nsga2 import NSGA2
+        from pymoo.core.problem import Problem
+        from pymoo.optimize import minimize
+
+        opts = self.options
+        use_success = self._fit(0)  # a full refit on all the data
+        n_obj, n_con = self._n_obj, self._n_con
+        dim = self._lower.size
+        driver = self
+
+        class _Means(Problem):
+            def __init__(self):
+                super().__init__(n_var=dim, n_obj=n_obj, n_ieq_constr=n_con + use_success,
+                                 xl=0.0, xu=1.0)
+
+            def _evaluate(self, x, out, *args, **kwargs):
+                mu, _, log_ok = driver._predict(x, use_success)
+                out["F"] = mu[:, :n_obj]
+                cons = [mu[:, n_obj:]]
+                if use_success:
+                    cons.append((np.log(0.5) - log_ok)[:, None])
+                out["G"] = np.hstack(cons) if n_con + use_success else np.zeros((len(x), 0))
+
+        rng = np.random.default_rng([opts["seed"], iteration])
+        res = minimize(_Means(), NSGA2(pop_size=opts["front_pop_size"]),
+                       ("n_gen", opts["front_generations"]), seed=int(rng.integers(2 ** 31)),
+                       verbose=False)
+        if res.X is None:
+            self.predicted_front = {"X": {}, "F": {}}
+            chosen = np.zeros((0, dim))
+        else:
+            U = np.atleast_2d(res.X)
+            Fp = np.atleast_2d(res.F)
+            order = np.argsort(Fp[:, 0])
+            U, Fp = U[order], Fp[order]
+            self.predicted_front = {"X": self._split_x(self._to_physical(U)),
+                                    "F": self._split_f(Fp), "unit": U}
+            n = min(opts["n_validate"], len(U))
+            pick = np.unique(np.round(np.linspace(0, len(U) - 1, n)).astype(int)) if n else []
+            chosen = U[pick]
+        t0 = time.perf_counter()
+        entries = [self._evaluate(u, "validation", iteration) for u in chosen]
+        if entries:
+            X, F, G, ok = self._arrays(entries)
+            self.validated_front = {
+                "X": self._split_x(self._to_physical(X)), "F": self._split_f(F),
+                "success": ok, "feasible": self._feasible(G, ok),
+                "index": np.array([e["index"] for e in entries])}
+        else:
+            self.validated_front = {"X": {}, "F": {}, "success": np.zeros(0, bool),
+                                    "feasible": np.zeros(0, bool), "index": np.zeros(0, int)}
+        self.hv_history.append(self._hv())
+        self.timing.append(dict(iteration=iteration, fit=0.0, acquisition=0.0,
+                                evaluation=time.perf_counter() - t0))
+
+    def _split_x(self, X):
+        return {name: X[:, s] for name, s in self._dv_slices.items()}
+
+    def _split_f(self, F):
+        return {name: F[:, s] for name, s in self._obj_slices.items()}
+
+    def _collect(self):
+        X, F, _, _ = self._arrays()
+        idx = self._front()
+        idx = idx[np.argsort(F[idx, 0])] if idx.size else idx
+        self.pareto = {"X": self._split_x(self._to_physical(X[idx])),
+                       "F": self._split_f(F[idx]), "index": idx}
