@@ -45,6 +45,9 @@ setup(
             f"{name}=uas_codesign_mdao.components:{name}" for name in COMPONENTS
         ],
         "openmdao_group": [f"{name}=uas_codesign_mdao.components:{name}" for name in GROUPS],
+        "openmdao_driver": [
+            "MultiObjectiveBayesianDriver=uas_codesign_mdao.drivers:MultiObjectiveBayesianDriver"
+        ],
     },
     classifiers=[
         "Framework :: OpenMDAO",

@@ -37,9 +37,11 @@ def test_openmdao_plugin_entry_points():
     for name in COMPONENTS:
         assert comps[name].load() is getattr(uas, name)
     assert groups["AeroGroup"].load() is uas.AeroGroup
+    drivers = {ep.name: ep for ep in entry_points(group="openmdao_driver")}
+    assert drivers["MultiObjectiveBayesianDriver"].load() is uas.MultiObjectiveBayesianDriver
     out = subprocess.run(["openmdao", "list_installed", "-i", "uas_codesign_mdao"],
                          capture_output=True, text=True, check=True).stdout
-    for name in COMPONENTS + ["AeroGroup"]:
+    for name in COMPONENTS + ["AeroGroup", "MultiObjectiveBayesianDriver"]:
         assert name in out
 
 
@@ -60,8 +62,9 @@ def test_cores_do_not_import_openmdao():
 def test_api_reexports_the_cores_and_components():
     import uas_codesign_mdao.aero as aero
     import uas_codesign_mdao.components as components
+    import uas_codesign_mdao.drivers as drivers
     import uas_codesign_mdao.flight as flight
 
     for name in uas.__all__:
-        source = next(m for m in (aero, components, flight) if hasattr(m, name))
+        source = next(m for m in (aero, components, flight, drivers) if hasattr(m, name))
         assert getattr(uas, name) is getattr(source, name), name

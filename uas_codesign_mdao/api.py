@@ -20,6 +20,7 @@ from .components import (
     TrajectoryComp,
     VortexLatticeComp,
 )
+from .drivers import MultiObjectiveBayesianDriver
 from .flight import (
     BSplineBasis,
     Mission,
@@ -40,4 +41,5 @@ __all__ = [
     "TrajectoryComp", "VortexLatticeComp",
     "BSplineBasis", "Mission", "MissionError", "TrajectoryOptimizer", "TrajectoryResult",
     "Vehicle", "load_mission", "simulate", "solve_trajectory",
+    "MultiObjectiveBayesianDriver",
 ]

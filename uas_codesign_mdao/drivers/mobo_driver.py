@@ -116,10 +116,12 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Acquisition function (exact expected hypervolume improvement)")
         declare("constraint_handling", default="pof", values=["pof"],
                 desc="Constraints enter as the probability of feasibility")
-        declare("ga_pop_size", default=100, types=int, lower=4,
-                desc="Acquisition GA population (paper: 1000)")
-        declare("ga_generations", default=50, types=int, lower=1,
-                desc="Acquisition GA generations (paper: 100)")
+        declare("ga_pop_size", default=50, types=int, lower=4,
+                desc="Acquisition GA population (paper: 1000; see the benchmark)")
+        declare("ga_generations", default=30, types=int, lower=1,
+                desc="Acquisition GA generations (paper: 100; see the benchmark)")
+        declare("polish", default=True, types=bool,
+                desc="Refine the GA's best design with L-BFGS-B on the acquisition")
         declare("n_candidates", default=2000, types=int, lower=1,
                 desc="Random candidates whose best seed the GA population")
         declare("front_pop_size", default=100, types=int, lower=4,
@@ -200,6 +202,12 @@ class MultiObjectiveBayesianDriver(Driver):
         if n_initial + opts["max_infill"] <= 0:
             raise ValueError(f"{self.msginfo}: the evaluation budget must be positive")
         self._doe_unit = self._initial_designs(n_initial)
+        trend = {"constant": 1, "linear": dim + 1, "quadratic": (dim + 1) * (dim + 2) // 2}
+        needed = trend[opts["poly"]] + 1
+        if len(self._doe_unit) < needed:
+            raise ValueError(f"{self.msginfo}: the {opts['poly']} Kriging trend in {dim} "
+                             f"dimensions needs at least {needed} initial designs; got "
+                             f"{len(self._doe_unit)} (n_initial or doe_points)")
         ref = opts["ref_point"]
         if ref is not None:
             ref = np.asarray(ref, dtype=float).ravel()
@@ -235,7 +243,7 @@ class MultiObjectiveBayesianDriver(Driver):
         opts = self.options
         keys = ("max_infill", "batch_size", "seed", "poly", "corr", "n_start", "refit_every",
                 "hyper_opt", "acquisition", "constraint_handling", "ga_pop_size",
-                "ga_generations", "n_candidates", "front_pop_size", "front_generations",
+                "ga_generations", "polish", "n_candidates", "front_pop_size", "front_generations",
                 "n_validate")
         return {
             "design_vars": {n: [s.start, s.stop] for n, s in self._dv_slices.items()},
@@ -347,8 +355,15 @@ class MultiObjectiveBayesianDriver(Driver):
         full = iteration % self.options["refit_every"] == 0
         models = self._models
         Y = np.hstack([F, G])
+        if not np.all(ok):
+            # failed designs enter every surrogate at the worst value seen, so that
+            # EHVI does not extrapolate good objectives into a failing region (the
+            # success model below then discounts its border); measured on ZDT1 with
+            # 40 % of the domain failing: without it 5 of 12 infills failed
+            Y = Y.copy()
+            Y[~ok] = np.nanmax(Y[ok], axis=0) if np.any(ok) else 0.0
         for j in range(Y.shape[1]):
-            models[j].fit(X[ok], Y[ok, j], full=full or models[j].theta is None)
+            models[j].fit(X, Y[:, j], full=full or models[j].theta is None)
         if not np.all(ok):
             self._success_model.fit(X, ok.astype(float),
                                     full=full or self._success_model.theta is None)
@@ -408,6 +423,17 @@ class MultiObjectiveBayesianDriver(Driver):
                        ("n_gen", opts["ga_generations"]), seed=int(rng.integers(2 ** 31)),
                        verbose=False)
         best = np.clip(np.atleast_2d(res.X)[0], 0.0, 1.0)
+        if opts["polish"]:
+            from scipy.optimize import minimize as local
+
+            def neg(u):
+                v = value(np.clip(u, 0.0, 1.0)[None])[0]
+                return -v if np.isfinite(v) else 1e300
+
+            polished = local(neg, best, method="L-BFGS-B", bounds=[(0.0, 1.0)] * dim,
+                             options={"maxiter": 50})
+            if polished.fun < neg(best):
+                best = np.clip(polished.x, 0.0, 1.0)
         # never propose an evaluated design again (a surrogate with zero variance
         # there makes it worthless): fall back to the best distinct candidate
         if exclude.size and np.min(np.linalg.norm(exclude - best, axis=1)) < 1e-9:

@@ -32,11 +32,13 @@ class AnalyticComp(om.ExplicitComponent):
     """
 
     def initialize(self):
+        """Declare the options."""
         self.options.declare("problem", values=list(PROBLEMS))
         self.options.declare("fail_region", default=None, allow_none=True,
                              desc="(lo, hi) of x[0] in which the evaluation fails")
 
     def setup(self):
+        """Add x, f (and g for SRN)."""
         name = self.options["problem"]
         dim = PROBLEMS[name][0]
         self.add_input("x", val=np.full(dim, 0.5))
@@ -46,6 +48,7 @@ class AnalyticComp(om.ExplicitComponent):
         self.evaluations = 0
 
     def compute(self, inputs, outputs):
+        """Evaluate the objectives (and constraints); fail inside ``fail_region``."""
         self.evaluations += 1
         x = inputs["x"]
         region = self.options["fail_region"]

@@ -1,0 +1,200 @@
+"""The MOBO driver on analytic problems: budgets, constraints, failures, recording."""
+
+import json
+import pathlib
+
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
+from uas_codesign_mdao.drivers.pareto import hypervolume
+from uas_codesign_mdao.drivers.problems import PROBLEMS, build_problem, true_hypervolume
+
+
+def _driver(tmp_path, **options):
+    options.setdefault("ledger_file", str(tmp_path / "ledger.jsonl"))
+    return MultiObjectiveBayesianDriver(**options)
+
+
+@pytest.mark.parametrize("name", ["zdt1", "branin_currin"])
+def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name):
+    dim, ref, _ = PROBLEMS[name]
+    driver = _driver(tmp_path, max_infill=100, seed=0, ref_point=ref, n_validate=0)
+    prob, comp = build_problem(name, driver)
+    assert prob.run_driver().success
+    assert len(driver.evaluations) == comp.evaluations == 11 * dim - 5 + 100
+    F = np.column_stack([driver.pareto["F"]["f1"], driver.pareto["F"]["f2"]])
+    ratio = hypervolume(F, ref) / true_hypervolume(name)
+    assert ratio >= 0.98, ratio
+    assert driver.hv_history[-1] == pytest.approx(hypervolume(F, ref))
+    assert np.all(np.diff(driver.hv_history) >= -1e-12)  # the evaluated front only grows
+    phases = [e["phase"] for e in driver.evaluations]
+    assert phases.count("doe") == 11 * dim - 5 and phases.count("infill") == 100
+
+
+def test_constrained_srn_reports_only_feasible_designs_and_validates_the_front(tmp_path):
+    driver = _driver(tmp_path, max_infill=15, seed=1, n_validate=4)
+    prob, _ = build_problem("srn", driver)
+    assert prob.run_driver().success
+    x = driver.pareto["X"]["x"]
+    assert len(x) >= 3
+    assert np.all(x[:, 0] ** 2 + x[:, 1] ** 2 <= 225.0 + 1e-9)
+    assert np.all(x[:, 0] - 3 * x[:, 1] + 10.0 <= 1e-9)
+    # derived reference point: the DoE's worst plus 10 % of its range
+    doe = np.array([e["F"] for e in driver.evaluations if e["phase"] == "doe"])
+    assert driver.ref_point.shape == (2,) and np.all(driver.ref_point >= doe.min(axis=0))
+    v = driver.validated_front
+    assert len(v["index"]) == 4 and v["X"]["x"].shape == (4, 2)
+    assert [driver.evaluations[i]["phase"] for i in v["index"]] == ["validation"] * 4
+    # the predicted front is predicted feasible and close to the true one (x1 = -2.5)
+    assert np.median(np.abs(driver.predicted_front["X"]["x"][:, 0] + 2.5)) < 1.5
+    assert np.sum(v["feasible"]) >= 2
+
+
+def test_failed_evaluations_are_recorded_and_avoided(tmp_path):
+    driver = _driver(tmp_path, max_infill=12, seed=2, ref_point=(11.0, 11.0), n_validate=0)
+    prob, _ = build_problem("zdt1", driver, fail_region=(0.6, 1.0))
+    recorder = om.SqliteRecorder(str(tmp_path / "cases.sql"))
+    driver.add_recorder(recorder)
+    prob.setup()
+    assert prob.run_driver().success
+    failed = [e for e in driver.evaluations if not e["success"]]
+    assert failed and all("failing region" in e["msg"] for e in failed)
+    assert all(np.all(np.isnan(e["F"])) for e in failed)
+    infill = [e for e in driver.evaluations if e["phase"] == "infill"]
+    # the success model steers the infill away from the failing region
+    assert sum(not e["success"] for e in infill) <= 3
+    assert np.all(driver.pareto["X"]["x"][:, 0] < 0.6)
+    prob.cleanup()
+    cases = om.CaseReader(str(tmp_path / "cases.sql")).get_cases("driver")
+    assert len(cases) == len(driver.evaluations)
+    assert [bool(c.success) for c in cases] == [e["success"] for e in driver.evaluations]
+    assert all("failing region" in c.msg for c in cases if not c.success)
+
+
+def test_recorder_round_trip_and_case_names(tmp_path):
+    driver = _driver(tmp_path, max_infill=3, seed=3, n_initial=6, ref_point=(11.0, 11.0),
+                     n_validate=2)
+    prob, _ = build_problem("zdt1", driver)
+    driver.add_recorder(om.SqliteRecorder(str(tmp_path / "cases.sql")))
+    driver.recording_options["includes"] = ["*"]
+    prob.setup()
+    prob.run_driver()
+    prob.cleanup()
+    reader = om.CaseReader(str(tmp_path / "cases.sql"))
+    names = reader.list_cases("driver", out_stream=None)
+    assert len(names) == 6 + 3 + 2
+    assert sum("_doe" in n for n in names) == 6 and sum("_infill" in n for n in names) == 3
+    assert sum("_validation" in n for n in names) == 2
+    for case, entry in zip(reader.get_cases("driver"), driver.evaluations):
+        x = driver._to_physical(entry["x"])
+        np.testing.assert_allclose(case.get_design_vars()["x"], x, rtol=1e-12)
+        np.testing.assert_allclose([case["f1"][0], case["f2"][0]], entry["F"], rtol=1e-12)
+    ledger = [json.loads(line) for line in (tmp_path / "ledger.jsonl").read_text().splitlines()]
+    assert ledger[0]["event"] == "header"
+    assert [r["event"] for r in ledger[1:]] == ["start", "done"] * 11
+    checkpoint = json.loads((tmp_path / "ledger.checkpoint.json").read_text())
+    assert checkpoint["final"] and checkpoint["evaluations"] == 11
+
+
+def test_same_seed_same_run_different_seed_different_run(tmp_path):
+    def run(seed, sub):
+        (tmp_path / sub).mkdir()
+        d = MultiObjectiveBayesianDriver(max_infill=3, seed=seed, n_initial=8, n_validate=0,
+                                         ref_point=(11.0, 11.0),
+                                         ledger_file=str(tmp_path / sub / "l.jsonl"))
+        prob, _ = build_problem("zdt1", d)
+        prob.run_driver()
+        return np.array([e["x"] for e in d.evaluations])
+
+    a, b, c = run(4, "a"), run(4, "b"), run(5, "c")
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)
+
+
+def _problem(tmp_path, **kwargs):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("c", om.ExecComp(["f1 = x**2", "f2 = (x - 2)**2", "h = x"]),
+                             promotes=["*"])
+    kwargs.setdefault("dv", dict(lower=-1.0, upper=3.0))
+    prob.model.add_design_var("x", **kwargs["dv"])
+    for name in kwargs.get("objectives", ["f1", "f2"]):
+        prob.model.add_objective(name)
+    if "constraint" in kwargs:
+        prob.model.add_constraint("h", **kwargs["constraint"])
+    prob.driver = _driver(tmp_path, **kwargs.get("options", {}))
+    prob.setup()
+    return prob
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(dv=dict(lower=-1.0)), r"design variable 'x' needs finite lower and upper bounds"),
+    (dict(objectives=["f1"]), r"needs two or more objectives"),
+    (dict(constraint=dict(equals=1.0)), r"equality constraint|does not support equality"),
+    (dict(options=dict(max_infill=-1)), r"max_infill must be >= 0"),
+    (dict(options=dict(max_infill=0, n_initial=None, doe_points=np.zeros((0, 1)))),
+     r"doe_points must hold at least 2 designs"),
+    (dict(options=dict(ref_point=[1.0, 2.0, 3.0])), r"ref_point needs 2 finite values"),
+    (dict(options=dict(n_initial=2)), r"linear Kriging trend in 1 dimensions needs at least 3"),
+    (dict(options=dict(doe_points=[[5.0], [0.0]])), r"doe_points lie outside"),
+])
+def test_clear_errors(tmp_path, kwargs, message):
+    with pytest.raises((ValueError, RuntimeError), match=message):
+        prob = _problem(tmp_path, **kwargs)
+        prob.run_driver()
+
+
+def test_user_doe_points_replace_the_lhs(tmp_path):
+    prob = _problem(tmp_path, options=dict(doe_points={"x": [[-1.0], [0.5], [3.0]]},
+                                           max_infill=2, n_validate=0))
+    prob.run_driver()
+    doe = [prob.driver._to_physical(e["x"])[0] for e in prob.driver.evaluations[:3]]
+    np.testing.assert_allclose(doe, [-1.0, 0.5, 3.0])
+    # x = -1 (f = 1, 9) is dominated by x = 0.5 (0.25, 2.25); x = 3 (9, 1) by any x in
+    # (1, 3) the infill finds
+    front = prob.driver.pareto["X"]["x"].ravel()
+    assert 0.5 in front and -1.0 not in front
+    assert len(front) >= 2
+
+
+def test_killed_run_resumes_without_repeating_evaluations(tmp_path):
+    import subprocess
+    import sys
+
+    script = str(pathlib.Path(__file__).with_name("resume_script.py"))
+
+    def run(*args):
+        return subprocess.run([sys.executable, script, *args], capture_output=True, text=True,
+                              timeout=600)
+
+    whole = run(str(tmp_path / "whole.jsonl"), str(tmp_path / "whole.json"))
+    assert whole.returncode == 0, whole.stderr[-2000:]
+    killed = run(str(tmp_path / "crash.jsonl"), str(tmp_path / "never.json"), "--kill-at", "11")
+    assert killed.returncode == -9  # SIGKILL in the middle of evaluation 11 (an infill)
+    resumed = run(str(tmp_path / "crash.jsonl"), str(tmp_path / "resumed.json"), "--resume")
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    a = json.loads((tmp_path / "whole.json").read_text())
+    b = json.loads((tmp_path / "resumed.json").read_text())
+    budget = 8 + 6 + 2
+    assert len(b["x"]) == budget and b["resumed"] == 10
+    # the resumed process evaluated the design in flight and the rest, nothing else
+    assert b["model_evaluations"] == budget - 10
+    records = [json.loads(line) for line in (tmp_path / "crash.jsonl").read_text().splitlines()]
+    done = [r["index"] for r in records if r["event"] == "done"]
+    assert sorted(done) == list(range(budget))
+    np.testing.assert_allclose(b["x"], a["x"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b["front"], a["front"], rtol=0, atol=1e-12)
+
+
+def test_restart_from_a_different_problem_is_refused(tmp_path):
+    first = _driver(tmp_path, max_infill=1, n_initial=6, n_validate=0, ref_point=(11.0, 11.0))
+    prob, _ = build_problem("zdt1", first)
+    prob.run_driver()
+    other = MultiObjectiveBayesianDriver(max_infill=2, n_initial=6, n_validate=0,
+                                         ref_point=(11.0, 11.0),
+                                         restart_from=str(tmp_path / "ledger.jsonl"))
+    prob, _ = build_problem("zdt1", other)
+    with pytest.raises(RuntimeError, match=r"different problem or settings \(differs in: "
+                                           r"max_infill\)"):
+        prob.run_driver()

@@ -1,0 +1,68 @@
+"""The one module that touches OpenMDAO's private driver API."""
+
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from uas_codesign_mdao.drivers import _om_compat as compat
+from uas_codesign_mdao.drivers.mobo_driver import MultiObjectiveBayesianDriver
+
+
+class Flaky(om.ExplicitComponent):
+    def setup(self):
+        self.add_input("x", 1.0, units="m")
+        self.add_output("y", 1.0, units="m**2")
+
+    def compute(self, inputs, outputs):
+        if inputs["x"] < 0:
+            raise om.AnalysisError("negative x")
+        if inputs["x"] > 10:
+            raise ZeroDivisionError("boom")
+        outputs["y"] = inputs["x"] ** 2
+
+
+def _problem(tmp_path):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("c", Flaky(), promotes=["*"])
+    prob.model.add_design_var("x", lower=-200.0, upper=2000.0, units="cm", ref=100.0)
+    prob.model.add_objective("y", units="cm**2")
+    prob.model.add_constraint("x", upper=5.0, lower=-1.0, alias="xc")
+    driver = MultiObjectiveBayesianDriver()
+    prob.driver = driver
+    driver.add_recorder(om.SqliteRecorder(str(tmp_path / "c.sql")))
+    prob.setup()
+    prob.final_setup()
+    return prob, driver
+
+
+def test_metadata_in_the_variables_own_units(tmp_path):
+    prob, driver = _problem(tmp_path)
+    assert compat.problem_of(driver) is prob
+    dvs, objs, cons = compat.responses_meta(driver)
+    assert dvs["x"]["lower"] == pytest.approx(-200.0) and dvs["x"]["upper"] == 2000.0
+    assert dvs["x"]["units"] == "cm" and dvs["x"]["size"] == 1
+    assert list(objs) == ["y"]
+    assert cons["xc"]["upper"] == 5.0 and cons["xc"]["lower"] == -1.0
+
+
+def test_recorded_cases_carry_success_and_message(tmp_path):
+    prob, driver = _problem(tmp_path)
+
+    def read():
+        return compat.values_of(driver, "objective"), None
+
+    results = []
+    for x_cm in (150.0, -50.0, 5000.0):
+        prob.set_val("x", x_cm, units="cm")
+        results.append(compat.run_recorded_case(driver, "test_case", read))
+    ok, msg, values = results[0]
+    assert ok and msg == "" and values["y"] == pytest.approx([1.5 ** 2 * 1e4])
+    assert not results[1][0]
+    assert results[1][1].startswith("AnalysisError: ") and "negative x" in results[1][1]
+    assert not results[2][0] and "ZeroDivisionError" in results[2][1] and "boom" in results[2][1]
+    assert driver.iter_count == 3
+    prob.cleanup()
+    cases = om.CaseReader(str(tmp_path / "c.sql")).get_cases("driver")
+    assert [c.success for c in cases] == [1, 0, 0]
+    assert cases[1].msg == results[1][1]
+    np.testing.assert_allclose(cases[0].get_design_vars(scaled=False)["x"], [150.0])
