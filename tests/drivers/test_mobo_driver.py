@@ -113,6 +113,19 @@ def test_same_seed_same_run_different_seed_different_run(tmp_path):
     assert not np.allclose(a, c)
 
 
+def test_batches_propose_distinct_designs(tmp_path):
+    driver = _driver(tmp_path, max_infill=7, batch_size=3, seed=6, n_initial=8, n_validate=0,
+                     ref_point=(11.0, 11.0))
+    prob, comp = build_problem("zdt1", driver)
+    prob.run_driver()
+    infill = [e for e in driver.evaluations if e["phase"] == "infill"]
+    assert len(infill) == 7 == comp.evaluations - 8
+    X = np.array([e["x"] for e in infill])
+    gaps = np.linalg.norm(X[:, None] - X[None], axis=2) + np.eye(7)
+    assert gaps.min() > 1e-6
+    assert len(driver.timing) == 1 + 3 + 1  # DoE, three batches (3, 3, 1), validation
+
+
 def _problem(tmp_path, **kwargs):
     prob = om.Problem(reports=False)
     prob.model.add_subsystem("c", om.ExecComp(["f1 = x**2", "f2 = (x - 2)**2", "h = x"]),
@@ -132,9 +145,8 @@ def _problem(tmp_path, **kwargs):
     (dict(dv=dict(lower=-1.0)), r"design variable 'x' needs finite lower and upper bounds"),
     (dict(objectives=["f1"]), r"needs two or more objectives"),
     (dict(constraint=dict(equals=1.0)), r"equality constraint|does not support equality"),
-    (dict(options=dict(max_infill=-1)), r"max_infill must be >= 0"),
-    (dict(options=dict(max_infill=0, n_initial=None, doe_points=np.zeros((0, 1)))),
-     r"doe_points must hold at least 2 designs"),
+    (dict(options=dict(max_infill=0)), r"max_infill \(the infill budget\) must be >= 1"),
+    (dict(options=dict(doe_points=np.zeros((0, 1)))), r"doe_points must hold at least 2 designs"),
     (dict(options=dict(ref_point=[1.0, 2.0, 3.0])), r"ref_point needs 2 finite values"),
     (dict(options=dict(n_initial=2)), r"linear Kriging trend in 1 dimensions needs at least 3"),
     (dict(options=dict(doe_points=[[5.0], [0.0]])), r"doe_points lie outside"),

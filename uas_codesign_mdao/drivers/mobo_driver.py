@@ -110,6 +110,9 @@ class MultiObjectiveBayesianDriver(Driver):
         declare("refit_every", default=5, types=int, lower=1,
                 desc="Re-estimate hyperparameters every this many iterations (one start "
                      "from the previous ones); in between only the posterior is updated")
+        declare("multistart_every", default=25, types=int, lower=0,
+                desc="Re-estimate hyperparameters from scratch (n_start starts) every this "
+                     "many iterations; 0: only at the first fit")
         declare("hyper_opt", default="Cobyla", values=["Cobyla", "TNC"],
                 desc="SMT likelihood optimizer")
         declare("acquisition", default="ehvi", values=["ehvi"],
@@ -197,10 +200,9 @@ class MultiObjectiveBayesianDriver(Driver):
         opts = self.options
         dim = self._lower.size
         n_initial = opts["n_initial"] if opts["n_initial"] is not None else 11 * dim - 5
-        if opts["max_infill"] < 0:
-            raise ValueError(f"{self.msginfo}: max_infill must be >= 0; got {opts['max_infill']}")
-        if n_initial + opts["max_infill"] <= 0:
-            raise ValueError(f"{self.msginfo}: the evaluation budget must be positive")
+        if opts["max_infill"] < 1:
+            raise ValueError(f"{self.msginfo}: max_infill (the infill budget) must be >= 1; "
+                             f"got {opts['max_infill']} (for a DoE alone use om.DOEDriver)")
         self._doe_unit = self._initial_designs(n_initial)
         trend = {"constant": 1, "linear": dim + 1, "quadratic": (dim + 1) * (dim + 2) // 2}
         needed = trend[opts["poly"]] + 1
@@ -242,6 +244,7 @@ class MultiObjectiveBayesianDriver(Driver):
     def _signature(self):
         opts = self.options
         keys = ("max_infill", "batch_size", "seed", "poly", "corr", "n_start", "refit_every",
+                "multistart_every",
                 "hyper_opt", "acquisition", "constraint_handling", "ga_pop_size",
                 "ga_generations", "polish", "n_candidates", "front_pop_size", "front_generations",
                 "n_validate")
@@ -354,6 +357,10 @@ class MultiObjectiveBayesianDriver(Driver):
         X, F, G, ok = self._arrays() if data is None else data
         full = iteration % self.options["refit_every"] == 0
         models = self._models
+        every = self.options["multistart_every"]
+        if data is None and every and iteration > 0 and iteration % every == 0:
+            for model in models + [self._success_model]:
+                model.theta = None  # from scratch: SMT's multistart
         Y = np.hstack([F, G])
         if not np.all(ok):
             # failed designs enter every surrogate at the worst value seen, so that
