@@ -200,3 +200,18 @@ def test_efficiency_warmed_up_from_the_effectiveness_optimum(solutions):
     assert res.J_energy == pytest.approx(solutions["efficiency", "aero"].J_energy, rel=0.01)
     with pytest.raises(ValueError, match=r"applies to objective='efficiency' only"):
         TrajectoryOptimizer(objective="effectiveness", warmup="effectiveness")
+
+
+def test_a_failed_cold_efficiency_solve_falls_back_to_the_effectiveness_optimum():
+    # coefficients of a design in the co-design's DoE: 500 iterations from the Fourier
+    # guess without converging
+    k = dict(kL=0.4977, kD=0.02741, k_l=0.1332, k_m=0.09868, k_n=0.007336)
+    res = get_optimizer(objective="efficiency").solve(k)
+    assert res.success, res.message
+    assert res.guess_source == "effectiveness optimum, after a failed cold start"
+    assert res.iterations > 500  # the failed attempt's iterations are counted
+    warmed = get_optimizer(objective="efficiency", warmup="effectiveness").solve(k)
+    assert warmed.iterations < 120
+    assert res.J_energy == pytest.approx(warmed.J_energy, rel=1e-6)
+    cold_only = get_optimizer(objective="efficiency", fallback=False, max_iter=100).solve(k)
+    assert not cold_only.success

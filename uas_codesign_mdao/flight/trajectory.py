@@ -213,6 +213,10 @@ class TrajectoryOptimizer:
         Largest accepted overshoot of any limit between grid points, as a fraction
         of the limit's range, checked on ``check_points`` points; beyond it the margin
         is tightened and the problem re-solved, up to ``max_refinements`` times.
+    fallback : bool
+        Efficiency only: when a cold solve from the Fourier guess fails, retry from
+        the effectiveness optimum (default). Measured on a design of the co-design's
+        DoE: 500 iterations without convergence cold, 83 to the optimum warmed up.
     derivatives : {'structured', 'casadi'}
         How IPOPT's constraint Jacobian and Lagrangian Hessian are evaluated (lifted
         NLP only): 'structured' (default) assembles them from one compiled grid-point
@@ -227,7 +231,7 @@ class TrajectoryOptimizer:
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
                  max_iter=500, max_time=120.0, lifted=True, limit_tolerance=1e-3, max_refinements=3,
                  check_points=1001, level_ends=True, warmup=None, derivatives="structured",
-                 solver_options=None):
+                 fallback=True, solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -263,6 +267,7 @@ class TrajectoryOptimizer:
         if warmup and objective != "efficiency":
             raise ValueError("warmup='effectiveness' applies to objective='efficiency' only")
         self.warmup = warmup
+        self.fallback = bool(fallback)
         if derivatives not in DERIVATIVES:
             raise ValueError(f"derivatives must be one of {DERIVATIVES}; got {derivatives!r}")
         self.derivatives = derivatives
@@ -709,16 +714,30 @@ class TrajectoryOptimizer:
         k = coefficient_vector(coefficients)
         if isinstance(initial_guess, TrajectoryResult):
             initial_guess = initial_guess.as_guess()
-        elapsed, iterations = 0.0, 0
-        if initial_guess is None and self.warmup:
-            fast = get_optimizer(self.mission, "effectiveness", **self._shared_options)
-            first = fast.solve(k)
-            # the warm-up is part of this solve's cost
-            elapsed, iterations = first.solve_time, first.iterations
-            if first.success:
-                initial_guess = Guess(first.coefficients, first.flight_time, first.tau_targets,
-                                      source="effectiveness optimum")
-        guess = initial_guess or self.initial_guess(k)
+        if initial_guess is not None:
+            return self._solve_from(k, initial_guess, 0.0, 0)
+        if self.warmup:
+            return self._warmed_up(k, 0.0, 0, "effectiveness optimum")
+        result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
+        if not result.success and self.fallback and self.objective == "efficiency":
+            # measured: a cold efficiency solve that fails from the Fourier guess
+            # (500 iterations) converges from the effectiveness optimum in ~80
+            retry = self._warmed_up(k, result.solve_time, result.iterations,
+                                    "effectiveness optimum, after a failed cold start")
+            if retry.success:
+                return retry
+        return result
+
+    def _warmed_up(self, k, elapsed, iterations, source):
+        fast = get_optimizer(self.mission, "effectiveness", **self._shared_options)
+        first = fast.solve(k)
+        # the warm-up is part of this solve's cost
+        elapsed, iterations = elapsed + first.solve_time, iterations + first.iterations
+        guess = (Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
+                 if first.success else self.initial_guess(k))
+        return self._solve_from(k, guess, elapsed, iterations)
+
+    def _solve_from(self, k, guess, elapsed, iterations):
         source = guess.source
         margin = self.margin
         # Limits are imposed on the grid; where the optimum overshoots between grid

@@ -1,0 +1,193 @@
+"""The paper's problems assembled from the components and the driver.
+
+* :func:`build_codesign_problem`: the nested multi-objective co-design of eq. 1 and
+  section IV: AeroGroup (geometry -> lattice -> coefficients -> stability), then a
+  ParallelGroup of two TrajectoryComps (efficiency and effectiveness), driven by the
+  MultiObjectiveBayesianDriver: minimize J_energy (efficiency run) and J_time
+  (effectiveness run) subject to Cm_alpha < 0 and Cn_beta > 0.
+* :func:`build_sequential_problem`: the traditional sequential approach of the paper's
+  Fig. 1: the airframe optimized alone for a static objective (maximum L/D at the
+  cruise point, subject to the same stability constraints) by ScipyOptimizeDriver,
+  whose one design then gets its trajectory optimizations.
+"""
+
+import numpy as np
+import openmdao.api as om
+
+from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
+from .components import AeroGroup, TrajectoryComp
+from .drivers import MultiObjectiveBayesianDriver
+
+#: design variables: name -> units at the interface (paper's bounds in DESIGN_BOUNDS)
+DESIGN_UNITS = {"taper": None, "sweep_le": "deg", "twist_tip": "deg", "control_fraction": None}
+#: stability margins imposed as Cm_alpha <= -margin, Cn_beta >= margin [1/rad]
+STABILITY_MARGIN = 1e-3
+#: outputs recorded with every case (scalars only: the mesh stays out of the database)
+RECORDED = ["kL", "kD", "k_l", "k_m", "k_n", "Cm_alpha", "Cn_beta", "static_margin", "CL",
+            "CDi", "trajectories.*"]
+
+
+def _aero(prob, coefficient_model, calibration, lattice):
+    options = dict(coefficient_model=coefficient_model, calibration=calibration)
+    if lattice is not None:
+        options.update(num_chordwise=lattice[0], num_spanwise=lattice[1])
+    return prob.model.add_subsystem("aero", AeroGroup(**options), promotes=["*"])
+
+
+def _design_variables(model):
+    for name, units in DESIGN_UNITS.items():
+        lower, upper = DESIGN_BOUNDS[name]
+        model.add_design_var(name, lower=lower, upper=upper, units=units)
+
+
+def _stability(model):
+    model.add_constraint("Cm_alpha", upper=-STABILITY_MARGIN, units="1/rad")
+    model.add_constraint("Cn_beta", lower=STABILITY_MARGIN, units="1/rad")
+
+
+def _trajectories(model, mission, trajectory_options):
+    par = model.add_subsystem("trajectories", om.ParallelGroup(),
+                              promotes_inputs=["kL", "kD", "k_l", "k_m", "k_n"])
+    for objective in ("efficiency", "effectiveness"):
+        options = dict(trajectory_options or {})
+        if objective == "efficiency":
+            # measured on the co-design DoE: 68-85 iterations from the effectiveness
+            # optimum on every design, against 42-500 (and failures) from the guess
+            options.setdefault("warmup", "effectiveness")
+        par.add_subsystem(objective, TrajectoryComp(
+            objective=objective, mission=mission, trajectory_options=options),
+            promotes_inputs=["kL", "kD", "k_l", "k_m", "k_n"])
+    model.promotes("trajectories", outputs=[("efficiency.J_energy", "J_energy"),
+                                            ("effectiveness.J_time", "J_time")])
+    return par
+
+
+def build_codesign_problem(mission=None, coefficient_model="paper", calibration=None,
+                           driver_options=None, recorder=None, trajectory_options=None,
+                           lattice=None):
+    """The nested multi-objective co-design problem (paper eq. 1, section IV).
+
+    Parameters
+    ----------
+    mission : None, path, dict or Mission
+        The survey mission (None: the paper's, ``missions/survey.yaml``).
+    coefficient_model : {'paper', 'vlm'}
+        How the torque coefficients are obtained (see ``AeroCoefficientsComp``).
+    calibration : None or 'paper'
+    driver_options : dict, optional
+        MultiObjectiveBayesianDriver options (``n_initial``, ``max_infill``, ``seed``,
+        ``ledger_file``, ...).
+    recorder : None, str or CaseRecorder
+        A SqliteRecorder file name (or a recorder) attached to the driver; it records
+        the design variables, objectives, constraints and the scalars in ``RECORDED``.
+    trajectory_options : dict, optional
+        TrajectoryOptimizer options for both trajectory components.
+    lattice : (int, int), optional
+        Chordwise and spanwise panels (default: AeroGroup's).
+
+    Returns
+    -------
+    om.Problem
+        Set up, the default design loaded.
+    """
+    prob = om.Problem(reports=False)
+    _aero(prob, coefficient_model, calibration, lattice)
+    _trajectories(prob.model, mission, trajectory_options)
+    _design_variables(prob.model)
+    prob.model.add_objective("J_energy", units="N*s")
+    prob.model.add_objective("J_time", units="s")
+    _stability(prob.model)
+    prob.driver = MultiObjectiveBayesianDriver(**(driver_options or {}))
+    _attach(prob.driver, recorder)
+    prob.setup()
+    set_design(prob, NAMED_DESIGNS["default"])
+    return prob
+
+
+def build_sequential_problem(coefficient_model="paper", calibration=None, recorder=None,
+                             lattice=None, cd0=0.012, maxiter=50):
+    """The sequential baseline (paper Fig. 1), first step: the airframe alone.
+
+    Maximizes the cruise lift-to-drag ratio ``L/D = CL / (CD0 + CDi)`` at the
+    cruise angle of attack (6 deg) over the same design variables and bounds, subject
+    to the same stability constraints, with SLSQP (analytic / complex-step partials).
+    ``CD0`` (profile and body drag) is an assumption: the lattice gives induced drag
+    only. The trajectories of the resulting design are then optimized with
+    :func:`trajectories_of` (the second step).
+
+    Returns
+    -------
+    om.Problem
+        Set up, starting from the default design.
+    """
+    prob = om.Problem(reports=False)
+    _aero(prob, coefficient_model, calibration, lattice)
+    prob.model.add_subsystem("cruise", om.ExecComp("LD = CL / (CD0 + CDi)", CD0=cd0),
+                             promotes=["*"])
+    _design_variables(prob.model)
+    prob.model.add_objective("LD", scaler=-1.0)
+    _stability(prob.model)
+    prob.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=1e-8,
+                                         disp=False)
+    _attach(prob.driver, recorder)
+    prob.setup(force_alloc_complex=True)
+    set_design(prob, NAMED_DESIGNS["default"])
+    return prob
+
+
+def _attach(driver, recorder):
+    if recorder is None:
+        return
+    if isinstance(recorder, str) or hasattr(recorder, "__fspath__"):
+        recorder = om.SqliteRecorder(str(recorder))
+    driver.add_recorder(recorder)
+    driver.recording_options["includes"] = list(RECORDED)
+    driver.recording_options["record_desvars"] = True
+    driver.recording_options["record_objectives"] = True
+    driver.recording_options["record_constraints"] = True
+
+
+def set_design(prob, design):
+    """Set taper, sweep_le [deg], twist_tip [deg], control_fraction on a problem."""
+    for name, units in DESIGN_UNITS.items():
+        prob.set_val(name, float(design[name]), units=units)
+
+
+def design_of(prob):
+    """The current design variables of a problem, in the interface units."""
+    return {name: float(prob.get_val(name, units=units)[0]) for name, units in
+            DESIGN_UNITS.items()}
+
+
+def evaluate_design(design, mission=None, coefficient_model="paper", calibration=None,
+                    trajectory_options=None, lattice=None):
+    """Aero chain and both trajectory optimizations of one design.
+
+    Returns
+    -------
+    dict
+        The design, J_energy [N s], J_time [s], Cm_alpha, Cn_beta [1/rad], the
+        coefficients, and the two TrajectoryResult objects (``'efficiency_result'``,
+        ``'effectiveness_result'``); ``success`` False (with ``message``) when a
+        trajectory optimization failed.
+    """
+    prob = om.Problem(reports=False)
+    _aero(prob, coefficient_model, calibration, lattice)
+    par = _trajectories(prob.model, mission, trajectory_options)
+    prob.setup()
+    set_design(prob, design)
+    out = dict(design=dict(design), success=True, message="")
+    try:
+        prob.run_model()
+    except om.AnalysisError as exc:
+        out.update(success=False, message=str(exc))
+    for name in ("Cm_alpha", "Cn_beta", "kL", "kD", "k_l", "k_m", "k_n"):
+        out[name] = float(prob.get_val(name)[0])
+    if out["success"]:
+        out["J_energy"] = float(prob.get_val("J_energy")[0])
+        out["J_time"] = float(prob.get_val("J_time")[0])
+        for objective in ("efficiency", "effectiveness"):
+            out[f"{objective}_result"] = getattr(par, objective).last_result
+    else:
+        out["J_energy"] = out["J_time"] = np.nan
+    return out
