@@ -2,15 +2,23 @@
 
 Sub-commands
 ------------
-designs   analyse the paper's four named designs and print a table (optionally
-          side by side with real AVL)
-aero      analyse one design: aerodynamics, stability and flat-model coefficients
+run         the nested multi-objective co-design (paper section IV) into a folder
+resume      continue a crashed or interrupted run
+report      rebuild summary, Table I and figures of a run from its records
+designs     analyse the paper's four named designs and print a table (optionally
+            side by side with real AVL)
+aero        analyse one design: aerodynamics, stability and flat-model coefficients
+trajectory  optimize one design's two trajectories and plot them
+sequential  the paper's Fig. 1 baseline: airframe for maximum L/D, then trajectories
+xdsm        write the XDSM diagrams of both architectures
 """
 
 import argparse
 import json
 import sys
 import warnings
+
+import numpy as np
 
 from .aero import NAMED_DESIGNS, analyze_design
 from .aero.coefficients import (
@@ -21,6 +29,9 @@ from .aero.coefficients import (
     flat_model_coefficients,
 )
 from .aero.geometry import DESIGN_BOUNDS, PlanformOptions, planform_properties
+from .drivers.ledger import LedgerError
+from .flight.mission import MissionError
+from .study import StudyError
 
 _TABLE_COLUMNS = [
     # key, header, format
@@ -143,6 +154,125 @@ def cmd_aero(args):
     return 0
 
 
+def _study_summary(summary, out):
+    d = summary["default"]
+    print(f"\n{summary['n_evaluations']} evaluations ({summary['n_failed']} failed, "
+          f"{summary['n_infeasible']} unstable), {summary['wall_time_s'] / 60:.1f} min; "
+          f"hypervolume {summary['hypervolume']:.6g} at reference {summary['ref_point']}")
+    print(f"{len(summary['pareto'])} Pareto designs, {len(summary['dominates_default'])} "
+          f"better than the default design in both objectives\n")
+    with open(f"{out}/table1.md") as fh:
+        print(fh.read())
+    print(f"default design: J_energy {d['J_energy']:.2f} N s, J_time {d['J_time']:.3f} s")
+    print(f"written to {out}: summary.json, table1.md, pareto.png, trajectories_*.png, "
+          "planforms.png, hypervolume.png, cases*.sql, ledger.jsonl")
+
+
+def cmd_run(args):
+    """Run the nested multi-objective co-design into --out.
+
+    The MOBO driver over the aero chain and both trajectory optimizations; a progress
+    bar, then a summary table.
+    """
+    from .study import run
+
+    summary = run(args.out, n_initial=args.initial, max_infill=args.infill, seed=args.seed,
+                  coefficient_model=args.coefficient_model, calibration=args.calibration,
+                  mission=args.mission, n_validate=args.validate,
+                  progress=not args.quiet, figures=not args.no_figures)
+    _study_summary(summary, args.out)
+    return 0
+
+
+def cmd_resume(args):
+    """Continue a crashed or interrupted run from its ledger.
+
+    No finished evaluation is repeated; the design in flight is evaluated again.
+    """
+    from .study import resume
+
+    summary = resume(args.dir, progress=not args.quiet, figures=not args.no_figures)
+    _study_summary(summary, args.dir)
+    return 0
+
+
+def cmd_report(args):
+    """Rebuild summary.json, table1.md and the figures of a run from its records."""
+    from .study import report
+
+    summary = report(args.dir, figures=not args.no_figures)
+    _study_summary(summary, args.dir)
+    return 0
+
+
+def cmd_trajectory(args):
+    """Optimize one design's efficiency and effectiveness trajectories and plot them."""
+    import pathlib
+
+    from . import plots
+    from .codesign import evaluate_design
+    from .flight.mission import load_mission
+
+    design = {k: getattr(args, k) for k in DESIGN_BOUNDS}
+    res = evaluate_design(design, mission=args.mission, coefficient_model=args.coefficient_model,
+                          calibration=args.calibration)
+    if not res["success"]:
+        print(f"uas-codesign trajectory: {res['message']}", file=sys.stderr)
+        return 1
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    mission = load_mission(args.mission)
+    for objective in ("efficiency", "effectiveness"):
+        r = res[f"{objective}_result"]
+        print(f"{objective:>13}: T_f {r.flight_time:.3f} s, energy {r.J_energy:.2f} N s, "
+              f"{r.iterations} iterations, {r.solve_time:.2f} s; max bank "
+              f"{np.degrees(r.maxima['bank']):.1f} deg, max alpha "
+              f"{np.degrees(r.maxima['alpha']):.1f} deg")
+        plots.trajectory_plot(out / f"trajectory_{objective}.png", {objective: r},
+                              [t.position for t in mission.targets], mission.inlet,
+                              mission.outlet, title=objective)
+    print(f"plots written to {out}")
+    return 0
+
+
+def cmd_sequential(args):
+    """The paper's Fig. 1 baseline, sequential design.
+
+    The airframe alone for maximum cruise L/D subject to stability (SLSQP), then that
+    design's two trajectory optimizations.
+    """
+    from .codesign import build_sequential_problem, design_of, evaluate_design
+
+    prob = build_sequential_problem(coefficient_model=args.coefficient_model,
+                                    calibration=args.calibration, cd0=args.cd0)
+    ok = prob.run_driver().success
+    design = design_of(prob)
+    print(f"step 1 (airframe, max L/D): {'converged' if ok else 'NOT converged'}; L/D "
+          f"{prob.get_val('LD')[0]:.2f}; " + ", ".join(f"{k} {v:.4g}" for k, v in
+                                                     design.items()))
+    res = evaluate_design(design, coefficient_model=args.coefficient_model,
+                          calibration=args.calibration)
+    if not res["success"]:
+        print(f"step 2 (trajectories): {res['message']}")
+        return 1
+    print(f"step 2 (trajectories): J_energy {res['J_energy']:.2f} N s, J_time "
+          f"{res['J_time']:.3f} s")
+    return 0
+
+
+def cmd_xdsm(args):
+    """Write the XDSM diagrams of both architectures.
+
+    The sequential approach (paper Fig. 1) and the nested multi-objective co-design, as
+    .tex, and PDF when pdflatex exists.
+    """
+    from .xdsm import write_diagrams
+
+    for path in write_diagrams(args.out, pdf=not args.no_pdf):
+        print(path)
+    return 0
+
+
 def build_parser():
     """The argument parser of ``uas-codesign``."""
     parser = argparse.ArgumentParser(
@@ -176,6 +306,62 @@ def build_parser():
     p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_aero)
+
+    def study_args(p):
+        p.add_argument("--quiet", action="store_true", help="no progress bar")
+        p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+
+    def model_args(p):
+        p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper",
+                       help="torque coefficients: the paper's approximations (default) or "
+                            "the lattice's elevon derivatives")
+        p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None)
+        p.add_argument("--mission", default=None,
+                       help="mission YAML file (default: the paper's survey)")
+
+    p = sub.add_parser("run", help="run the multi-objective co-design",
+                       description=cmd_run.__doc__)
+    p.add_argument("--initial", type=int, default=39,
+                   help="initial designs, maximin Latin hypercube (default 39 = 11 d - 5)")
+    p.add_argument("--infill", type=int, default=100, help="infill evaluations (default 100)")
+    p.add_argument("--validate", type=int, default=5,
+                   help="predicted-front designs evaluated at the end (default 5)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--out", default="codesign_run", help="output folder (default codesign_run)")
+    model_args(p)
+    study_args(p)
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("resume", help="continue a crashed run", description=cmd_resume.__doc__)
+    p.add_argument("dir", help="the run's output folder")
+    study_args(p)
+    p.set_defaults(func=cmd_resume)
+
+    p = sub.add_parser("report", help="rebuild a run's tables and figures",
+                       description=cmd_report.__doc__)
+    p.add_argument("dir", help="the run's output folder")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("trajectory", help="optimize and plot one design's trajectories",
+                       description=cmd_trajectory.__doc__)
+    _design_args(p)
+    model_args(p)
+    p.add_argument("--out", default=".", help="folder for the plots (default: here)")
+    p.set_defaults(func=cmd_trajectory)
+
+    p = sub.add_parser("sequential", help="the sequential baseline (paper Fig. 1)",
+                       description=cmd_sequential.__doc__)
+    p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper")
+    p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None)
+    p.add_argument("--cd0", type=float, default=0.012,
+                   help="profile drag coefficient added to the induced drag (default 0.012)")
+    p.set_defaults(func=cmd_sequential)
+
+    p = sub.add_parser("xdsm", help="write the XDSM diagrams", description=cmd_xdsm.__doc__)
+    p.add_argument("--out", default="xdsm", help="output folder (default xdsm)")
+    p.add_argument("--no-pdf", action="store_true", help="only the .tex files")
+    p.set_defaults(func=cmd_xdsm)
     return parser
 
 
@@ -188,7 +374,8 @@ def main(argv=None):
         return 0
     try:
         return args.func(args)
-    except (ValueError, ImportError, NotImplementedError) as exc:
+    except (ValueError, ImportError, NotImplementedError, StudyError, MissionError,
+            LedgerError) as exc:
         # bad input: one clear line, no traceback
         print(f"uas-codesign {args.command}: error: {exc}", file=sys.stderr)
         return 2

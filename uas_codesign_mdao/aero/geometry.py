@@ -518,3 +518,32 @@ def planform_properties(taper, sweep_le, control_fraction, options=None):
         x_centroid=x_centroid, elevon_area=area, elevon_x_centroid=ex, elevon_y_centroid=ey,
         elevon_y_inboard=yb + eta0 * w,
     )
+
+
+def planform_outline(taper, sweep_le, control_fraction, options=None):
+    """Polygons of the right half planform and its elevon, for drawing.
+
+    Parameters
+    ----------
+    taper, sweep_le [deg], control_fraction
+    options : PlanformOptions, optional
+
+    Returns
+    -------
+    dict
+        ``'outline'`` and ``'elevon'``: arrays (n, 2) of (x aft, y right) [m], closed.
+    """
+    opts = options or PlanformOptions()
+    y = np.array([0.0, opts.body_half_width, opts.semispan])
+    x_le, chord, _ = _section_law(y, taper, sweep_le, opts)
+    outline = np.array([[x_le[0], y[0]], [x_le[1], y[1]], [x_le[2], y[2]],
+                        [x_le[2] + chord[2], y[2]], [x_le[1] + chord[1], y[1]],
+                        [x_le[0] + chord[0], y[0]], [x_le[0], y[0]]])
+    y_in = float(np.real(planform_properties(taper, sweep_le, control_fraction,
+                                             opts).elevon_y_inboard))
+    ye = np.array([y_in, opts.semispan])
+    xe, ce, _ = _section_law(ye, taper, sweep_le, opts)
+    hinge = xe + opts.hinge * ce
+    elevon = np.array([[hinge[0], ye[0]], [hinge[1], ye[1]], [xe[1] + ce[1], ye[1]],
+                       [xe[0] + ce[0], ye[0]], [hinge[0], ye[0]]])
+    return {"outline": np.real(outline), "elevon": np.real(elevon)}

@@ -139,6 +139,9 @@ class MultiObjectiveBayesianDriver(Driver):
         declare("restart_from", default=None, allow_none=True, types=(str, pathlib.Path),
                 desc="Ledger of a crashed run to continue (same problem and settings)")
         declare("verbose", default=False, types=bool, desc="Print one line per iteration")
+        declare("callback", default=None, allow_none=True, recordable=False,
+                desc="Called as callback(driver, evaluation) after every evaluation "
+                     "(progress displays); evaluation is the dict in driver.evaluations")
 
     def _get_name(self):
         return "MultiObjectiveBayesian"
@@ -276,6 +279,7 @@ class MultiObjectiveBayesianDriver(Driver):
             entry = dict(index=index, phase=rec["phase"], x=u, F=F, G=G,
                          success=bool(rec["success"]), msg=rec["msg"], resumed=True)
             self.evaluations.append(entry)
+            self._notify(entry)
             return entry
         started = self._ledger.started.get(index)
         if started is not None:
@@ -298,7 +302,17 @@ class MultiObjectiveBayesianDriver(Driver):
         self._ledger.append({"event": "done", "index": index, "phase": phase, "F": F, "G": G,
                              "success": ok, "msg": msg})
         self.evaluations.append(entry)
+        self._notify(entry)
         return entry
+
+    def _notify(self, entry):
+        if self.options["callback"] is not None:
+            self.options["callback"](self, entry)
+
+    @property
+    def budget(self):
+        """Total evaluations of a run: initial designs, infills and validations."""
+        return len(self._doe_unit) + self.options["max_infill"] + self.options["n_validate"]
 
     def _read_responses(self):
         F = np.full(self._n_obj, np.nan)

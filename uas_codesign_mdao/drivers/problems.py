@@ -19,7 +19,7 @@ PROBLEMS = {
     "dtlz2": (4, (1.1, 1.1), 1.21 - np.pi / 4.0),
     # BoTorch's BraninCurrin max_hv at its reference point (18, 6)
     "branin_currin": (2, (18.0, 6.0), 59.36011874867746),
-    # front x1 = -2.5, x2 in [2.5, 14.79]; HV from the parametrized front (see below)
+    # front on x1 = -2.5 and the two constraint boundaries; HV from true_front (below)
     "srn": (2, (250.0, 0.0), None),
 }
 
@@ -103,9 +103,22 @@ def true_front(name, n=2001):
     if name == "dtlz2":
         return np.column_stack([np.cos(0.5 * np.pi * t), np.sin(0.5 * np.pi * t)])
     if name == "srn":
-        # x1 = -2.5; x2 from where x1 - 3 x2 + 10 <= 0 binds to the circle x^2 <= 225
-        x2 = np.linspace(2.5, np.sqrt(225.0 - 6.25), n)
-        return np.array([evaluate("srn", [-2.5, v]) for v in x2])
+        # the Pareto set lies on the unconstrained one (x1 = -2.5: equal-weight
+        # stationarity) and on the two constraint boundaries; sample all three densely
+        # and keep the feasible non-dominated points
+        from .pareto import non_dominated
+
+        t = np.linspace(-20.0, 20.0, 50 * n)
+        angle = np.linspace(0.0, 2.0 * np.pi, 50 * n)
+        X = np.vstack([np.column_stack([np.full_like(t, -2.5), t]),
+                       np.column_stack([3.0 * t - 10.0, t]),
+                       15.0 * np.column_stack([np.cos(angle), np.sin(angle)])])
+        ok = (X[:, 0] ** 2 + X[:, 1] ** 2 <= 225.0 + 1e-9) & (
+            X[:, 0] - 3.0 * X[:, 1] + 10.0 <= 1e-9)
+        X = X[ok]
+        F = np.column_stack([2.0 + (X[:, 0] - 2.0) ** 2 + (X[:, 1] - 1.0) ** 2,
+                             9.0 * X[:, 0] - (X[:, 1] - 1.0) ** 2])
+        return F[non_dominated(F)]
     raise ValueError(f"no analytic front for {name!r}")
 
 
