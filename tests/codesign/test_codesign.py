@@ -1,0 +1,144 @@
+"""The assembled co-design and sequential problems, the study folder, the CLI, XDSM."""
+
+import json
+import shutil
+
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from uas_codesign_mdao.cli import main
+from uas_codesign_mdao.codesign import (
+    build_codesign_problem,
+    build_sequential_problem,
+    design_of,
+    evaluate_design,
+)
+from uas_codesign_mdao.study import choose_designs
+from uas_codesign_mdao.xdsm import codesign_xdsm, model_graph, write_diagrams
+
+DEFAULT_ENERGY = 278.8  # measured: default design, paper coefficient model, level ends
+
+
+def test_small_codesign_run_records_every_case(tmp_path):
+    prob = build_codesign_problem(
+        driver_options=dict(n_initial=6, max_infill=1, n_validate=1, seed=3,
+                            ledger_file=str(tmp_path / "ledger.jsonl")),
+        recorder=str(tmp_path / "cases.sql"))
+    # the default design is loaded, and the model runs it
+    prob.run_model()
+    assert prob.get_val("J_energy")[0] == pytest.approx(DEFAULT_ENERGY, rel=0.01)
+    assert prob.get_val("Cm_alpha")[0] < 0 < prob.get_val("Cn_beta")[0]
+    prob.run_driver()
+    prob.cleanup()
+    driver = prob.driver
+    cases = om.CaseReader(str(tmp_path / "cases.sql")).get_cases("driver")
+    assert len(cases) == len(driver.evaluations) == 8
+    for case, entry in zip(cases, driver.evaluations):
+        assert bool(case.success) == entry["success"]
+        if entry["success"]:
+            np.testing.assert_allclose([case["J_energy"][0], case["J_time"][0]], entry["F"],
+                                       rtol=1e-12)
+            # constraints as g <= 0: Cm_alpha + margin, margin - Cn_beta
+            np.testing.assert_allclose(entry["G"], [case["Cm_alpha"][0] + 1e-3,
+                                                    1e-3 - case["Cn_beta"][0]], atol=1e-12)
+            assert case["trajectories.efficiency.success"][0] == 1.0
+    assert driver.pareto["index"].size >= 1
+    for i in driver.pareto["index"]:
+        assert np.all(driver.evaluations[i]["G"] <= 0)
+
+
+def test_sequential_baseline_returns_a_stable_design():
+    prob = build_sequential_problem()
+    prob.run_model()
+    ld_default = prob.get_val("LD")[0]
+    assert prob.run_driver().success
+    design = design_of(prob)
+    assert prob.get_val("Cm_alpha")[0] <= -1e-3 + 1e-6
+    assert prob.get_val("Cn_beta")[0] >= 1e-3 - 1e-6
+    assert prob.get_val("LD")[0] > ld_default
+    res = evaluate_design(design)
+    assert res["success"], res["message"]
+    assert res["J_energy"] > 0 and res["J_time"] > 0
+
+
+def test_choose_designs_extremes_and_knee():
+    F = np.array([[1.0, 10.0], [2.0, 3.0], [3.0, 2.5], [10.0, 1.0]])
+    assert choose_designs(F) == {"best J_energy": 0, "best J_time": 3, "knee": 1}
+
+
+def test_xdsm_shows_every_component_and_connection(tmp_path):
+    prob = build_codesign_problem(driver_options=dict(ledger_file=str(tmp_path / "l.jsonl")))
+    x = codesign_xdsm(prob)
+    components, edges = model_graph(prob)
+    labels = {s.label for s in x.systems}
+    expected = {"aero.geometry", "aero.vlm", "aero.coefficients", "aero.stability",
+                "trajectories.efficiency", "trajectories.effectiveness"}
+    assert {p for p, _ in components} == expected
+    for path in expected:
+        assert r"\text{" + path + "}" in labels
+    drawn = {(c.src, c.target): c.label for c in x.connections}
+    for (src, tgt), names in edges.items():
+        key = (src.replace(".", "_") if src != "driver" else "driver",
+               tgt.replace(".", "_") if tgt != "driver" else "driver")
+        assert key in drawn, key
+        for name in names:
+            assert r"\text{" + name.replace("_", r"\_") + "}" in drawn[key]
+    # the data the paper's architecture shows
+    assert "kL" in edges["aero.coefficients", "trajectories.efficiency"]
+    assert edges["driver", "aero.geometry"] == ["control_fraction", "sweep_le", "taper",
+                                               "twist_tip"]
+    assert "J_energy" in edges["trajectories.efficiency", "driver"]
+    assert "Cn_beta" in edges["aero.stability", "driver"]
+    written = write_diagrams(tmp_path / "xdsm", pdf=True)
+    assert (tmp_path / "xdsm" / "codesign.tex").exists()
+    assert (tmp_path / "xdsm" / "sequential.tex").exists()
+    if shutil.which("pdflatex"):
+        assert (tmp_path / "xdsm" / "codesign.pdf").stat().st_size > 1000
+        assert tmp_path / "xdsm" / "sequential.pdf" in written
+
+
+def test_cli_run_report_and_resume(tmp_path, capsys):
+    out = tmp_path / "study"
+    args = ["run", "--initial", "6", "--infill", "1", "--validate", "1", "--seed", "1",
+            "--quiet", "--out", str(out)]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "| default |" in text and "hypervolume" in text
+    summary = json.loads((out / "summary.json").read_text())
+    cases = om.CaseReader(str(out / "cases.sql")).get_cases("driver")
+    assert summary["n_evaluations"] == len(cases) == 8
+    assert summary["n_failed"] == sum(not c.success for c in cases)
+    assert summary["default"]["J_energy"] == pytest.approx(DEFAULT_ENERGY, rel=0.01)
+    assert summary["seed"] == 1 and len(summary["ref_point"]) == 2
+    for p in summary["pareto"]:
+        case = cases[p["index"]]
+        assert case["J_energy"][0] == pytest.approx(p["J_energy"], rel=1e-12)
+        assert case.get_design_vars()["taper"][0] == pytest.approx(p["taper"], rel=1e-12)
+    assert set(summary["chosen"]) == {"best J_energy", "best J_time", "knee"}
+    table = (out / "table1.md").read_text().splitlines()
+    assert len(table) == 2 + 4 and table[2].startswith("| default | 0.470 | 37.50")
+    for png in ("pareto", "hypervolume", "planforms", "trajectories_efficiency",
+                "trajectories_effectiveness"):
+        assert (out / f"{png}.png").stat().st_size > 10_000, png
+    # report rebuilds the same summary from the records
+    (out / "summary.json").unlink()
+    assert main(["report", str(out), "--no-figures"]) == 0
+    rebuilt = json.loads((out / "summary.json").read_text())
+    assert rebuilt["pareto"] == summary["pareto"]
+    # a crash after evaluation 5: keep the ledger up to there, drop the results
+    lines = (out / "ledger.jsonl").read_text().splitlines()
+    keep = [line for line in lines
+            if json.loads(line).get("index", -1) <= 4 or json.loads(line)["event"] == "header"]
+    keep.append(lines[len(keep)])  # evaluation 5 in flight: started, not done
+    (out / "ledger.jsonl").write_text("\n".join(keep) + "\n")
+    (out / "driver.json").unlink()
+    assert main(["resume", str(out), "--quiet", "--no-figures"]) == 0
+    resumed = json.loads((out / "summary.json").read_text())
+    assert resumed["n_evaluations"] == 8
+    assert resumed["pareto"] == summary["pareto"]
+    assert (out / "cases_resume1.sql").exists()
+    assert len(om.CaseReader(str(out / "cases_resume1.sql")).get_cases("driver")) == 3
+    # a second run into the same folder is refused with one line
+    assert main(args) == 2
+    assert "already holds a study" in capsys.readouterr().err
