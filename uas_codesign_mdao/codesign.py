@@ -48,7 +48,8 @@ def _stability(model):
 def _trajectories(model, mission, trajectory_options):
     par = model.add_subsystem("trajectories", om.ParallelGroup(),
                               promotes_inputs=["kL", "kD", "k_l", "k_m", "k_n"])
-    for objective in ("efficiency", "effectiveness"):
+    # effectiveness first: the efficiency solve then starts from its optimum (cached)
+    for objective in ("effectiveness", "efficiency"):
         options = dict(trajectory_options or {})
         if objective == "efficiency":
             # measured on the co-design DoE: 68-85 iterations from the effectiveness

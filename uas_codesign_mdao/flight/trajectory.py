@@ -716,23 +716,40 @@ class TrajectoryOptimizer:
             initial_guess = initial_guess.as_guess()
         if initial_guess is not None:
             return self._solve_from(k, initial_guess, 0.0, 0)
+        cached = self.cached_cold_solve(k)
+        if cached is not None:
+            return cached
         if self.warmup:
-            return self._warmed_up(k, 0.0, 0, "effectiveness optimum")
-        result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
-        if not result.success and self.fallback and self.objective == "efficiency":
-            # measured: a cold efficiency solve that fails from the Fourier guess
-            # (500 iterations) converges from the effectiveness optimum in ~80
-            retry = self._warmed_up(k, result.solve_time, result.iterations,
-                                    "effectiveness optimum, after a failed cold start")
-            if retry.success:
-                return retry
+            result = self._warmed_up(k, 0.0, 0, "effectiveness optimum")
+        else:
+            result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
+            if not result.success and self.fallback and self.objective == "efficiency":
+                # measured: a cold efficiency solve that fails from the Fourier guess
+                # (500 iterations) converges from the effectiveness optimum in ~80
+                retry = self._warmed_up(k, result.solve_time, result.iterations,
+                                        "effectiveness optimum, after a failed cold start")
+                if retry.success:
+                    result = retry
+        self._cold_cache = (k.tobytes(), result)
         return result
+
+    def cached_cold_solve(self, k):
+        """The last cold solve's result if it was for exactly these coefficients.
+
+        A cold solve is deterministic, so asking again (the efficiency warm-up after
+        the effectiveness component of the same design) costs nothing.
+        """
+        cache = getattr(self, "_cold_cache", None)
+        key = coefficient_vector(k).tobytes()
+        return cache[1] if cache is not None and cache[0] == key else None
 
     def _warmed_up(self, k, elapsed, iterations, source):
         fast = get_optimizer(self.mission, "effectiveness", **self._shared_options)
-        first = fast.solve(k)
-        # the warm-up is part of this solve's cost
-        elapsed, iterations = elapsed + first.solve_time, iterations + first.iterations
+        first = fast.cached_cold_solve(k)
+        if first is None:
+            first = fast.solve(k)
+            # the warm-up is part of this solve's cost
+            elapsed, iterations = elapsed + first.solve_time, iterations + first.iterations
         guess = (Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
                  if first.success else self.initial_guess(k))
         return self._solve_from(k, guess, elapsed, iterations)
