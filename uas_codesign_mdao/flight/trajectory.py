@@ -31,6 +31,8 @@ coefficients as NLP parameters:
   options.
 """
 
+import dataclasses
+import inspect
 import time
 from dataclasses import dataclass, field
 
@@ -214,9 +216,8 @@ class TrajectoryOptimizer:
         of the limit's range, checked on ``check_points`` points; beyond it the margin
         is tightened and the problem re-solved, up to ``max_refinements`` times.
     fallback : bool
-        Efficiency only: when a cold solve from the Fourier guess fails, retry from
-        the effectiveness optimum (default). Measured on a design of the co-design's
-        DoE: 500 iterations without convergence cold, 83 to the optimum warmed up.
+        When a cold solve fails, retry from the Fourier guess flown 25 % slower, and
+        for efficiency from the effectiveness optimum (default; see ``_fall_back``).
     derivatives : {'structured', 'casadi'}
         How IPOPT's constraint Jacobian and Lagrangian Hessian are evaluated (lifted
         NLP only): 'structured' (default) assembles them from one compiled grid-point
@@ -723,15 +724,37 @@ class TrajectoryOptimizer:
             result = self._warmed_up(k, 0.0, 0, "effectiveness optimum")
         else:
             result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
-            if not result.success and self.fallback and self.objective == "efficiency":
-                # measured: a cold efficiency solve that fails from the Fourier guess
-                # (500 iterations) converges from the effectiveness optimum in ~80
-                retry = self._warmed_up(k, result.solve_time, result.iterations,
-                                        "effectiveness optimum, after a failed cold start")
-                if retry.success:
-                    result = retry
+        if not result.success and self.fallback:
+            result = self._fall_back(k, result)
         self._cold_cache = (k.tobytes(), result)
         return result
+
+    def _fall_back(self, k, failed):
+        """Second chances after a failed cold start; the first success, else the failure.
+
+        Measured on designs of the co-design's DoE and infill: an effectiveness solve
+        that wandered for 435 iterations from the Fourier guess converged in 30 from
+        the same guess flown 25 % slower; an efficiency solve that failed in 500
+        converged in 83 from the effectiveness optimum.
+        """
+        elapsed, iterations = failed.solve_time, failed.iterations
+        base = self.initial_guess(k)
+        slower = dataclasses.replace(base, flight_time=1.25 * base.flight_time,
+                                     source=f"{base.source}, 1.25 x flight time, after a "
+                                            "failed cold start")
+        retry = self._solve_from(k, slower, elapsed, iterations)
+        if retry.success:
+            return retry
+        elapsed, iterations = retry.solve_time, retry.iterations
+        if self.objective == "efficiency" and not self.warmup:
+            retry = self._warmed_up(k, elapsed, iterations,
+                                    "effectiveness optimum, after a failed cold start")
+            if retry.success:
+                return retry
+            elapsed, iterations = retry.solve_time, retry.iterations
+        failed.solve_time, failed.iterations = elapsed, iterations
+        failed.message = f"{failed.message} (and from every fallback start)"
+        return failed
 
     def cached_cold_solve(self, k):
         """The last cold solve's result if it was for exactly these coefficients.
@@ -982,7 +1005,15 @@ _OPTIMIZERS = {}
 def get_optimizer(mission=None, objective="efficiency", **options):
     """A cached TrajectoryOptimizer (the NLP is built once per settings per process)."""
     m = load_mission(mission)
-    key = (m, objective, tuple(sorted((k, repr(v)) for k, v in options.items())))
+    # options equal to their defaults do not make another optimizer
+    defaults = {name: p.default for name, p in
+                inspect.signature(TrajectoryOptimizer.__init__).parameters.items()}
+    unknown = set(options) - set(defaults)
+    if unknown:
+        raise TypeError(f"unknown TrajectoryOptimizer options {sorted(unknown)}")
+    full = {name: options.get(name, default) for name, default in defaults.items()
+            if name not in ("self", "mission", "objective")}
+    key = (m, objective, tuple(sorted((k, repr(v)) for k, v in full.items())))
     if key not in _OPTIMIZERS:
         _OPTIMIZERS[key] = TrajectoryOptimizer(m, objective, **options)
     return _OPTIMIZERS[key]
