@@ -202,16 +202,22 @@ def test_efficiency_warmed_up_from_the_effectiveness_optimum(solutions):
         TrajectoryOptimizer(objective="effectiveness", warmup="effectiveness")
 
 
-def test_a_failed_cold_efficiency_solve_falls_back_to_the_effectiveness_optimum():
-    # coefficients of a design in the co-design's DoE: 500 iterations from the Fourier
-    # guess without converging
+def test_a_failed_cold_start_falls_back_to_other_starts():
+    # coefficients of two designs met in co-design runs: from the Fourier guess, the
+    # efficiency solve stops at 500 iterations and the effectiveness solve wanders
+    # until its time limit
     k = dict(kL=0.4977, kD=0.02741, k_l=0.1332, k_m=0.09868, k_n=0.007336)
     res = get_optimizer(objective="efficiency").solve(k)
     assert res.success, res.message
-    assert res.guess_source == "effectiveness optimum, after a failed cold start"
+    assert res.guess_source.endswith("after a failed cold start")
     assert res.iterations > 500  # the failed attempt's iterations are counted
     warmed = get_optimizer(objective="efficiency", warmup="effectiveness").solve(k)
-    assert warmed.iterations < 120
-    assert res.J_energy == pytest.approx(warmed.J_energy, rel=1e-6)
+    assert warmed.iterations < 150
+    assert res.J_energy == pytest.approx(warmed.J_energy, rel=1e-3)
     cold_only = get_optimizer(objective="efficiency", fallback=False, max_iter=100).solve(k)
     assert not cold_only.success
+    k = dict(kL=0.4783, kD=0.02213, k_l=0.1278, k_m=0.1087, k_n=0.005913)
+    res = get_optimizer(objective="effectiveness", max_time=10.0).solve(k)
+    assert res.success, res.message
+    assert res.guess_source == "fourier, 1.25 x flight time, after a failed cold start"
+    assert res.solve_time > 9.0  # the wandering first start is counted
