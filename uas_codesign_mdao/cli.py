@@ -279,7 +279,11 @@ def build_parser():
         prog="uas-codesign",
         description=("Multi-objective co-design of a tailless blended-wing-body UAS "
                      "(Wauters, Lefebvre, Crevecoeur): airframe and trajectory optimized "
-                     "together."))
+                     "together."),
+        epilog=("The main job: 'uas-codesign run' (the paper's budget, about 10 min) or "
+                "'uas-codesign run --initial 8 --infill 4' (a minute); then look in "
+                "codesign_run/ (summary.json, table1.md, *.png). 'uas-codesign COMMAND "
+                "--help' for a command's options."))
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     p = sub.add_parser("designs", help="analyse the paper's four named designs (table)",
