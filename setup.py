@@ -3,7 +3,7 @@
 from setuptools import find_packages, setup
 
 EXTRAS = {
-    "test": ["pytest>=7", "hypothesis>=6"],
+    "test": ["pytest>=7", "pytest-xdist>=3", "hypothesis>=6"],
     "avl": ["optvl>=2.5"],
     "xdsm": ["pyxdsm>=2.3"],
 }

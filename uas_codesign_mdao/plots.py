@@ -57,8 +57,10 @@ def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=N
     if default is not None:
         ax.scatter([default[0]], [default[1]], marker="*", s=220, color="tab:purple",
                    zorder=5, label="default design")
-    for name, point in (chosen or {}).items():
-        ax.annotate(name, point, textcoords="offset points", xytext=(6, 6), fontsize=9)
+    for i, (name, point) in enumerate((chosen or {}).items()):
+        # stacked labels: the chosen designs can nearly coincide
+        ax.annotate(name, point, textcoords="offset points", xytext=(14, 8 + 12 * i),
+                    fontsize=8, arrowprops=dict(arrowstyle="-", lw=0.5, color="0.4"))
     ax.set_xlabel(labels[0])
     ax.set_ylabel(labels[1])
     ax.set_title("Pareto front: efficiency vs effectiveness")
