@@ -51,9 +51,12 @@ def _trajectories(model, mission, trajectory_options):
     # effectiveness first: the efficiency solve then starts from its optimum (cached)
     for objective in ("effectiveness", "efficiency"):
         options = dict(trajectory_options or {})
-        # a normal solve takes 0.3-3 s; a start that wanders is cut short and the
-        # fallback starts take over (TrajectoryOptimizer's fallback)
-        options.setdefault("max_time", 15.0)
+        # a normal solve takes 30-85 iterations (0.3-3 s); a start that wanders is cut
+        # at 200 and the fallback starts take over (TrajectoryOptimizer's fallback).
+        # An iteration cap, not a wall-time one, keeps runs deterministic on any
+        # machine; the time cap is only a safety net
+        options.setdefault("max_iter", 200)
+        options.setdefault("max_time", 60.0)
         if objective == "efficiency":
             # measured on the co-design DoE: 68-85 iterations from the effectiveness
             # optimum on every design, against 42-500 (and failures) from the guess
