@@ -19,7 +19,7 @@ import numpy as np
 from .aero import NAMED_DESIGNS
 from .codesign import DESIGN_UNITS, build_codesign_problem, evaluate_design
 from .drivers.ledger import write_checkpoint
-from .drivers.pareto import non_dominated
+from .drivers.pareto import hypervolume, non_dominated
 from .flight.mission import load_mission
 
 DESIGN_NAMES = tuple(DESIGN_UNITS)
@@ -171,8 +171,6 @@ def report(out, figures=True):
                   trajectory_options=settings["trajectory_options"] or None,
                   lattice=tuple(settings["lattice"]) if settings["lattice"] else None)
     default = evaluate_design(NAMED_DESIGNS["default"], **kwargs)
-    from .drivers.pareto import hypervolume
-
     ref = np.asarray(results["ref_point"], dtype=float)
     pareto = [dict(zip(DESIGN_NAMES, e["x"]), J_energy=e["F"][0], J_time=e["F"][1],
                    index=e["index"]) for e in front]

@@ -116,7 +116,7 @@ class KrigingSurrogate:
         rho = Yt - Ft @ beta
         self._sigma2 = float(rho @ rho) / n
         self._gamma = solve_triangular(C.T, rho)
-        self._beta, self._C, self._Ft, self._G = beta, C, Ft, G
+        self._beta = beta
         self._Xn, self._ym, self._ysd = Xn, ym, ysd
         # explicit inverses of the triangular factors: prediction is then two matrix
         # products per batch of candidates
