@@ -93,7 +93,11 @@ def test_recorder_round_trip_and_case_names(tmp_path):
         np.testing.assert_allclose([case["f1"][0], case["f2"][0]], entry["F"], rtol=1e-12)
     ledger = [json.loads(line) for line in (tmp_path / "ledger.jsonl").read_text().splitlines()]
     assert ledger[0]["event"] == "header"
-    assert [r["event"] for r in ledger[1:]] == ["start", "done"] * 11
+    # one start and one done record per evaluation, the start first (a batch's starts
+    # are all written before its designs run)
+    events = [(r["index"], r["event"]) for r in ledger[1:]]
+    assert sorted(events) == sorted([(i, e) for i in range(11) for e in ("start", "done")])
+    assert all(events.index((i, "start")) < events.index((i, "done")) for i in range(11))
     checkpoint = json.loads((tmp_path / "ledger.checkpoint.json").read_text())
     assert checkpoint["final"] and checkpoint["evaluations"] == 11
 

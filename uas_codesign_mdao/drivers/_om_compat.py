@@ -86,3 +86,47 @@ def values_of(driver, kind):
     get = driver.get_objective_values if kind == "objective" else driver.get_constraint_values
     return {name: np.asarray(value, dtype=float).ravel()
             for name, value in get(driver_scaling=False).items()}
+
+
+def evaluate_model(driver, read):
+    """Run the model once, unrecorded (in a worker process); never raise.
+
+    Returns
+    -------
+    (bool, str, object, ndarray, ndarray)
+        Success, message, what ``read`` returned, and copies of the model's output and
+        input vectors (for :func:`record_transferred_case` in the parent process).
+    """
+    model = problem_of(driver).model
+    ok, msg, result = True, "", None
+    try:
+        driver._run_solve_nonlinear()
+        result, problem = read()
+        if problem:
+            ok, msg = False, problem
+    except AnalysisError as exc:
+        ok, msg = False, f"AnalysisError: {exc}"
+    except Exception:  # noqa: BLE001 - a failed evaluation must not end the run
+        ok, msg = False, traceback.format_exc()
+    return ok, msg, result, model._outputs.asarray().copy(), model._inputs.asarray().copy()
+
+
+def record_transferred_case(driver, case_name, ok, msg, outputs, inputs):
+    """Record a case computed in another process: load its vectors, then record."""
+    model = problem_of(driver).model
+    model._outputs.set_val(outputs)
+    model._inputs.set_val(inputs)
+    meta = create_local_meta(case_name)
+    with RecordingDebugging(case_name, driver.iter_count, driver):
+        meta.update(success=int(ok), msg=msg)
+        driver._case_metadata = meta
+    driver.iter_count += 1
+
+
+def silence_model_recorders(problem):
+    """Detach system and solver recorders (a forked worker must not write the files)."""
+    for system in problem.model.system_iter(include_self=True, recurse=True):
+        system._rec_mgr._recorders = []
+        for solver in (system.nonlinear_solver, system.linear_solver):
+            if solver is not None:
+                solver._rec_mgr._recorders = []

@@ -114,3 +114,10 @@ def write_checkpoint(path, state):
         fh.flush()
         os.fsync(fh.fileno())
     os.replace(tmp, path)
+
+
+class LedgerView:
+    """What another MPI process's :class:`Ledger` read (rank 0 alone writes the file)."""
+
+    def __init__(self, started, done):
+        self.started, self.done = dict(started), dict(done)

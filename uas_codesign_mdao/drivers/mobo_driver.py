@@ -23,12 +23,14 @@ import time
 
 import numpy as np
 from openmdao.core.driver import Driver
+from openmdao.utils.mpi import MPI
 from scipy.special import log_ndtr
 
 from . import _om_compat as compat
+from . import evaluators
 from .acquisition import log_ehvi, log_probability_of_feasibility
 from .doe import maximin_lhs
-from .ledger import Ledger, write_checkpoint
+from .ledger import Ledger, LedgerView, write_checkpoint
 from .pareto import box_decomposition, hypervolume, non_dominated
 from .surrogate import KrigingSurrogate
 
@@ -83,6 +85,8 @@ class MultiObjectiveBayesianDriver(Driver):
         self.hv_history = []
         self.timing = []
         self.evaluations = []
+        self._problem_comm = None
+        self._color, self._n_colors = 0, 1
         self.cite = ("Multi-objective Bayesian optimization with expected hypervolume "
                      "improvement (Emmerich et al. 2006), universal Kriging by SMT "
                      "(Saves et al. 2024), GA and NSGA-II by pymoo (Blank & Deb 2020).")
@@ -98,6 +102,13 @@ class MultiObjectiveBayesianDriver(Driver):
         declare("batch_size", default=1, types=int, lower=1,
                 desc="Designs proposed per iteration (Kriging believer beyond the first)")
         declare("seed", default=0, types=int, desc="Seed of every random choice")
+        declare("workers", default=1, types=int, lower=1,
+                desc="Local worker processes (fork) evaluating a batch's designs, the DoE "
+                     "and the validations concurrently; ignored under MPI")
+        declare("procs_per_model", default=1, types=int, lower=1,
+                desc="MPI processes per model (OpenMDAO's convention): the problem's "
+                     "processes form colours of this many, each colour evaluates its share "
+                     "of every batch; inside a colour the model's ParallelGroups split")
         declare("ref_point", default=None, allow_none=True,
                 desc="Hypervolume reference point (one value per objective entry); None: "
                      "the DoE's worst value plus 10 % of its range, per objective")
@@ -148,6 +159,54 @@ class MultiObjectiveBayesianDriver(Driver):
 
     def _get_recorder_metadata(self, case_name):
         return compat.recorder_metadata(self, case_name)
+
+    # -------------------------------------------------------------------- MPI
+    def _setup_comm(self, comm):
+        """Split the problem's processes into colours of ``procs_per_model``."""
+        self._problem_comm = comm
+        self.comm = comm
+        if not MPI or comm.size == 1:
+            return comm
+        ppm = self.options["procs_per_model"]
+        if comm.size % ppm:
+            raise RuntimeError(f"{self.msginfo}: {comm.size} MPI processes cannot be split "
+                               f"into models of procs_per_model={ppm}; use a multiple of "
+                               f"{ppm} processes or another procs_per_model")
+        self._n_colors = comm.size // ppm
+        self._color = comm.rank % self._n_colors
+        self.comm = comm.Split(self._color)
+        return self.comm
+
+    def _setup_recording(self):
+        if MPI and self._problem_comm is not None and self._problem_comm.size > 1:
+            for recorder in self._rec_mgr:
+                # as DOEDriver's run_parallel: each colour's first process writes its
+                # colour's cases (cases.sql_<rank>); one colour: one file, from rank 0
+                if self._n_colors > 1:
+                    recorder.record_on_process = self.comm.rank == 0
+                else:
+                    recorder.record_on_process = self._problem_comm.rank == 0
+        super()._setup_recording()
+
+    @property
+    def _is_root(self):
+        return self._problem_comm is None or self._problem_comm.rank == 0
+
+    def _share(self, make):
+        """``make()`` on the problem's rank 0, its value (or its exception) everywhere."""
+        comm = self._problem_comm
+        if comm is None or comm.size == 1:
+            return make()
+        value, error = None, None
+        if comm.rank == 0:
+            try:
+                value = make()
+            except Exception as exc:  # noqa: BLE001 - re-raised on every rank below
+                error = exc
+        value, error = comm.bcast((value, error), root=0)
+        if error is not None:
+            raise error
+        return value
 
     # ----------------------------------------------------------------- set-up
     def _layout(self):
@@ -267,46 +326,60 @@ class MultiObjectiveBayesianDriver(Driver):
     def _design_dict(self, x):
         return {name: x[s] for name, s in self._dv_slices.items()}
 
-    def _evaluate(self, u, phase, iteration):
-        """Evaluate one design (unit cube), or take it from the resumed ledger."""
-        index = len(self.evaluations)
-        done = self._ledger.done.get(index)
-        if done is not None:
-            rec = done
-            F = np.array([np.nan if v is None else v for v in rec["F"]], dtype=float)
-            G = np.array([np.nan if v is None else v for v in rec["G"]], dtype=float)
-            u = np.asarray(self._ledger.started[index]["x"], dtype=float)
-            entry = dict(index=index, phase=rec["phase"], x=u, F=F, G=G,
-                         success=bool(rec["success"]), msg=rec["msg"], resumed=True)
-            self.evaluations.append(entry)
-            self._notify(entry)
-            return entry
-        started = self._ledger.started.get(index)
-        if started is not None:
-            # the design in flight when the previous run stopped: evaluate it again
-            u = np.asarray(started["x"], dtype=float)
-        self._ledger.append({"event": "start", "index": index, "phase": phase,
-                             "iteration": iteration, "x": u})
-        x = self._to_physical(u)
+    def _set_design(self, x):
         prob = compat.problem_of(self)
         for name, value in self._design_dict(x).items():
             prob.set_val(name, value, units=self._dv_units[name])
-        ok, msg, values = compat.run_recorded_case(self, f"{self._get_name()}_{phase}",
-                                                   self._read_responses)
+
+    def _responses_or_nan(self, ok, values):
         if ok:
-            F, G = values
-        else:
-            F, G = np.full(self._n_obj, np.nan), np.full(self._n_con, np.nan)
-        entry = dict(index=index, phase=phase, x=np.asarray(u, float), F=F, G=G,
-                     success=ok, msg=msg, resumed=False)
-        self._ledger.append({"event": "done", "index": index, "phase": phase, "F": F, "G": G,
-                             "success": ok, "msg": msg})
-        self.evaluations.append(entry)
-        self._notify(entry)
-        return entry
+            return values
+        return np.full(self._n_obj, np.nan), np.full(self._n_con, np.nan)
+
+    def _evaluate(self, units, phase, iteration):
+        """Evaluate designs (unit cube, one per row), or take them from the resumed ledger.
+
+        The designs run concurrently on the evaluator (process pool or MPI colours);
+        each gets its ledger ``start`` record before any runs and its ``done`` record as
+        soon as it finishes, so a crash loses only the evaluations in flight. Returns
+        the entries in the order given (indices consecutive).
+        """
+        base = len(self.evaluations)
+        entries, jobs = [None] * len(units), []
+        name = f"{self._get_name()}_{phase}"
+        for k, u in enumerate(units):
+            index = base + k
+            rec = self._ledger.done.get(index)
+            if rec is not None:
+                F = np.array([np.nan if v is None else v for v in rec["F"]], dtype=float)
+                G = np.array([np.nan if v is None else v for v in rec["G"]], dtype=float)
+                u = np.asarray(self._ledger.started[index]["x"], dtype=float)
+                entries[k] = dict(index=index, phase=rec["phase"], x=u, F=F, G=G,
+                                  success=bool(rec["success"]), msg=rec["msg"], resumed=True)
+                continue
+            started = self._ledger.started.get(index)
+            if started is not None:
+                # in flight when the previous run stopped: evaluate it again
+                u = np.asarray(started["x"], dtype=float)
+            entries[k] = dict(index=index, phase=phase, x=np.asarray(u, float))
+            jobs.append((index, self._to_physical(u), name))
+        if self._is_root:
+            for index, _, _ in jobs:
+                self._ledger.append({"event": "start", "index": index, "phase": phase,
+                                     "iteration": iteration, "x": entries[index - base]["x"]})
+        for (index, _, _), ok, msg, F, G in self._evaluator.run(jobs):
+            if self._is_root:
+                self._ledger.append({"event": "done", "index": index, "phase": phase,
+                                     "F": F, "G": G, "success": ok, "msg": msg})
+            entries[index - base].update(F=np.asarray(F, float), G=np.asarray(G, float),
+                                         success=bool(ok), msg=msg, resumed=False)
+        for entry in entries:
+            self.evaluations.append(entry)
+            self._notify(entry)
+        return entries
 
     def _notify(self, entry):
-        if self.options["callback"] is not None:
+        if self.options["callback"] is not None and self._is_root:
             self.options["callback"](self, entry)
 
     @property
@@ -480,19 +553,34 @@ class MultiObjectiveBayesianDriver(Driver):
         prob = compat.problem_of(self)
         path = opts["restart_from"] or opts["ledger_file"] or (
             pathlib.Path(prob.get_outputs_dir(mkdir=True)) / "mobo_ledger.jsonl")
-        self._ledger = Ledger(path, self._signature(), resume=opts["restart_from"] is not None)
         self.ledger_file = pathlib.Path(path)
         self._checkpoint = self.ledger_file.with_suffix(".checkpoint.json")
+        # rank 0 owns the ledger (and every file); the others get what it read
+        ledger = self._share(lambda: Ledger(path, self._signature(),
+                                            resume=opts["restart_from"] is not None))
+        self._ledger = ledger if self._is_root else LedgerView(ledger.started, ledger.done)
         seed = opts["seed"]
         n_models = self._n_obj + self._n_con
         self._models = [KrigingSurrogate(opts["n_start"], opts["hyper_opt"], opts["poly"],
                                          opts["corr"], seed=seed + j) for j in range(n_models)]
         self._success_model = KrigingSurrogate(opts["n_start"], opts["hyper_opt"],
                                                opts["poly"], opts["corr"], seed=seed + n_models)
+        if self._n_colors > 1 or (MPI and self._problem_comm is not None
+                                  and self._problem_comm.size > 1):
+            self._evaluator = evaluators.MPIEvaluator(self)
+        elif opts["workers"] > 1:
+            self._evaluator = evaluators.PoolEvaluator(self, opts["workers"])
+        else:
+            self._evaluator = evaluators.SerialEvaluator(self)
+        try:
+            return self._run_loop(seed)
+        finally:
+            self._evaluator.close()
 
+    def _run_loop(self, seed):
+        opts = self.options
         t0 = time.perf_counter()
-        for u in self._doe_unit:
-            self._evaluate(u, "doe", 0)
+        self._evaluate(self._doe_unit, "doe", 0)
         self.ref_point = self._derive_ref_point()
         self.hv_history.append(self._hv())
         self.timing.append(dict(iteration=0, fit=0.0, acquisition=0.0,
@@ -502,42 +590,13 @@ class MultiObjectiveBayesianDriver(Driver):
         remaining, iteration = opts["max_infill"], 0
         while remaining > 0:
             iteration += 1
-            rng = np.random.default_rng([seed, iteration])
             q = min(opts["batch_size"], remaining)
-            t_fit = time.perf_counter()
-            X, F, G, ok = self._arrays()
-            use_success = self._fit(iteration)
-            t_acq = time.perf_counter()
-            fit_time = t_acq - t_fit
-            batch = []
-            front = self._front()
-            front_F = F[front] if front.size else None
-            exclude = X.copy()
-            for b in range(q):
-                if b > 0:
-                    # Kriging believer: the proposed design's predicted means join the
-                    # data (hyperparameters kept) before the next proposal
-                    mu, _, _ = self._predict(batch[-1][None], use_success)
-                    X = np.vstack([X, batch[-1]])
-                    F = np.vstack([F, mu[:, :self._n_obj]])
-                    G = np.vstack([G, mu[:, self._n_obj:]])
-                    ok = np.append(ok, True)
-                    t_b = time.perf_counter()
-                    self._fit(1, data=(X, F, G, ok))  # iteration 1: never a full refit
-                    fit_time += time.perf_counter() - t_b
-                    feas = np.flatnonzero(self._feasible(G, ok))
-                    front_F = F[feas[non_dominated(F[feas])]] if feas.size else None
-                value = self._acquisition(front_F, use_success)
-                u = self._maximize(value, rng, exclude)
-                exclude = np.vstack([exclude, u])
-                batch.append(u)
+            batch, fit_time, acq_time = self._share(lambda: self._propose(iteration, q))
             t_eval = time.perf_counter()
-            for u in batch:
-                self._evaluate(u, "infill", iteration)
+            self._evaluate(batch, "infill", iteration)
             remaining -= q
             self.hv_history.append(self._hv())
-            self.timing.append(dict(iteration=iteration, fit=fit_time,
-                                    acquisition=t_eval - t_acq - (fit_time - (t_acq - t_fit)),
+            self.timing.append(dict(iteration=iteration, fit=fit_time, acquisition=acq_time,
                                     evaluation=time.perf_counter() - t_eval))
             self._save_checkpoint(iteration)
             self._report(iteration)
@@ -546,6 +605,45 @@ class MultiObjectiveBayesianDriver(Driver):
         self._collect()
         self._save_checkpoint(iteration + 1, final=True)
         return self.pareto["index"].size == 0
+
+    def _propose(self, iteration, q):
+        """Fit the surrogates and propose ``q`` designs (unit cube, rows).
+
+        Returns
+        -------
+        (ndarray, float, float)
+            The designs, seconds spent fitting and maximizing the acquisition.
+        """
+        rng = np.random.default_rng([self.options["seed"], iteration])
+        t_fit = time.perf_counter()
+        X, F, G, ok = self._arrays()
+        use_success = self._fit(iteration)
+        fit_time = time.perf_counter() - t_fit
+        t_acq = time.perf_counter()
+        batch = []
+        front = self._front()
+        front_F = F[front] if front.size else None
+        exclude = X.copy()
+        for b in range(q):
+            if b > 0:
+                # Kriging believer: the proposed design's predicted means join the
+                # data (hyperparameters kept) before the next proposal
+                mu, _, _ = self._predict(batch[-1][None], use_success)
+                X = np.vstack([X, batch[-1]])
+                F = np.vstack([F, mu[:, :self._n_obj]])
+                G = np.vstack([G, mu[:, self._n_obj:]])
+                ok = np.append(ok, True)
+                t_b = time.perf_counter()
+                self._fit(1, data=(X, F, G, ok))  # iteration 1: never a full refit
+                fit_time += time.perf_counter() - t_b
+                feas = np.flatnonzero(self._feasible(G, ok))
+                front_F = F[feas[non_dominated(F[feas])]] if feas.size else None
+            value = self._acquisition(front_F, use_success)
+            u = self._maximize(value, rng, exclude)
+            exclude = np.vstack([exclude, u])
+            batch.append(u)
+        acq_time = time.perf_counter() - t_acq - (fit_time - (t_acq - t_fit))
+        return np.array(batch), fit_time, acq_time
 
     def _report(self, iteration):
         if self.options["verbose"]:
@@ -556,6 +654,8 @@ class MultiObjectiveBayesianDriver(Driver):
                   flush=True)
 
     def _save_checkpoint(self, iteration, final=False):
+        if not self._is_root:
+            return
         write_checkpoint(self._checkpoint, {
             "iteration": iteration, "final": final, "evaluations": len(self.evaluations),
             "ref_point": self.ref_point, "hv_history": self.hv_history, "timing": self.timing,
@@ -563,6 +663,24 @@ class MultiObjectiveBayesianDriver(Driver):
 
     def _predict_and_validate(self, iteration):
         """NSGA-II on the surrogate means; evaluate a spread of the predicted front."""
+        self.predicted_front, chosen = self._share(lambda: self._predict_front(iteration))
+        t0 = time.perf_counter()
+        entries = self._evaluate(chosen, "validation", iteration) if len(chosen) else []
+        if entries:
+            X, F, G, ok = self._arrays(entries)
+            self.validated_front = {
+                "X": self._split_x(self._to_physical(X)), "F": self._split_f(F),
+                "success": ok, "feasible": self._feasible(G, ok),
+                "index": np.array([e["index"] for e in entries])}
+        else:
+            self.validated_front = {"X": {}, "F": {}, "success": np.zeros(0, bool),
+                                    "feasible": np.zeros(0, bool), "index": np.zeros(0, int)}
+        self.hv_history.append(self._hv())
+        self.timing.append(dict(iteration=iteration, fit=0.0, acquisition=0.0,
+                                evaluation=time.perf_counter() - t0))
+
+    def _predict_front(self, iteration):
+        """NSGA-II on the surrogate means: the predicted front and the designs to validate."""
         from pymoo.algorithms.moo.nsga2 import NSGA2
         from pymoo.core.problem import Problem
         from pymoo.optimize import minimize
@@ -591,32 +709,15 @@ class MultiObjectiveBayesianDriver(Driver):
                        ("n_gen", opts["front_generations"]), seed=int(rng.integers(2 ** 31)),
                        verbose=False)
         if res.X is None:
-            self.predicted_front = {"X": {}, "F": {}}
-            chosen = np.zeros((0, dim))
-        else:
-            U = np.atleast_2d(res.X)
-            Fp = np.atleast_2d(res.F)
-            order = np.argsort(Fp[:, 0])
-            U, Fp = U[order], Fp[order]
-            self.predicted_front = {"X": self._split_x(self._to_physical(U)),
-                                    "F": self._split_f(Fp), "unit": U}
-            n = min(opts["n_validate"], len(U))
-            pick = np.unique(np.round(np.linspace(0, len(U) - 1, n)).astype(int)) if n else []
-            chosen = U[pick]
-        t0 = time.perf_counter()
-        entries = [self._evaluate(u, "validation", iteration) for u in chosen]
-        if entries:
-            X, F, G, ok = self._arrays(entries)
-            self.validated_front = {
-                "X": self._split_x(self._to_physical(X)), "F": self._split_f(F),
-                "success": ok, "feasible": self._feasible(G, ok),
-                "index": np.array([e["index"] for e in entries])}
-        else:
-            self.validated_front = {"X": {}, "F": {}, "success": np.zeros(0, bool),
-                                    "feasible": np.zeros(0, bool), "index": np.zeros(0, int)}
-        self.hv_history.append(self._hv())
-        self.timing.append(dict(iteration=iteration, fit=0.0, acquisition=0.0,
-                                evaluation=time.perf_counter() - t0))
+            return {"X": {}, "F": {}}, np.zeros((0, dim))
+        U = np.atleast_2d(res.X)
+        Fp = np.atleast_2d(res.F)
+        order = np.argsort(Fp[:, 0])
+        U, Fp = U[order], Fp[order]
+        predicted = {"X": self._split_x(self._to_physical(U)), "F": self._split_f(Fp), "unit": U}
+        n = min(opts["n_validate"], len(U))
+        pick = np.unique(np.round(np.linspace(0, len(U) - 1, n)).astype(int)) if n else []
+        return predicted, U[pick]
 
     def _split_x(self, X):
         return {name: X[:, s] for name, s in self._dv_slices.items()}

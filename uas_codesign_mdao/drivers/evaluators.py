@@ -1,0 +1,171 @@
+"""How the driver evaluates a batch of designs: in process, in a local process pool, or
+over MPI colours.
+
+All three take a list of jobs ``(index, x, case_name)`` (``x`` in physical units) and
+yield ``(job, ok, msg, F, G)`` as evaluations finish, every one recorded as a driver
+case. The driver writes the ledger and keeps the evaluations in index order, so the
+results do not depend on which evaluator ran them, nor on the order they finished in.
+
+* :class:`SerialEvaluator`: the model in this process.
+* :class:`PoolEvaluator`: ``workers`` forked processes, each with its own copy of the
+  set-up problem (fork shares it without pickling the model). A worker evaluates
+  unrecorded and sends back the outputs and the model's vectors; the parent loads them
+  into its model and records the case, so there is one case file, written by one
+  process. A worker that dies (segfault, OOM killer) breaks the pool: its unfinished
+  designs are retried one at a time in a fresh pool, and the one that kills its worker
+  again is recorded as failed.
+* :class:`MPIEvaluator`: OpenMDAO's convention for parallel cases (DOEDriver's
+  ``run_parallel``): the problem's processes are split into colours of
+  ``procs_per_model`` processes, colour ``c`` evaluates the jobs ``c, c + n_colours,
+  ...`` and records them in its own case file (``cases.sql_<rank>``, OpenMDAO's
+  parallel recording), and the results are all-gathered.
+"""
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+
+import numpy as np
+
+from . import _om_compat as compat
+
+_WORKER_DRIVER = None  # the driver a forked worker evaluates with
+
+
+class SerialEvaluator:
+    """Evaluate in this process, one design after the other."""
+
+    parallel = 1
+
+    def __init__(self, driver):
+        self.driver = driver
+
+    def run(self, jobs):
+        """Evaluate ``jobs``; yield ``(job, ok, msg, F, G)`` as each finishes."""
+        driver = self.driver
+        for job in jobs:
+            driver._set_design(job[1])
+            ok, msg, values = compat.run_recorded_case(driver, job[2], driver._read_responses)
+            yield (job, ok, msg) + driver._responses_or_nan(ok, values)
+
+    def close(self):
+        """Nothing to release."""
+
+
+def _work(x):
+    driver = _WORKER_DRIVER
+    driver._set_design(x)
+    return compat.evaluate_model(driver, driver._read_responses)
+
+
+def _init_worker():
+    # one BLAS thread per worker: the workers already fill the cores
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1)
+    compat.silence_model_recorders(compat.problem_of(_WORKER_DRIVER))
+
+
+class PoolEvaluator:
+    """Evaluate in ``workers`` forked processes (Linux, macOS with fork).
+
+    Parameters
+    ----------
+    driver : MultiObjectiveBayesianDriver
+    workers : int
+    """
+
+    def __init__(self, driver, workers):
+        if "fork" not in multiprocessing.get_all_start_methods():
+            raise RuntimeError(f"{driver.msginfo}: workers > 1 needs the 'fork' start method "
+                               "(not available on this platform); use MPI instead")
+        self.driver = driver
+        self.parallel = int(workers)
+        self._pool = None
+
+    def _executor(self, workers):
+        global _WORKER_DRIVER
+        _WORKER_DRIVER = self.driver
+        return cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
+                                      initializer=_init_worker)
+
+    def _finish(self, job, result):
+        driver = self.driver
+        ok, msg, values, outputs, inputs = result
+        compat.record_transferred_case(driver, job[2], ok, msg, outputs, inputs)
+        return (job, ok, msg) + driver._responses_or_nan(ok, values)
+
+    def run(self, jobs):
+        """Evaluate ``jobs`` concurrently; yield ``(job, ok, msg, F, G)`` as each finishes."""
+        if self._pool is None:
+            self._pool = self._executor(self.parallel)
+        futures = {self._pool.submit(_work, job[1]): job for job in jobs}
+        unfinished = []
+        for future in cf.as_completed(futures):
+            try:
+                result = future.result()
+            except cf.process.BrokenProcessPool:
+                unfinished.append(futures[future])
+                continue
+            yield self._finish(futures[future], result)
+        if unfinished:
+            # a worker died: find which design kills it, one design per fresh pool
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+            for job in sorted(unfinished):
+                with self._executor(1) as solo:
+                    try:
+                        result = solo.submit(_work, job[1]).result()
+                    except cf.process.BrokenProcessPool as exc:
+                        msg = f"the worker process evaluating this design died ({exc})"
+                        driver = self.driver
+                        yield (job, False, msg) + driver._responses_or_nan(False, None)
+                        continue
+                yield self._finish(job, result)
+
+    def close(self):
+        """Shut the worker processes down."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+
+class MPIEvaluator:
+    """Evaluate over the driver's MPI colours (``procs_per_model`` processes each)."""
+
+    def __init__(self, driver):
+        self.driver = driver
+        self.comm = driver._problem_comm
+        self.parallel = driver._n_colors
+
+    def run(self, jobs):
+        """Evaluate this colour's share of ``jobs``, gather all; yield in index order."""
+        driver = self.driver
+        mine = []
+        for k, job in enumerate(jobs):
+            if k % self.parallel == driver._color:
+                driver._set_design(job[1])
+                ok, msg, values = compat.run_recorded_case(driver, job[2],
+                                                           driver._read_responses)
+                F, G = driver._responses_or_nan(ok, values)
+                mine.append((job[0], ok, msg, F, G))
+        # every process of a colour holds the same values; its first one reports them
+        report = mine if driver.comm.rank == 0 else []
+        gathered = {}
+        for part in self.comm.allgather(report):
+            for index, ok, msg, F, G in part:
+                gathered[index] = (ok, msg, F, G)
+        for job in jobs:
+            ok, msg, F, G = gathered[job[0]]
+            yield job, ok, msg, np.asarray(F), np.asarray(G)
+
+    def close(self):
+        """Nothing to release."""
+
+
+def cpu_count():
+    """Cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
