@@ -155,6 +155,11 @@ def cmd_aero(args):
 
 
 def _study_summary(summary, out):
+    from .drivers.evaluators import world_comm
+
+    comm = world_comm()
+    if comm is not None and comm.rank != 0:
+        return  # under mpirun: rank 0 speaks
     d = summary["default"]
     print(f"\n{summary['n_evaluations']} evaluations ({summary['n_failed']} failed, "
           f"{summary['n_infeasible']} unstable), {summary['wall_time_s'] / 60:.1f} min; "
@@ -176,12 +181,31 @@ def cmd_run(args):
     """
     from .study import run
 
+    batch = args.batch if args.batch is not None else _parallel_evaluations(args)
     summary = run(args.out, n_initial=args.initial, max_infill=args.infill, seed=args.seed,
                   coefficient_model=args.coefficient_model, calibration=args.calibration,
-                  mission=args.mission, n_validate=args.validate,
-                  progress=not args.quiet, figures=not args.no_figures)
+                  mission=args.mission, n_validate=args.validate, batch_size=batch,
+                  progress=not args.quiet, figures=not args.no_figures,
+                  workers=args.workers, procs_per_model=args.procs_per_model)
     _study_summary(summary, args.out)
     return 0
+
+
+def _parallel_evaluations(args):
+    """Designs evaluated at once: --workers, or the MPI colours under mpirun."""
+    from .drivers.evaluators import world_comm
+
+    comm = world_comm()
+    if comm is None:
+        return args.workers
+    return max(1, comm.size // args.procs_per_model)
+
+
+def _check_parallel_args(args):
+    for name in ("workers", "procs_per_model", "batch"):
+        value = getattr(args, name, None)
+        if value is not None and value < 1:
+            raise ValueError(f"--{name.replace('_', '-')} must be >= 1; got {value}")
 
 
 def cmd_resume(args):
@@ -191,7 +215,8 @@ def cmd_resume(args):
     """
     from .study import resume
 
-    summary = resume(args.dir, progress=not args.quiet, figures=not args.no_figures)
+    summary = resume(args.dir, progress=not args.quiet, figures=not args.no_figures,
+                     workers=args.workers, procs_per_model=args.procs_per_model)
     _study_summary(summary, args.dir)
     return 0
 
@@ -314,6 +339,12 @@ def build_parser():
     def study_args(p):
         p.add_argument("--quiet", action="store_true", help="no progress bar")
         p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+        p.add_argument("--workers", type=int, default=1,
+                       help="local processes evaluating designs concurrently (default 1; "
+                            "ignored under mpirun)")
+        p.add_argument("--procs-per-model", type=int, default=1,
+                       help="under mpirun: processes per model; 2 runs the two trajectory "
+                            "optimizations of a design on separate ranks (default 1)")
 
     def model_args(p):
         p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper",
@@ -332,6 +363,9 @@ def build_parser():
                    help="predicted-front designs evaluated at the end (default 5)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--out", default="codesign_run", help="output folder (default codesign_run)")
+    p.add_argument("--batch", type=int, default=None,
+                   help="designs proposed per iteration (Kriging believer); default: as "
+                        "many as are evaluated at once (--workers, or the MPI colours)")
     model_args(p)
     study_args(p)
     p.set_defaults(func=cmd_run)
@@ -377,6 +411,7 @@ def main(argv=None):
         parser.print_help()
         return 0
     try:
+        _check_parallel_args(args)
         return args.func(args)
     except (ValueError, ImportError, NotImplementedError, StudyError, MissionError,
             LedgerError) as exc:

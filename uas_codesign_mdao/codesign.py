@@ -178,7 +178,10 @@ def evaluate_design(design, mission=None, coefficient_model="paper", calibration
         ``'effectiveness_result'``); ``success`` False (with ``message``) when a
         trajectory optimization failed.
     """
-    prob = om.Problem(reports=False)
+    # one process's problem even under mpirun (a report runs on rank 0 alone)
+    from openmdao.utils.mpi import MPI
+
+    prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
     _aero(prob, coefficient_model, calibration, lattice)
     par = _trajectories(prob.model, mission, trajectory_options)
     prob.setup()

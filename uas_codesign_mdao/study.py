@@ -4,13 +4,19 @@ The output folder holds:
 
 * ``settings.json``: the study's settings (a resume reuses them);
 * ``ledger.jsonl`` and ``ledger.checkpoint.json``: the driver's evaluation ledger;
-* ``cases.sql`` (``cases_resume<N>.sql`` for resumed parts): OpenMDAO case databases;
+* ``cases.sql`` (``cases_resume<N>.sql`` for resumed parts): OpenMDAO case databases
+  (under MPI with several colours, OpenMDAO's parallel files ``cases.sql_<rank>`` and
+  ``cases.sql_meta``);
 * ``driver.json``: the driver's results (fronts, hypervolume history, timing);
 * ``summary.json``, ``table1.md`` and the PNG figures, rebuilt by :func:`report`.
+
+Under ``mpirun`` every process runs the same call; rank 0 alone checks and writes the
+folder, and the others get its result (or its error).
 """
 
 import json
 import pathlib
+import re
 import sys
 import time
 
@@ -18,6 +24,7 @@ import numpy as np
 
 from .aero import NAMED_DESIGNS
 from .codesign import DESIGN_UNITS, build_codesign_problem, evaluate_design
+from .drivers.evaluators import root_first, world_comm
 from .drivers.ledger import write_checkpoint
 from .drivers.pareto import hypervolume, non_dominated
 from .flight.mission import load_mission
@@ -36,51 +43,80 @@ def _settings_path(out):
 
 def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
         calibration=None, mission=None, n_validate=5, batch_size=1, driver_options=None,
-        trajectory_options=None, lattice=None, progress=True, figures=True):
-    """Run a co-design study into folder ``out`` (created; must not hold a study)."""
+        trajectory_options=None, lattice=None, progress=True, figures=True, workers=1,
+        procs_per_model=1):
+    """Run a co-design study into folder ``out`` (created; must not hold a study).
+
+    ``workers`` (local processes) and ``procs_per_model`` (MPI) say how designs are
+    evaluated, not what is computed: they are not settings of the study, and a resume
+    may use others. ``batch_size`` is a setting (it changes the designs proposed).
+    """
     out = pathlib.Path(out)
-    if _settings_path(out).exists():
-        raise StudyError(f"{str(out)!r} already holds a study: use 'resume' or another --out")
-    if mission is not None:
-        load_mission(mission)  # a bad mission file fails here, before any work
-        mission = str(pathlib.Path(mission).resolve())
-    settings = dict(n_initial=n_initial, max_infill=max_infill, seed=seed,
-                    coefficient_model=coefficient_model, calibration=calibration,
-                    mission=mission, n_validate=n_validate, batch_size=batch_size,
-                    driver_options=driver_options or {},
-                    trajectory_options=trajectory_options or {},
-                    lattice=list(lattice) if lattice else None)
-    out.mkdir(parents=True, exist_ok=True)
-    write_checkpoint(_settings_path(out), settings)
-    return _execute(out, settings, resume=False, progress=progress, figures=figures)
+
+    def prepare():
+        if _settings_path(out).exists():
+            raise StudyError(f"{str(out)!r} already holds a study: use 'resume' or another "
+                             "--out")
+        path = mission
+        if path is not None:
+            load_mission(path)  # a bad mission file fails here, before any work
+            path = str(pathlib.Path(path).resolve())
+        settings = dict(n_initial=n_initial, max_infill=max_infill, seed=seed,
+                        coefficient_model=coefficient_model, calibration=calibration,
+                        mission=path, n_validate=n_validate, batch_size=batch_size,
+                        driver_options=driver_options or {},
+                        trajectory_options=trajectory_options or {},
+                        lattice=list(lattice) if lattice else None)
+        out.mkdir(parents=True, exist_ok=True)
+        write_checkpoint(_settings_path(out), settings)
+        return settings
+
+    settings = root_first(world_comm(), prepare)
+    return _execute(out, settings, resume=False, progress=progress, figures=figures,
+                    workers=workers, procs_per_model=procs_per_model)
 
 
-def resume(out, progress=True, figures=True):
+def resume(out, progress=True, figures=True, workers=1, procs_per_model=1):
     """Continue a crashed or interrupted study in folder ``out``."""
     out = pathlib.Path(out)
-    try:
-        settings = json.loads(_settings_path(out).read_text())
-    except OSError:
-        raise StudyError(f"{str(out)!r} holds no study (no settings.json)") from None
-    if not (out / "ledger.jsonl").exists():
-        raise StudyError(f"{str(out)!r} holds no ledger.jsonl: nothing to resume")
-    return _execute(out, settings, resume=True, progress=progress, figures=figures)
+
+    def read():
+        try:
+            settings = json.loads(_settings_path(out).read_text())
+        except OSError:
+            raise StudyError(f"{str(out)!r} holds no study (no settings.json)") from None
+        except json.JSONDecodeError as exc:
+            raise StudyError(f"{str(_settings_path(out))!r} is corrupt ({exc})") from None
+        if not (out / "ledger.jsonl").exists():
+            raise StudyError(f"{str(out)!r} holds no ledger.jsonl: nothing to resume")
+        return settings
+
+    settings = root_first(world_comm(), read)
+    return _execute(out, settings, resume=True, progress=progress, figures=figures,
+                    workers=workers, procs_per_model=procs_per_model)
 
 
-def _execute(out, settings, resume, progress, figures):
+def _resume_part(out):
+    parts = [int(m.group(1)) for p in out.glob("cases_resume*.sql*")
+             if (m := re.match(r"cases_resume(\d+)\.sql", p.name))]
+    return 1 + max(parts, default=0)
+
+
+def _execute(out, settings, resume, progress, figures, workers, procs_per_model):
+    comm = world_comm()
     ledger = out / "ledger.jsonl"
     options = dict(settings["driver_options"])
     options.update(n_initial=settings["n_initial"], max_infill=settings["max_infill"],
                    seed=settings["seed"], n_validate=settings["n_validate"],
-                   batch_size=settings["batch_size"])
+                   batch_size=settings["batch_size"], workers=workers,
+                   procs_per_model=procs_per_model)
     if resume:
         options["restart_from"] = str(ledger)
-        part = 1 + len(list(out.glob("cases_resume*.sql")))
-        cases = out / f"cases_resume{part}.sql"
+        cases = out / f"cases_resume{root_first(comm, lambda: _resume_part(out))}.sql"
     else:
         options["ledger_file"] = str(ledger)
         cases = out / "cases.sql"
-    bar = ProgressBar() if progress else None
+    bar = ProgressBar() if progress and (comm is None or comm.rank == 0) else None
     if bar is not None:
         options["callback"] = bar
     prob = build_codesign_problem(
@@ -94,7 +130,10 @@ def _execute(out, settings, resume, progress, figures):
     wall = time.perf_counter() - t0
     if bar is not None:
         bar.close()
-    driver = prob.driver
+    return root_first(comm, lambda: _finish(out, prob.driver, wall, resume, figures))
+
+
+def _finish(out, driver, wall, resume, figures):
     previous = _load_json(out / "driver.json") or {}
     results = {
         "wall_time_s": wall + (previous.get("wall_time_s", 0.0) if resume else 0.0),
@@ -106,7 +145,7 @@ def _execute(out, settings, resume, progress, figures):
         "evaluations": [dict(index=e["index"], phase=e["phase"],
                              x=driver._to_physical(e["x"]), F=e["F"], G=e["G"],
                              success=e["success"], msg=e["msg"]) for e in driver.evaluations],
-        "case_files": sorted(p.name for p in out.glob("cases*.sql")),
+        "case_files": sorted(p.name for p in out.glob("cases*.sql*")),
     }
     write_checkpoint(out / "driver.json", results)
     return report(out, figures=figures)

@@ -169,3 +169,33 @@ def cpu_count():
         return len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not Linux
         return os.cpu_count() or 1
+
+
+def world_comm():
+    """MPI's COMM_WORLD when running under mpirun with more than one process, else None."""
+    from openmdao.utils.mpi import MPI
+
+    if MPI is not None and MPI.COMM_WORLD.size > 1:
+        return MPI.COMM_WORLD
+    return None
+
+
+def root_first(comm, make):
+    """``make()`` on rank 0 of ``comm``, its value (or its exception) on every rank.
+
+    With ``comm`` None (no MPI) it is just ``make()``. Files are written by rank 0
+    alone this way, and an error there (bad input, a used folder) stops every rank
+    with the same message instead of leaving the others waiting.
+    """
+    if comm is None or comm.size == 1:
+        return make()
+    value, error = None, None
+    if comm.rank == 0:
+        try:
+            value = make()
+        except Exception as exc:  # noqa: BLE001 - re-raised on every rank below
+            error = exc
+    value, error = comm.bcast((value, error), root=0)
+    if error is not None:
+        raise error
+    return value

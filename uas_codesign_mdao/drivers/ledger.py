@@ -63,6 +63,8 @@ class Ledger:
             lines = self.path.read_text().splitlines()
         except OSError as exc:
             raise LedgerError(f"cannot read ledger {str(self.path)!r}: {exc.strerror}") from None
+        except UnicodeDecodeError:
+            raise LedgerError(f"ledger {str(self.path)!r} is not text (corrupted?)") from None
         records = []
         for number, line in enumerate(lines, 1):
             try:
@@ -71,7 +73,8 @@ class Ledger:
                 if number == len(lines):
                     break  # a torn last line from the crash: ignore it
                 raise LedgerError(f"ledger {str(self.path)!r} line {number} is corrupt") from None
-        if not records or records[0].get("event") != "header":
+        if not records or not isinstance(records[0], dict) or records[0].get(
+                "event") != "header" or "signature" not in records[0]:
             raise LedgerError(f"{str(self.path)!r} is not a driver ledger (no header)")
         theirs = records[0]["signature"]
         if theirs != self.signature:
@@ -79,17 +82,44 @@ class Ledger:
                           if theirs.get(k) != self.signature.get(k))
             raise LedgerError(f"restart_from {str(self.path)!r}: the ledger belongs to a "
                               f"different problem or settings (differs in: {', '.join(diff)})")
-        for rec in records[1:]:
-            if rec["event"] == "start":
-                self.started[rec["index"]] = rec
-            elif rec["event"] == "done":
-                self.done[rec["index"]] = rec
+        self._check_records(records[1:])
         # continue appending after the last complete line
         with open(self.path, "w") as fh:
             for rec in records:
                 fh.write(json.dumps(rec) + "\n")
             fh.flush()
             os.fsync(fh.fileno())
+
+    def _check_records(self, records):
+        """Accept only a ledger this driver could have written; fill started and done."""
+        where = f"ledger {str(self.path)!r}"
+        for number, rec in enumerate(records, 2):
+            event = rec.get("event") if isinstance(rec, dict) else None
+            needed = {"start": ("index", "phase", "x"),
+                      "done": ("index", "phase", "F", "G", "success", "msg")}.get(event)
+            if needed is None or any(key not in rec for key in needed):
+                raise LedgerError(f"{where} line {number} is not a start or done record "
+                                  "(edited or corrupted?)")
+            index = rec["index"]
+            if not isinstance(index, int) or index < 0:
+                raise LedgerError(f"{where} line {number}: bad evaluation index {index!r}")
+            if event == "start":
+                if index in self.started:
+                    raise LedgerError(f"{where} line {number}: evaluation {index} started "
+                                      "twice")
+                if index != len(self.started):
+                    raise LedgerError(f"{where} line {number}: evaluation {index} starts "
+                                      f"after {len(self.started)} evaluations (records "
+                                      "missing)")
+                self.started[index] = rec
+            else:
+                if index not in self.started:
+                    raise LedgerError(f"{where} line {number}: evaluation {index} finished "
+                                      "but never started")
+                if index in self.done:
+                    raise LedgerError(f"{where} line {number}: evaluation {index} finished "
+                                      "twice")
+                self.done[index] = rec
 
     @staticmethod
     def _write(fh, record):

@@ -18,6 +18,7 @@ name says ``doe``, ``infill`` or ``validation``) and a pair of records in an
 append-only, fsync'ed ledger; ``restart_from`` continues a crashed run from it.
 """
 
+import json
 import pathlib
 import time
 
@@ -30,11 +31,18 @@ from . import _om_compat as compat
 from . import evaluators
 from .acquisition import log_ehvi, log_probability_of_feasibility
 from .doe import maximin_lhs
-from .ledger import Ledger, LedgerView, write_checkpoint
+from .ledger import Ledger, LedgerError, LedgerView, write_checkpoint
 from .pareto import box_decomposition, hypervolume, non_dominated
 from .surrogate import KrigingSurrogate
 
 PHASES = ("doe", "infill", "validation")
+
+
+def _read_json(path):
+    try:
+        return json.loads(pathlib.Path(path).read_text())
+    except (OSError, ValueError):
+        return None
 
 
 class MultiObjectiveBayesianDriver(Driver):
@@ -194,19 +202,7 @@ class MultiObjectiveBayesianDriver(Driver):
 
     def _share(self, make):
         """``make()`` on the problem's rank 0, its value (or its exception) everywhere."""
-        comm = self._problem_comm
-        if comm is None or comm.size == 1:
-            return make()
-        value, error = None, None
-        if comm.rank == 0:
-            try:
-                value = make()
-            except Exception as exc:  # noqa: BLE001 - re-raised on every rank below
-                error = exc
-        value, error = comm.bcast((value, error), root=0)
-        if error is not None:
-            raise error
-        return value
+        return evaluators.root_first(self._problem_comm, make)
 
     # ----------------------------------------------------------------- set-up
     def _layout(self):
@@ -325,6 +321,27 @@ class MultiObjectiveBayesianDriver(Driver):
 
     def _design_dict(self, x):
         return {name: x[s] for name, s in self._dv_slices.items()}
+
+    def _check_resumed_ledger(self):
+        """A resume must not trust a ledger that was cut short or does not fit."""
+        where = f"restart_from {str(self.ledger_file)!r}"
+        dim = self._lower.size
+        for index, rec in self._ledger.started.items():
+            x = np.asarray(rec["x"], dtype=float)
+            if x.shape != (dim,) or not np.all((x >= 0.0) & (x <= 1.0)):
+                raise LedgerError(f"{where}: evaluation {index} has no valid design "
+                                  f"({dim} values in [0, 1] expected)")
+        for index, rec in self._ledger.done.items():
+            if len(rec["F"]) != self._n_obj or len(rec["G"]) != self._n_con:
+                raise LedgerError(f"{where}: evaluation {index} has {len(rec['F'])} "
+                                  f"objectives and {len(rec['G'])} constraints; the problem "
+                                  f"has {self._n_obj} and {self._n_con}")
+        state = self._share(lambda: _read_json(self._checkpoint))
+        if state is not None and state.get("evaluations", 0) > len(self._ledger.done):
+            raise LedgerError(f"{where} is truncated: its checkpoint counts "
+                              f"{state['evaluations']} finished evaluations, the ledger "
+                              f"holds {len(self._ledger.done)} (restore the ledger, or start "
+                              "a new run)")
 
     def _set_design(self, x):
         prob = compat.problem_of(self)
@@ -559,6 +576,8 @@ class MultiObjectiveBayesianDriver(Driver):
         ledger = self._share(lambda: Ledger(path, self._signature(),
                                             resume=opts["restart_from"] is not None))
         self._ledger = ledger if self._is_root else LedgerView(ledger.started, ledger.done)
+        if opts["restart_from"] is not None:
+            self._check_resumed_ledger()
         seed = opts["seed"]
         n_models = self._n_obj + self._n_con
         self._models = [KrigingSurrogate(opts["n_start"], opts["hyper_opt"], opts["poly"],
