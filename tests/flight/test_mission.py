@@ -48,6 +48,30 @@ def _base():
     (lambda d: d.update(equal_end_speeds="yes"), r"^equal_end_speeds: expected true or false"),
     (lambda d: d.update(terrain={"ridges": [{"start": [0, 0], "end": [1, 1], "height": 2}]}),
      r"^terrain\.ridges\[0\]\.width: missing \(required\)$"),
+    # the bad-input campaign of issue 6
+    (lambda d: d.pop("targets"), r"^targets: missing \(required\)$"),
+    (lambda d: d.update(targets={"position": [0, 0, 5]}), r"^targets: expected a list"),
+    (lambda d: d["targets"].append({"position": [30.0, 40.0, 5.0]}),
+     r"^targets\[4\]\.position: duplicates targets\[0\]"),
+    (lambda d: d["targets"][3].update(position=[40, 60, 0.5]),
+     r"^targets\[3\]\.position: altitude 0.5 m outside the allowed band \[1, 50\]"),
+    (lambda d: d.update(terrain={"clearance": 2.0, "ridges": [
+        {"start": [-50.0, 40.0], "end": [50.0, 40.0], "height": 10.0, "width": 5.0}]}),
+     r"^targets\[0\]\.position: altitude 5.0 m outside the allowed band \[13"),
+    (lambda d: d["targets"][0].update(position=[30, 40]), r"^targets\[0\]\.position: expected "
+                                                          r"a list of 3 numbers"),
+    (lambda d: d["targets"].__setitem__(1, [1, 2, 3]), r"^targets\[1\]: expected a mapping"),
+    (lambda d: d["vehicle"].update(mass=0), r"^vehicle\.mass: must be positive, got 0"),
+    (lambda d: d["vehicle"].update(mass="2.5 kg"), r"^vehicle\.mass: expected a number"),
+    (lambda d: d["vehicle"].update(kT=float("inf")), r"^vehicle\.kT: expected a finite"),
+    (lambda d: d["limits"].update(beta_max=-5), r"^limits\.beta_max: must be positive"),
+    (lambda d: d["limits"].update(deflection_max=0), r"^limits\.deflection_max: must be "
+                                                     r"positive"),
+    (lambda d: d["limits"].update(yaw_torque_max=True), r"^limits\.yaw_torque_max: expected "
+                                                        r"a number, got True"),
+    (lambda d: d["limits"].update(alpha_min=20), r"^limits\.alpha_min: must be below"),
+    (lambda d: d["altitude"].update(min=float("nan")), r"^altitude\.min: expected a finite"),
+    (lambda d: d.update(outlet=[0, 100, 60]), r"^outlet: altitude 60"),
 ])
 def test_bad_mission_fields_are_named(edit, message):
     data = _base()
@@ -63,6 +87,16 @@ def test_unreadable_and_invalid_files(tmp_path):
     bad.write_text("inlet: [0, 0, 5\noutlet: [")
     with pytest.raises(MissionError, match=r"is not valid YAML \(line \d+\)"):
         load_mission(bad)
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("")
+    with pytest.raises(MissionError, match=r"expected a mapping, got None"):
+        load_mission(empty)
+    with pytest.raises(MissionError, match=r"cannot read mission file .*: Is a directory"):
+        load_mission(tmp_path)
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"\xff\xfe\x00garbage\x9c")
+    with pytest.raises(MissionError, match=r"is not text"):
+        load_mission(binary)
 
 
 def test_terrain_ridge_elevation_and_clearance():

@@ -249,12 +249,18 @@ def _check_geometry(m):
         if not floor <= p[2] <= m.altitude_max:
             raise MissionError(
                 f"{path}: altitude {p[2]} m outside the allowed band [{floor:.3g}, "
-                f"{m.altitude_max}] m (ground, terrain clearance and ceiling)")
+                f"{m.altitude_max:.3g}] m (ground, terrain clearance and ceiling)")
     wps = m.waypoints
     order = ["inlet"] + [f"targets[{i}].position" for i in range(len(m.targets))] + ["outlet"]
     for i in range(1, len(wps)):
         if np.linalg.norm(wps[i] - wps[i - 1]) < 1e-6:
             raise MissionError(f"{order[i]}: coincides with the previous waypoint")
+    # a target listed twice would be surveyed twice: almost surely a typo
+    for i, a in enumerate(m.targets):
+        for j in range(i + 1, len(m.targets)):
+            if np.linalg.norm(np.subtract(a.position, m.targets[j].position)) < 1e-6:
+                raise MissionError(f"targets[{j}].position: duplicates targets[{i}] "
+                                   f"({list(a.position)})")
 
 
 def load_mission(source=None):
@@ -284,6 +290,8 @@ def load_mission(source=None):
             text = path.read_text()
         except OSError as exc:
             raise MissionError(f"cannot read mission file {str(path)!r}: {exc.strerror}") from None
+        except UnicodeDecodeError:
+            raise MissionError(f"mission file {str(path)!r} is not text") from None
         label = str(path)
     try:
         data = yaml.safe_load(text)
