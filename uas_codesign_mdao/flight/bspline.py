@@ -8,6 +8,8 @@ explains the reading of "order 6, 8 knots, 13 functions"). Physical time is
 the derivative in tau.
 """
 
+import math
+
 import casadi as ca
 import numpy as np
 from scipy.interpolate import BSpline, PPoly
@@ -49,9 +51,14 @@ class BSplineBasis:
         self.knots = np.concatenate([[0.0] * k, self.breakpoints, [self.tau_end] * k])
         self.num_basis = len(self.knots) - k - 1
         self._spline = BSpline(self.knots, np.eye(self.num_basis), k, extrapolate=False)
-        # piecewise-polynomial form, for exact symbolic evaluation at free times
-        self._ppoly = [PPoly.from_spline(BSpline(self.knots, np.eye(self.num_basis)[j], k))
-                       for j in range(self.num_basis)]
+        # piecewise-polynomial form, for exact symbolic evaluation at free times: the
+        # Taylor coefficients at each interval's left end. (PPoly.from_spline calls
+        # FITPACK's splev, which is specified for degree <= 5 and crashed the process
+        # at degree 8 - found by the property tests.)
+        left = self.breakpoints[:-1]
+        taylor = np.array([self._spline(left, nu=k - m) / math.factorial(k - m)
+                           for m in range(k + 1)])  # (k + 1, intervals, num_basis)
+        self._ppoly = [PPoly(taylor[:, :, j], self.breakpoints) for j in range(self.num_basis)]
 
     def matrix(self, tau, derivative=0):
         """Basis values (or a derivative in tau) at times tau.
@@ -116,9 +123,7 @@ class BSplineBasis:
         pp = self._ppoly[j]
         if derivative:
             pp = pp.derivative(derivative)
-        # PPoly breakpoints include the repeated clamped knots; find interval i's column
-        col = np.searchsorted(pp.x, self.breakpoints[i], side="right") - 1
-        return pp.c[:, col]
+        return pp.c[:, i]
 
     def fit(self, tau, values):
         """Least-squares coefficients reproducing values at times tau.
