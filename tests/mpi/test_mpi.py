@@ -1,0 +1,82 @@
+"""MPI runs (``mpirun -n 2``, OpenMPI): designs spread over colours give the serial run's
+results; with procs_per_model=2 a design's two trajectory solves run on separate ranks."""
+
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from uas_codesign_mdao.codesign import evaluate_design
+from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
+from uas_codesign_mdao.drivers.problems import build_problem
+
+HERE = pathlib.Path(__file__).parent
+ENV = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+       "OMPI_MCA_rmaps_base_oversubscribe": "1"}
+
+
+def mpirun(n, *args, timeout=600):
+    exe = shutil.which("mpirun")
+    assert exe is not None, "OpenMPI's mpirun is needed (apt-get install openmpi-bin)"
+    return subprocess.run([exe, "-n", str(n), *args], env=ENV, capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def test_colours_reproduce_the_serial_run_and_record_per_colour(tmp_path):
+    proc = mpirun(2, sys.executable, str(HERE / "mpi_script.py"), "analytic", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    result = json.loads((tmp_path / "result.json").read_text())
+    assert result["colors"] == 2 and result["model_comm_size"] == 1
+    serial = MultiObjectiveBayesianDriver(n_initial=8, max_infill=6, batch_size=2, seed=4,
+                                          ref_point=(11.0, 11.0), n_validate=2,
+                                          front_generations=20,
+                                          ledger_file=str(tmp_path / "serial.jsonl"))
+    prob, _ = build_problem("zdt1", serial)
+    prob.run_driver()
+    np.testing.assert_array_equal(result["x"], [e["x"] for e in serial.evaluations])
+    np.testing.assert_array_equal(result["F"], [e["F"] for e in serial.evaluations])
+    # OpenMDAO's parallel recording: one file per colour, each case exactly once
+    names = []
+    for part in ("cases.sql_0", "cases.sql_1"):
+        reader = om.CaseReader(str(tmp_path / part))
+        names += [c.split("|")[-1] for c in reader.list_cases("driver", out_stream=None)]
+    assert len(names) == 16
+    # one ledger, written by rank 0: every evaluation started and finished once
+    ledger = [json.loads(ln) for ln in (tmp_path / "ledger.jsonl").read_text().splitlines()]
+    assert sorted(r["index"] for r in ledger if r["event"] == "done") == list(range(16))
+
+
+def test_procs_per_model_two_splits_the_trajectory_solves(tmp_path):
+    proc = mpirun(2, sys.executable, str(HERE / "mpi_script.py"), "codesign", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    result = json.loads((tmp_path / "result.json").read_text())
+    assert result["colors"] == 1 and result["model_comm_size"] == 2
+    # each rank owns one of the ParallelGroup's trajectory components
+    owners = result["owners"]
+    assert sorted(sum((list(o) for o in owners), [])) == ["effectiveness", "efficiency"]
+    assert all(len(o) == 1 for o in owners)
+    assert len(result["x"]) == 7
+    # a design's objectives equal the serial evaluation of that design
+    from uas_codesign_mdao.aero import DESIGN_BOUNDS
+    names = ("taper", "sweep_le", "twist_tip", "control_fraction")
+    lo = np.array([DESIGN_BOUNDS[n][0] for n in names])
+    hi = np.array([DESIGN_BOUNDS[n][1] for n in names])
+    index = next(i for i, ok in enumerate(result["success"]) if ok)
+    x = lo + np.array(result["x"][index]) * (hi - lo)
+    serial = evaluate_design(dict(zip(names, x)))
+    np.testing.assert_allclose(result["F"][index], [serial["J_energy"], serial["J_time"]],
+                               rtol=1e-9)
+
+
+def test_processes_not_divisible_by_procs_per_model_is_a_clear_error(tmp_path):
+    code = ("from uas_codesign_mdao.codesign import build_codesign_problem;"
+            "build_codesign_problem(driver_options=dict(procs_per_model=2))")
+    proc = mpirun(3, sys.executable, "-c", code, timeout=300)
+    assert proc.returncode != 0
+    assert "3 MPI processes cannot be split into models of procs_per_model=2" in proc.stderr
