@@ -6,6 +6,8 @@ EXTRAS = {
     "test": ["pytest>=7", "pytest-xdist>=3", "hypothesis>=6"],
     "avl": ["optvl>=2.5"],
     "xdsm": ["pyxdsm>=2.3"],
+    # MPI runs also need petsc4py matching the system's PETSc (README, cluster section)
+    "mpi": ["mpi4py>=3.1"],
 }
 EXTRAS["all"] = sorted({req for reqs in EXTRAS.values() for req in reqs})
 
