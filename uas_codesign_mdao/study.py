@@ -87,12 +87,11 @@ def resume(out, progress=True, figures=True, workers=1, procs_per_model=1):
             raise StudyError(f"{str(out)!r} holds no study (no settings.json)") from None
         except json.JSONDecodeError as exc:
             raise StudyError(f"{str(_settings_path(out))!r} is corrupt ({exc})") from None
-        if not (out / "ledger.jsonl").exists():
-            raise StudyError(f"{str(out)!r} holds no ledger.jsonl: nothing to resume")
-        return settings
+        return settings, (out / "ledger.jsonl").exists()
 
-    settings = root_first(world_comm(), read)
-    return _execute(out, settings, resume=True, progress=progress, figures=figures,
+    settings, started = root_first(world_comm(), read)
+    # killed before the driver wrote its ledger: nothing was evaluated, start afresh
+    return _execute(out, settings, resume=started, progress=progress, figures=figures,
                     workers=workers, procs_per_model=procs_per_model)
 
 

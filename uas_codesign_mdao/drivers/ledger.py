@@ -105,8 +105,10 @@ class Ledger:
                 raise LedgerError(f"{where} line {number}: bad evaluation index {index!r}")
             if event == "start":
                 if index in self.started:
+                    if self.started[index]["x"] == rec["x"]:
+                        continue  # restarted in flight (earlier versions wrote it again)
                     raise LedgerError(f"{where} line {number}: evaluation {index} started "
-                                      "twice")
+                                      "twice, with different designs")
                 if index != len(self.started):
                     raise LedgerError(f"{where} line {number}: evaluation {index} starts "
                                       f"after {len(self.started)} evaluations (records "

@@ -382,6 +382,8 @@ class MultiObjectiveBayesianDriver(Driver):
             jobs.append((index, self._to_physical(u), name))
         if self._is_root:
             for index, _, _ in jobs:
+                if index in self._ledger.started:
+                    continue  # in flight at the crash: its start record is there already
                 self._ledger.append({"event": "start", "index": index, "phase": phase,
                                      "iteration": iteration, "x": entries[index - base]["x"]})
         for (index, _, _), ok, msg, F, G in self._evaluator.run(jobs):
