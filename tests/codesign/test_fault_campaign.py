@@ -3,12 +3,10 @@ random designs, and a study killed with SIGKILL at 10 random moments, each follo
 ``uas-codesign resume``."""
 
 import json
-import os
 import pathlib
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import openmdao.api as om

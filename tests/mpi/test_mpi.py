@@ -10,7 +10,6 @@ import sys
 
 import numpy as np
 import openmdao.api as om
-import pytest
 
 from uas_codesign_mdao.codesign import evaluate_design
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver

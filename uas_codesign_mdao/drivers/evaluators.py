@@ -1,5 +1,4 @@
-"""How the driver evaluates a batch of designs: in process, in a local process pool, or
-over MPI colours.
+"""How the driver evaluates a batch of designs: in process, process pool or MPI colours.
 
 All three take a list of jobs ``(index, x, case_name)`` (``x`` in physical units) and
 yield ``(job, ok, msg, F, G)`` as evaluations finish, every one recorded as a driver
@@ -23,7 +22,6 @@ results do not depend on which evaluator ran them, nor on the order they finishe
 
 import concurrent.futures as cf
 import multiprocessing
-import os
 
 import numpy as np
 
@@ -161,14 +159,6 @@ class MPIEvaluator:
 
     def close(self):
         """Nothing to release."""
-
-
-def cpu_count():
-    """Cores this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
 
 
 def world_comm():

@@ -1,0 +1,164 @@
+"""Benchmark: parallel evaluation and batch infill (issue 6).
+
+Part 1, wall time of a fixed co-design budget (the paper's problem and mission, seed 0,
+``--initial`` DoE designs + ``--infill`` infills in batches of 2 + ``--validate``
+validations; the same designs in every variant, checked):
+
+* ``workers=1``: the batch's designs one after the other (the baseline);
+* ``workers=2``: a local pool of two forked processes;
+* ``mpirun -n 2``: two MPI colours (procs_per_model=1);
+* ``mpirun -n 2 --procs-per-model 2``: one model on two ranks, the two trajectory
+  solves of a design in the ParallelGroup on separate ranks (batch 1: other designs).
+
+Part 2, hypervolume per evaluation for batch sizes q = 1, 2, 4 at equal evaluations
+(11 d - 5 + ``--hv-infill``) on ZDT1, Branin-Currin and DTLZ2, ``--seeds`` seeds: the
+median ratio to the true front's hypervolume, and q's loss against q = 1.
+
+Targets: speed-up >= 1.7x with 2 workers on 2 cores; q = 2 and 4 lose at most 2 %
+hypervolume at equal evaluations.
+
+Run: ``python3 benchmarks/bench_parallel.py [--initial 10] [--infill 10] [--seeds 3]
+[--skip-hv] [--skip-codesign]``
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from uas_codesign_mdao.drivers.problems import PROBLEMS, true_hypervolume
+
+ENV = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+       "OMPI_MCA_rmaps_base_oversubscribe": "1"}
+
+
+def codesign_child(out, initial, infill, validate, workers, procs_per_model, batch):
+    """One co-design run (also under mpirun); rank 0 writes its timing to out/result.json."""
+    from openmdao.utils.mpi import MPI
+
+    from uas_codesign_mdao.codesign import build_codesign_problem
+
+    options = dict(n_initial=initial, max_infill=infill, n_validate=validate, seed=0,
+                   batch_size=batch, workers=workers, procs_per_model=procs_per_model,
+                   ledger_file=f"{out}/ledger.jsonl")
+    t0 = time.perf_counter()
+    prob = build_codesign_problem(driver_options=options, recorder=f"{out}/cases.sql")
+    setup = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    prob.run_driver()
+    wall = time.perf_counter() - t0
+    prob.cleanup()
+    if MPI is None or MPI.COMM_WORLD.rank == 0:
+        d = prob.driver
+        result = dict(wall=wall, setup=setup, doe=d.timing[0]["evaluation"],
+                      fit=sum(t["fit"] for t in d.timing),
+                      acquisition=sum(t["acquisition"] for t in d.timing),
+                      evaluation=sum(t["evaluation"] for t in d.timing),
+                      x=[np.asarray(e["x"]).tolist() for e in d.evaluations],
+                      failed=sum(not e["success"] for e in d.evaluations))
+        pathlib.Path(out, "result.json").write_text(json.dumps(result))
+
+
+def run_codesign(args, label, workers=1, mpi=0, procs_per_model=1, batch=2):
+    out = tempfile.mkdtemp(prefix="bench_parallel_")
+    cmd = [sys.executable, __file__, "--child", out, "--initial", str(args.initial),
+           "--infill", str(args.infill), "--validate", str(args.validate),
+           "--workers", str(workers), "--procs-per-model", str(procs_per_model),
+           "--batch", str(batch)]
+    if mpi:
+        cmd = [shutil.which("mpirun"), "-n", str(mpi)] + cmd
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, env=ENV, stdout=subprocess.DEVNULL)
+    total = time.perf_counter() - t0
+    result = json.loads(pathlib.Path(out, "result.json").read_text())
+    result.update(label=label, total=total)
+    shutil.rmtree(out, ignore_errors=True)
+    return result
+
+
+def part_codesign(args):
+    n = args.initial + args.infill + args.validate
+    print(f"co-design, paper model, seed 0: {args.initial} DoE + {args.infill} infill "
+          f"(batches of 2) + {args.validate} validation = {n} designs")
+    runs = [run_codesign(args, "workers=1 (baseline)"),
+            run_codesign(args, "workers=2", workers=2),
+            run_codesign(args, "mpirun -n 2", mpi=2),
+            run_codesign(args, "mpirun -n 2, procs_per_model=2 (q=1)", mpi=2,
+                         procs_per_model=2, batch=1),
+            run_codesign(args, "workers=1, q=1 (for the line above)", batch=1)]
+    base = runs[0]
+    print(f"{'variant':<40} {'driver s':>9} {'speed-up':>9} {'DoE s':>7} {'DoE x':>6} "
+          f"{'eval s':>7} {'fit+acq s':>9} {'failed':>6} same designs")
+    for r in runs:
+        ref = base if "q=1" not in r["label"] else runs[4]
+        same = r["x"] == ref["x"]
+        print(f"{r['label']:<40} {r['wall']:9.1f} {ref['wall'] / r['wall']:8.2f}x "
+              f"{r['doe']:7.1f} {ref['doe'] / r['doe']:5.2f}x {r['evaluation']:7.1f} "
+              f"{r['fit'] + r['acquisition']:9.1f} {r['failed']:6d} {same}")
+    print("(speed-up of the procs_per_model=2 line against the q=1 serial line)")
+
+
+def hv_run(name, q, seed, infill):
+    from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
+    from uas_codesign_mdao.drivers.pareto import hypervolume
+    from uas_codesign_mdao.drivers.problems import build_problem
+
+    dim, ref, _ = PROBLEMS[name]
+    with tempfile.TemporaryDirectory() as tmp:
+        driver = MultiObjectiveBayesianDriver(max_infill=infill, batch_size=q, seed=seed,
+                                              ref_point=ref, n_validate=0,
+                                              ledger_file=f"{tmp}/l.jsonl")
+        prob, _ = build_problem(name, driver)
+        prob.run_driver()
+    F = np.column_stack([driver.pareto["F"][k] for k in driver.pareto["F"]])
+    return hypervolume(F, ref) / true_hypervolume(name)
+
+
+def part_hv(args):
+    print(f"\nhypervolume / true front's at equal evaluations (11 d - 5 + {args.hv_infill}), "
+          f"{args.seeds} seeds, median (min-max)")
+    print(f"{'problem':<14} {'q=1':>22} {'q=2':>22} {'q=4':>22}  loss q=2, q=4")
+    for name in ("zdt1", "branin_currin", "dtlz2"):
+        cells, medians = [], {}
+        for q in (1, 2, 4):
+            r = [hv_run(name, q, seed, args.hv_infill) for seed in range(args.seeds)]
+            medians[q] = np.median(r)
+            cells.append(f"{np.median(r):.4f} ({min(r):.4f}-{max(r):.4f})")
+        loss = [1 - medians[q] / medians[1] for q in (2, 4)]
+        print(f"{name:<14} {cells[0]:>22} {cells[1]:>22} {cells[2]:>22}  "
+              f"{loss[0]:+.2%}, {loss[1]:+.2%}", flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--initial", type=int, default=10)
+    parser.add_argument("--infill", type=int, default=10)
+    parser.add_argument("--validate", type=int, default=2)
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--hv-infill", type=int, default=40)
+    parser.add_argument("--skip-hv", action="store_true")
+    parser.add_argument("--skip-codesign", action="store_true")
+    parser.add_argument("--child", default=None, help=argparse.SUPPRESS)
+    parser.add_argument("--workers", type=int, default=1, help=argparse.SUPPRESS)
+    parser.add_argument("--procs-per-model", type=int, default=1, help=argparse.SUPPRESS)
+    parser.add_argument("--batch", type=int, default=2, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.child:
+        codesign_child(args.child, args.initial, args.infill, args.validate, args.workers,
+                       args.procs_per_model, args.batch)
+        return
+    if not args.skip_codesign:
+        part_codesign(args)
+    if not args.skip_hv:
+        part_hv(args)
+
+
+if __name__ == "__main__":
+    main()
