@@ -126,12 +126,14 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
     assert main(["report", str(out), "--no-figures"]) == 0
     rebuilt = json.loads((out / "summary.json").read_text())
     assert rebuilt["pareto"] == summary["pareto"]
-    # a crash after evaluation 5: keep the ledger up to there, drop the results
+    # a crash in the DoE after evaluation 5: the ledger up to there (evaluation 5 in
+    # flight: started, not done), no checkpoint yet (one is written per infill), no results
     lines = (out / "ledger.jsonl").read_text().splitlines()
     keep = [line for line in lines
-            if json.loads(line).get("index", -1) <= 4 or json.loads(line)["event"] == "header"]
-    keep.append(lines[len(keep)])  # evaluation 5 in flight: started, not done
+            if json.loads(line).get("index", -1) <= 4 or json.loads(line)["event"] == "header"
+            or (json.loads(line)["index"] == 5 and json.loads(line)["event"] == "start")]
     (out / "ledger.jsonl").write_text("\n".join(keep) + "\n")
+    (out / "ledger.checkpoint.json").unlink()
     (out / "driver.json").unlink()
     assert main(["resume", str(out), "--quiet", "--no-figures"]) == 0
     resumed = json.loads((out / "summary.json").read_text())

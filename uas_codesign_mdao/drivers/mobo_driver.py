@@ -574,11 +574,18 @@ class MultiObjectiveBayesianDriver(Driver):
             pathlib.Path(prob.get_outputs_dir(mkdir=True)) / "mobo_ledger.jsonl")
         self.ledger_file = pathlib.Path(path)
         self._checkpoint = self.ledger_file.with_suffix(".checkpoint.json")
+        resume = opts["restart_from"] is not None
+
+        def open_ledger():
+            if not resume:
+                # an earlier run's checkpoint would misjudge this run's ledger on resume
+                self._checkpoint.unlink(missing_ok=True)
+            return Ledger(path, self._signature(), resume=resume)
+
         # rank 0 owns the ledger (and every file); the others get what it read
-        ledger = self._share(lambda: Ledger(path, self._signature(),
-                                            resume=opts["restart_from"] is not None))
+        ledger = self._share(open_ledger)
         self._ledger = ledger if self._is_root else LedgerView(ledger.started, ledger.done)
-        if opts["restart_from"] is not None:
+        if resume:
             self._check_resumed_ledger()
         seed = opts["seed"]
         n_models = self._n_obj + self._n_con
