@@ -1,14 +1,17 @@
 """Benchmark: parallel evaluation and batch infill (issue 6).
 
 Part 1, wall time of a fixed co-design budget (the paper's problem and mission, seed 0,
-``--initial`` DoE designs + ``--infill`` infills in batches of 2 + ``--validate``
-validations; the same designs in every variant, checked):
+``--initial`` DoE designs + ``--infill`` infills in batches of ``--batch`` (4) +
+``--validate`` validations; the same designs in every variant, checked):
 
 * ``workers=1``: the batch's designs one after the other (the baseline);
 * ``workers=2``: a local pool of two forked processes;
 * ``mpirun -n 2``: two MPI colours (procs_per_model=1);
 * ``mpirun -n 2 --procs-per-model 2``: one model on two ranks, the two trajectory
   solves of a design in the ParallelGroup on separate ranks (batch 1: other designs).
+
+and, as the machine's ceiling, four fixed designs evaluated by the model alone in one
+process, then in a pool of two (no driver: what two cores give this workload).
 
 Part 2, hypervolume per evaluation for batch sizes q = 1, 2, 4 at equal evaluations
 (11 d - 5 + ``--hv-infill``) on ZDT1, Branin-Currin and DTLZ2, ``--seeds`` seeds: the
@@ -17,7 +20,7 @@ median ratio to the true front's hypervolume, and q's loss against q = 1.
 Targets: speed-up >= 1.7x with 2 workers on 2 cores; q = 2 and 4 lose at most 2 %
 hypervolume at equal evaluations.
 
-Run: ``python3 benchmarks/bench_parallel.py [--initial 10] [--infill 10] [--seeds 3]
+Run: ``python3 benchmarks/bench_parallel.py [--initial 12] [--infill 12] [--batch 4] [--seeds 3]
 [--skip-hv] [--skip-codesign]``
 """
 
@@ -66,7 +69,47 @@ def codesign_child(out, initial, infill, validate, workers, procs_per_model, bat
         pathlib.Path(out, "result.json").write_text(json.dumps(result))
 
 
-def run_codesign(args, label, workers=1, mpi=0, procs_per_model=1, batch=2):
+def machine_ceiling():
+    """Four designs through the bare model: one process, then two forked ones."""
+    import multiprocessing as mp
+
+    from threadpoolctl import threadpool_limits
+
+    from uas_codesign_mdao.codesign import build_codesign_problem, set_design
+
+    prob = build_codesign_problem()
+    designs = [dict(taper=t, sweep_le=s, twist_tip=w, control_fraction=c) for t, s, w, c in
+               [(0.3, 30, 0, 0.5), (0.5, 20, -2, 0.6), (0.7, 40, 2, 0.4), (0.2, 10, -4, 0.8)]]
+
+    def evaluate(design):
+        set_design(prob, design)
+        prob.run_model()
+
+    global _EVALUATE
+    _EVALUATE = evaluate
+    with threadpool_limits(1):
+        evaluate(designs[0])  # lazy set-up outside the timing
+        t0 = time.perf_counter()
+        for d in designs:
+            evaluate(d)
+        serial = time.perf_counter() - t0
+        with mp.get_context("fork").Pool(2) as pool:
+            pool.map(_call, designs[:2])  # the same warm-up in each worker
+            t0 = time.perf_counter()
+            pool.map(_call, designs, chunksize=2)
+            parallel = time.perf_counter() - t0
+    return serial, parallel
+
+
+_EVALUATE = None
+
+
+def _call(design):
+    _EVALUATE(design)
+
+
+def run_codesign(args, label, workers=1, mpi=0, procs_per_model=1, batch=None):
+    batch = args.batch if batch is None else batch
     out = tempfile.mkdtemp(prefix="bench_parallel_")
     cmd = [sys.executable, __file__, "--child", out, "--initial", str(args.initial),
            "--infill", str(args.infill), "--validate", str(args.validate),
@@ -85,8 +128,11 @@ def run_codesign(args, label, workers=1, mpi=0, procs_per_model=1, batch=2):
 
 def part_codesign(args):
     n = args.initial + args.infill + args.validate
+    serial, parallel = machine_ceiling()
+    print(f"machine ceiling: 4 designs through the bare model, 1 process {serial:.1f} s, 2 "
+          f"processes {parallel:.1f} s: {serial / parallel:.2f}x")
     print(f"co-design, paper model, seed 0: {args.initial} DoE + {args.infill} infill "
-          f"(batches of 2) + {args.validate} validation = {n} designs")
+          f"(batches of {args.batch}) + {args.validate} validation = {n} designs")
     runs = [run_codesign(args, "workers=1 (baseline)"),
             run_codesign(args, "workers=2", workers=2),
             run_codesign(args, "mpirun -n 2", mpi=2),
@@ -138,8 +184,8 @@ def part_hv(args):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--initial", type=int, default=10)
-    parser.add_argument("--infill", type=int, default=10)
+    parser.add_argument("--initial", type=int, default=12)
+    parser.add_argument("--infill", type=int, default=12)
     parser.add_argument("--validate", type=int, default=2)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--hv-infill", type=int, default=40)
@@ -148,7 +194,8 @@ def main():
     parser.add_argument("--child", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--workers", type=int, default=1, help=argparse.SUPPRESS)
     parser.add_argument("--procs-per-model", type=int, default=1, help=argparse.SUPPRESS)
-    parser.add_argument("--batch", type=int, default=2, help=argparse.SUPPRESS)
+    parser.add_argument("--batch", type=int, default=4,
+                        help="batch size of the co-design runs (default 4)")
     args = parser.parse_args()
     if args.child:
         codesign_child(args.child, args.initial, args.infill, args.validate, args.workers,
