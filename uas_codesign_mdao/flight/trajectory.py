@@ -33,6 +33,7 @@ coefficients as NLP parameters:
 
 import dataclasses
 import inspect
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -52,6 +53,25 @@ from .flatness import (
     numeric_flat_map,
 )
 from .mission import load_mission
+
+
+def _ipopt(name, nlp, opts):
+    """``ca.nlpsol(name, 'ipopt', ...)`` with CasADi's own OpenBLAS on one thread.
+
+    CasADi bundles an OpenBLAS (``libcasadi-tp-openblas``, for MUMPS) that threadpoolctl
+    does not see and that reads ``OPENBLAS_NUM_THREADS`` when the IPOPT plugin loads.
+    Its worker threads only spin on these small factorizations: measured on four
+    co-design designs, 7.7-11 s wall with 3.6 s of system time (375 000 sched_yield
+    calls) against 5.0 s and 0.05 s on one thread, and two such processes in parallel
+    fight over the cores. A value the user set is kept.
+    """
+    if "OPENBLAS_NUM_THREADS" in os.environ:
+        return ca.nlpsol(name, "ipopt", nlp, opts)
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    try:
+        return ca.nlpsol(name, "ipopt", nlp, opts)
+    finally:
+        del os.environ["OPENBLAS_NUM_THREADS"]
 
 OBJECTIVES = ("efficiency", "effectiveness")
 PAPER_WEIGHTS = (1e-4, 1e-2, 1e-3, 1e-1)
@@ -443,7 +463,7 @@ class TrajectoryOptimizer:
             opts["jac_g"], opts["hess_lag"] = self._structured_derivatives(
                 zhat, params, subs[1], trap)
         self._nlp, self._opts = nlp, opts
-        self._solver = ca.nlpsol("trajectory", "ipopt", nlp, opts)
+        self._solver = _ipopt("trajectory", nlp, opts)
         self._warm_solver = None  # built on the first warm start (IPOPT options are fixed)
         # the same scaled NLP as plain functions, for other solvers (benchmarks)
         self._nlp_functions = ca.Function("nlp_fg", [zhat, params], [subs[0], subs[1]],
@@ -843,7 +863,7 @@ class TrajectoryOptimizer:
                          "ipopt.warm_start_bound_push": 1e-6,
                          "ipopt.warm_start_mult_bound_push": 1e-6,
                          "ipopt.mu_init": 1e-5})
-            self._warm_solver = ca.nlpsol("trajectory_warm", "ipopt", self._nlp, opts)
+            self._warm_solver = _ipopt("trajectory_warm", self._nlp, opts)
         return self._warm_solver
 
     def _solve_once(self, k, guess, margin):
