@@ -204,13 +204,13 @@ def test_efficiency_warmed_up_from_the_effectiveness_optimum(solutions):
 
 def test_a_failed_cold_start_falls_back_to_other_starts():
     # coefficients of two designs met in co-design runs: from the Fourier guess, the
-    # efficiency solve stops at 500 iterations and the effectiveness solve wanders
-    # until its time limit
+    # efficiency solve needs ~400 iterations (the co-design caps a start at 200) and the
+    # effectiveness solve wanders until its time limit
     k = dict(kL=0.4977, kD=0.02741, k_l=0.1332, k_m=0.09868, k_n=0.007336)
-    res = get_optimizer(objective="efficiency").solve(k)
+    res = get_optimizer(objective="efficiency", max_iter=200).solve(k)
     assert res.success, res.message
     assert res.guess_source.endswith("after a failed cold start")
-    assert res.iterations > 500  # the failed attempt's iterations are counted
+    assert res.iterations > 200  # the failed attempt's iterations are counted
     warmed = get_optimizer(objective="efficiency", warmup="effectiveness").solve(k)
     assert warmed.iterations < 150
     assert res.J_energy == pytest.approx(warmed.J_energy, rel=1e-3)
