@@ -95,6 +95,22 @@ def resume(out, progress=True, figures=True, workers=1, procs_per_model=1):
                     workers=workers, procs_per_model=procs_per_model)
 
 
+def _drop_unstarted_case_files(out):
+    """Remove case files of processes killed while the recorder was being set up.
+
+    SQLite creates the file before OpenMDAO writes its metadata table; a file without
+    one holds no case (cases are recorded after it) and no CaseReader can open it.
+    """
+    import sqlite3
+
+    for path in sorted(out.glob("cases*.sql*")):
+        try:
+            with sqlite3.connect(f"file:{path}?mode=ro", uri=True) as con:
+                con.execute("SELECT count(*) FROM metadata").fetchone()
+        except sqlite3.DatabaseError:
+            path.unlink()
+
+
 def _resume_part(out):
     parts = [int(m.group(1)) for p in out.glob("cases_resume*.sql*")
              if (m := re.match(r"cases_resume(\d+)\.sql", p.name))]
@@ -111,7 +127,12 @@ def _execute(out, settings, resume, progress, figures, workers, procs_per_model)
                    procs_per_model=procs_per_model)
     if resume:
         options["restart_from"] = str(ledger)
-        cases = out / f"cases_resume{root_first(comm, lambda: _resume_part(out))}.sql"
+
+        def part():
+            _drop_unstarted_case_files(out)
+            return _resume_part(out)
+
+        cases = out / f"cases_resume{root_first(comm, part)}.sql"
     else:
         options["ledger_file"] = str(ledger)
         cases = out / "cases.sql"

@@ -75,9 +75,9 @@ def test_sigkill_at_ten_random_moments_then_resume_gives_the_uninterrupted_front
     assert sorted(done) == list(range(N))
     # every case file is readable; together they hold every finished evaluation
     indices = set()
+    # (a file of a process killed while its recorder was being set up holds no case and
+    # is removed by the next resume)
     for path in sorted(folder.glob("cases*.sql")):
-        if path.stat().st_size == 0:
-            continue  # killed before SQLite wrote its first page
         reader = om.CaseReader(str(path))
         for name in reader.list_cases("driver", out_stream=None):
             case = reader.get_case(name)
