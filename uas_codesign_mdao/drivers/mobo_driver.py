@@ -185,8 +185,12 @@ class MultiObjectiveBayesianDriver(Driver):
         self.comm = comm.Split(self._color)
         return self.comm
 
+    @property
+    def _under_mpi(self):
+        return bool(MPI) and self._problem_comm is not None and self._problem_comm.size > 1
+
     def _setup_recording(self):
-        if MPI and self._problem_comm is not None and self._problem_comm.size > 1:
+        if self._under_mpi:
             for recorder in self._rec_mgr:
                 # as DOEDriver's run_parallel: each colour's first process writes its
                 # colour's cases (cases.sql_<rank>); one colour: one file, from rank 0
@@ -593,8 +597,7 @@ class MultiObjectiveBayesianDriver(Driver):
                                          opts["corr"], seed=seed + j) for j in range(n_models)]
         self._success_model = KrigingSurrogate(opts["n_start"], opts["hyper_opt"],
                                                opts["poly"], opts["corr"], seed=seed + n_models)
-        if self._n_colors > 1 or (MPI and self._problem_comm is not None
-                                  and self._problem_comm.size > 1):
+        if self._under_mpi:
             self._evaluator = evaluators.MPIEvaluator(self)
         elif opts["workers"] > 1:
             self._evaluator = evaluators.PoolEvaluator(self, opts["workers"])
