@@ -20,8 +20,12 @@ median ratio to the true front's hypervolume, and q's loss against q = 1.
 Targets: speed-up >= 1.7x with 2 workers on 2 cores; q = 2 and 4 lose at most 2 %
 hypervolume at equal evaluations.
 
+The host of this VM steals up to half of the cores' time when it is busy (``steal``,
+from /proc/stat, is printed per run): the speed-up variants run ``--repeat`` times,
+interleaved, and the fastest run of each is compared (the median is printed too).
+
 Run: ``python3 benchmarks/bench_parallel.py [--initial 12] [--infill 12] [--batch 4] [--seeds 3]
-[--skip-hv] [--skip-codesign]``
+[--repeat 3] [--skip-hv] [--skip-codesign]``
 """
 
 import argparse
@@ -108,6 +112,21 @@ def _call(design):
     _EVALUATE(design)
 
 
+def cpu_times():
+    """This VM's CPU jiffies (all cores): (steal, total); steal is time the host gave away."""
+    try:
+        fields = [int(v) for v in pathlib.Path("/proc/stat").read_text().split()[1:9]]
+    except OSError:
+        return 0, 1
+    return fields[7], sum(fields)
+
+
+def steal_since(start):
+    """Share of the cores' time stolen by the host since ``start`` (``cpu_times()``)."""
+    steal, total = cpu_times()
+    return (steal - start[0]) / max(total - start[1], 1)
+
+
 def run_codesign(args, label, workers=1, mpi=0, procs_per_model=1, batch=None):
     batch = args.batch if batch is None else batch
     out = tempfile.mkdtemp(prefix="bench_parallel_")
@@ -117,38 +136,55 @@ def run_codesign(args, label, workers=1, mpi=0, procs_per_model=1, batch=None):
            "--batch", str(batch)]
     if mpi:
         cmd = [shutil.which("mpirun"), "-n", str(mpi)] + cmd
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), cpu_times()
     subprocess.run(cmd, check=True, env=ENV, stdout=subprocess.DEVNULL)
     total = time.perf_counter() - t0
     result = json.loads(pathlib.Path(out, "result.json").read_text())
-    result.update(label=label, total=total)
+    result.update(label=label, total=total, steal=steal_since(cpu0))
     shutil.rmtree(out, ignore_errors=True)
     return result
 
 
 def part_codesign(args):
     n = args.initial + args.infill + args.validate
+    cpu0 = cpu_times()
     serial, parallel = machine_ceiling()
     print(f"machine ceiling: 4 designs through the bare model, 1 process {serial:.1f} s, 2 "
-          f"processes {parallel:.1f} s: {serial / parallel:.2f}x")
+          f"processes {parallel:.1f} s: {serial / parallel:.2f}x (host stole "
+          f"{steal_since(cpu0):.0%} of the cores' time)")
     print(f"co-design, paper model, seed 0: {args.initial} DoE + {args.infill} infill "
           f"(batches of {args.batch}) + {args.validate} validation = {n} designs")
-    runs = [run_codesign(args, "workers=1 (baseline)"),
-            run_codesign(args, "workers=2", workers=2),
-            run_codesign(args, "mpirun -n 2", mpi=2),
-            run_codesign(args, "mpirun -n 2, procs_per_model=2 (q=1)", mpi=2,
-                         procs_per_model=2, batch=1),
-            run_codesign(args, "workers=1, q=1 (for the line above)", batch=1)]
+    variants = [("workers=1 (baseline)", {}), ("workers=2", dict(workers=2)),
+                ("mpirun -n 2", dict(mpi=2))]
+    # the host steals up to half of the cores' time when it is busy (measured): every
+    # variant runs --repeat times, interleaved, and the fastest run of each counts
+    # (the least disturbed one, as timeit); the median is printed beside it
+    repeats = {label: [] for label, _ in variants}
+    for _ in range(args.repeat):
+        for label, kwargs in variants:
+            repeats[label].append(run_codesign(args, label, **kwargs))
+    runs = [min(repeats[label], key=lambda r: r["wall"]) for label, _ in variants]
+    for r in runs:
+        r["median"] = float(np.median([x["wall"] for x in repeats[r["label"]]]))
+    runs += [run_codesign(args, "mpirun -n 2, procs_per_model=2 (q=1)", mpi=2,
+                          procs_per_model=2, batch=1),
+             run_codesign(args, "workers=1, q=1 (for the line above)", batch=1)]
+    runs[3]["median"] = runs[3]["wall"]
+    runs[4]["median"] = runs[4]["wall"]
     base = runs[0]
-    print(f"{'variant':<40} {'driver s':>9} {'speed-up':>9} {'DoE s':>7} {'DoE x':>6} "
-          f"{'eval s':>7} {'fit+acq s':>9} {'failed':>6} same designs")
+    print(f"{args.repeat} interleaved runs of each of the first three variants: fastest "
+          "(median)")
+    print(f"{'variant':<40} {'driver s':>15} {'speed-up':>9} {'DoE s':>7} {'DoE x':>6} "
+          f"{'eval s':>7} {'fit+acq s':>9} {'failed':>6} {'steal':>6} same designs")
     for r in runs:
         ref = base if "q=1" not in r["label"] else runs[4]
-        same = r["x"] == ref["x"]
-        print(f"{r['label']:<40} {r['wall']:9.1f} {ref['wall'] / r['wall']:8.2f}x "
+        same = r["x"] == ref["x"] and all(x["x"] == ref["x"] for x in repeats.get(r["label"], []))
+        wall = f"{r['wall']:.1f} ({r['median']:.1f})"
+        print(f"{r['label']:<40} {wall:>15} {ref['wall'] / r['wall']:8.2f}x "
               f"{r['doe']:7.1f} {ref['doe'] / r['doe']:5.2f}x {r['evaluation']:7.1f} "
-              f"{r['fit'] + r['acquisition']:9.1f} {r['failed']:6d} {same}")
-    print("(speed-up of the procs_per_model=2 line against the q=1 serial line)")
+              f"{r['fit'] + r['acquisition']:9.1f} {r['failed']:6d} {r['steal']:6.0%} {same}")
+    print("(speed-up of the procs_per_model=2 line against the q=1 serial line; steal: share "
+          "of the cores' time the host gave to other machines during the run, /proc/stat)")
 
 
 def hv_run(name, q, seed, infill):
@@ -188,6 +224,8 @@ def main():
     parser.add_argument("--infill", type=int, default=12)
     parser.add_argument("--validate", type=int, default=2)
     parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="interleaved runs of each speed-up variant (fastest counts)")
     parser.add_argument("--hv-infill", type=int, default=40)
     parser.add_argument("--skip-hv", action="store_true")
     parser.add_argument("--skip-codesign", action="store_true")

@@ -9,7 +9,7 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
+from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, evaluators, mobo_driver
 from uas_codesign_mdao.drivers.problems import AnalyticComp, build_problem
 
 OPTIONS = dict(n_initial=8, max_infill=6, batch_size=3, seed=2, ref_point=(11.0, 11.0),
@@ -50,6 +50,68 @@ def test_pool_gives_the_in_process_results_and_records_every_case(tmp_path):
     ledger = [json.loads(ln) for ln in (folder / "ledger.jsonl").read_text().splitlines()]
     done = [r["index"] for r in ledger if r["event"] == "done"]
     assert sorted(done) == list(range(17))
+
+
+_FIT_LOG = []  # [path]: where _logged_fit writes the pid of the process fitting
+
+
+def _logged_fit(model, X, y, full):
+    with open(_FIT_LOG[0], "a") as fh:  # from whichever process fits
+        fh.write(f"{os.getpid()}\n")
+    return _FITTED(model, X, y, full)
+
+
+_FITTED = mobo_driver.fitted
+
+
+def test_the_likelihood_fits_run_in_the_workers_and_give_the_in_process_models(
+        tmp_path, monkeypatch):
+    log = tmp_path / "fits.txt"
+    _FIT_LOG[:] = [log]
+    monkeypatch.setattr(mobo_driver, "fitted", _logged_fit)
+    serial, _, _ = _run(tmp_path, "serial", workers=1, problem="branin_currin")
+    in_process = set(log.read_text().split())
+    log.unlink()
+    pooled, _, _ = _run(tmp_path, "pool", workers=2, problem="branin_currin")
+    in_pool = log.read_text().split()
+    assert in_process == {str(os.getpid())}
+    assert in_pool and str(os.getpid()) not in in_pool  # none in the parent
+    for a, b in zip(serial._models, pooled._models):
+        np.testing.assert_array_equal(a.theta, b.theta)
+        np.testing.assert_array_equal(a._gamma, b._gamma)
+    for a, b in zip(serial.evaluations, pooled.evaluations):
+        np.testing.assert_array_equal(a["x"], b["x"])
+
+
+def _square(v):
+    return v * v
+
+
+def _fail(v):
+    raise ValueError(f"bad task {v}")
+
+
+def _die(v):
+    if os.getpid() != PARENT:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return v
+
+
+PARENT = os.getpid()
+
+
+def test_pool_map_raises_task_errors_and_survives_a_dying_worker():
+    driver = MultiObjectiveBayesianDriver()
+    pool = evaluators.PoolEvaluator(driver, 2)
+    try:
+        assert pool.map(_square, [(k,) for k in range(5)]) == [0, 1, 4, 9, 16]
+        with pytest.raises(ValueError, match="bad task 1"):
+            pool.map(_fail, [(1,), (2,)])
+        # a worker dies: the (pure) tasks are done in this process instead
+        assert pool.map(_die, [(3,), (4,)]) == [3, 4]
+        assert pool.map(_square, [(2,), (3,)]) == [4, 9]  # a fresh pool afterwards
+    finally:
+        pool.close()
 
 
 def test_a_dying_worker_fails_its_design_and_the_run_goes_on(tmp_path, monkeypatch):

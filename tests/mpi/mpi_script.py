@@ -12,11 +12,21 @@ import openmdao.api as om
 from openmdao.utils.mpi import MPI
 
 from uas_codesign_mdao.codesign import build_codesign_problem
-from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
+from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, mobo_driver
 from uas_codesign_mdao.drivers.problems import build_problem
 
 kind, out = sys.argv[1], sys.argv[2]
 rank = MPI.COMM_WORLD.rank
+fits = []  # the surrogates whose likelihood this process fitted
+_fitted = mobo_driver.fitted
+
+
+def counted(model, X, y, full):
+    fits.append(model.seed)
+    return _fitted(model, X, y, full)
+
+
+mobo_driver.fitted = counted
 if kind == "analytic":
     driver = MultiObjectiveBayesianDriver(n_initial=8, max_infill=6, batch_size=2, seed=4,
                                           ref_point=(11.0, 11.0), n_validate=2,
@@ -36,11 +46,15 @@ else:
 prob.run_driver()
 prob.cleanup()
 owners = MPI.COMM_WORLD.gather(owners, root=0)
+fits = MPI.COMM_WORLD.gather(fits, root=0)
+thetas = [m.theta.tolist() for m in driver._models]
+same_models = MPI.COMM_WORLD.gather(thetas, root=0)
 if rank == 0:
     result = {"x": [np.asarray(e["x"]).tolist() for e in driver.evaluations],
               "F": [np.asarray(e["F"]).tolist() for e in driver.evaluations],
               "success": [bool(e["success"]) for e in driver.evaluations],
-              "colors": driver._n_colors, "owners": owners,
+              "colors": driver._n_colors, "owners": owners, "fits": fits,
+              "thetas": thetas, "same_models": all(t == thetas for t in same_models),
               "model_comm_size": prob.model.comm.size}
     with open(f"{out}/result.json", "w") as fh:
         json.dump(result, fh)

@@ -39,6 +39,10 @@ def test_colours_reproduce_the_serial_run_and_record_per_colour(tmp_path):
     prob, _ = build_problem("zdt1", serial)
     prob.run_driver()
     np.testing.assert_array_equal(result["x"], [e["x"] for e in serial.evaluations])
+    # the likelihood fits were spread over both processes, and gave the serial models
+    assert all(len(f) > 0 for f in result["fits"]), result["fits"]
+    assert result["same_models"]
+    np.testing.assert_array_equal(result["thetas"], [m.theta for m in serial._models])
     np.testing.assert_array_equal(result["F"], [e["F"] for e in serial.evaluations])
     # OpenMDAO's parallel recording: one file per colour, each case exactly once
     names = []

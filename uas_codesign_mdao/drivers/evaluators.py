@@ -2,7 +2,9 @@
 
 All three take a list of jobs ``(index, x, case_name)`` (``x`` in physical units) and
 yield ``(job, ok, msg, F, G)`` as evaluations finish, every one recorded as a driver
-case. The driver writes the ledger and keeps the evaluations in index order, so the
+case. Their ``map(fn, tasks)`` spreads other independent work (the surrogates'
+likelihood fits) over the same processes, so the driver's own work between batches
+runs in parallel too. The driver writes the ledger and keeps the evaluations in index order, so the
 results do not depend on which evaluator ran them, nor on the order they finished in.
 
 * :class:`SerialEvaluator`: the model in this process.
@@ -45,6 +47,11 @@ class SerialEvaluator:
             driver._set_design(job[1])
             ok, msg, values = compat.run_recorded_case(driver, job[2], driver._read_responses)
             yield (job, ok, msg) + driver._responses_or_nan(ok, values)
+
+    @staticmethod
+    def map(fn, tasks):
+        """``[fn(*task) for task in tasks]``."""
+        return [fn(*task) for task in tasks]
 
     def close(self):
         """Nothing to release."""
@@ -121,6 +128,23 @@ class PoolEvaluator:
                         continue
                 yield self._finish(job, result)
 
+    def map(self, fn, tasks):
+        """``[fn(*task) for task in tasks]``, the tasks spread over the workers.
+
+        ``fn`` must be a module-level function and the tasks picklable. If a worker
+        dies the tasks are done in this process (they are pure functions).
+        """
+        if len(tasks) < 2:
+            return [fn(*task) for task in tasks]
+        if self._pool is None:
+            self._pool = self._executor(self.parallel)
+        try:
+            return list(self._pool.map(_call, [(fn, task) for task in tasks]))
+        except cf.process.BrokenProcessPool:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+            return [fn(*task) for task in tasks]
+
     def close(self):
         """Shut the worker processes down."""
         if self._pool is not None:
@@ -157,8 +181,34 @@ class MPIEvaluator:
             ok, msg, F, G = gathered[job[0]]
             yield job, ok, msg, np.asarray(F), np.asarray(G)
 
+    def map(self, fn, tasks):
+        """``[fn(*task) for task in tasks]``, task k on process k mod size, all-gathered.
+
+        Every process of the problem takes part (not only one per colour) and gets
+        every result; an exception on any process is raised on all of them.
+        """
+        comm = self.comm
+        mine = []
+        for k in range(comm.rank, len(tasks), comm.size):
+            try:
+                mine.append((k, fn(*tasks[k]), None))
+            except Exception as exc:  # noqa: BLE001 - re-raised on every rank below
+                mine.append((k, None, exc))
+        results = [None] * len(tasks)
+        for part in comm.allgather(mine):
+            for k, value, error in part:
+                if error is not None:
+                    raise error
+                results[k] = value
+        return results
+
     def close(self):
         """Nothing to release."""
+
+
+def _call(fn_task):
+    fn, task = fn_task
+    return fn(*task)
 
 
 def world_comm():

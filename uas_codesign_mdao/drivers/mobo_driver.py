@@ -33,7 +33,7 @@ from .acquisition import log_ehvi, log_probability_of_feasibility
 from .doe import maximin_lhs
 from .ledger import Ledger, LedgerError, LedgerView, write_checkpoint
 from .pareto import box_decomposition, hypervolume, non_dominated
-from .surrogate import KrigingSurrogate
+from .surrogate import KrigingSurrogate, fitted
 
 PHASES = ("doe", "infill", "validation")
 
@@ -463,9 +463,16 @@ class MultiObjectiveBayesianDriver(Driver):
 
     # -------------------------------------------------------------- surrogates
     def _fit(self, iteration, data=None):
-        """Fit (or update) every surrogate; returns the models and the success model."""
+        """Fit (or update) every surrogate; returns whether the success model is used.
+
+        The likelihood fits (``full``; by default every ``refit_every`` iterations, and
+        the first) are independent per surrogate: they run on the evaluator's
+        processes (pool workers, or every MPI process, which is why the driver calls
+        this on every rank); posterior-only updates run here. ``data`` (the Kriging
+        believer's fantasies) never re-estimates hyperparameters.
+        """
         X, F, G, ok = self._arrays() if data is None else data
-        full = iteration % self.options["refit_every"] == 0
+        full = data is None and iteration % self.options["refit_every"] == 0
         models = self._models
         every = self.options["multistart_every"]
         if data is None and every and iteration > 0 and iteration % every == 0:
@@ -479,14 +486,22 @@ class MultiObjectiveBayesianDriver(Driver):
             # 40 % of the domain failing: without it 5 of 12 infills failed
             Y = Y.copy()
             Y[~ok] = np.nanmax(Y[ok], axis=0) if np.any(ok) else 0.0
-        for j in range(Y.shape[1]):
-            models[j].fit(X, Y[:, j], full=full or models[j].theta is None)
-        if not np.all(ok):
-            self._success_model.fit(X, ok.astype(float),
-                                    full=full or self._success_model.theta is None)
-            use_success = True
-        else:
-            use_success = False
+        jobs = [(j, Y[:, j]) for j in range(Y.shape[1])]
+        use_success = not np.all(ok)
+        if use_success:
+            jobs.append((len(models), ok.astype(float)))
+        everyone = models + [self._success_model]
+        train = [(j, y) for j, y in jobs if full or everyone[j].theta is None]
+        # the believer's updates (data given) run on rank 0 alone: no collective map
+        spread = self._evaluator.map if data is None else evaluators.SerialEvaluator.map
+        trained = spread(fitted, [(everyone[j], X, y, True) for j, y in train])
+        for (j, _), model in zip(train, trained):
+            everyone[j] = model
+        refitted = {j for j, _ in train}
+        for j, y in jobs:
+            if j not in refitted:
+                everyone[j].fit(X, y, full=False)
+        self._models, self._success_model = everyone[:-1], everyone[-1]
         return use_success
 
     def _predict(self, U, use_success):
@@ -622,7 +637,7 @@ class MultiObjectiveBayesianDriver(Driver):
         while remaining > 0:
             iteration += 1
             q = min(opts["batch_size"], remaining)
-            batch, fit_time, acq_time = self._share(lambda: self._propose(iteration, q))
+            batch, fit_time, acq_time = self._propose(iteration, q)
             t_eval = time.perf_counter()
             self._evaluate(batch, "infill", iteration)
             remaining -= q
@@ -645,13 +660,19 @@ class MultiObjectiveBayesianDriver(Driver):
         (ndarray, float, float)
             The designs, seconds spent fitting and maximizing the acquisition.
         """
-        rng = np.random.default_rng([self.options["seed"], iteration])
         t_fit = time.perf_counter()
-        X, F, G, ok = self._arrays()
-        use_success = self._fit(iteration)
+        use_success = self._fit(iteration)  # on every rank: the fits are spread over them
         fit_time = time.perf_counter() - t_fit
+        batch, believer_time, acq_time = self._share(
+            lambda: self._acquire(iteration, q, use_success))
+        return batch, fit_time + believer_time, acq_time
+
+    def _acquire(self, iteration, q, use_success):
+        """Maximize the acquisition ``q`` times, Kriging believer between (rank 0)."""
+        rng = np.random.default_rng([self.options["seed"], iteration])
         t_acq = time.perf_counter()
-        batch = []
+        X, F, G, ok = self._arrays()
+        batch, fit_time = [], 0.0
         front = self._front()
         front_F = F[front] if front.size else None
         exclude = X.copy()
@@ -665,7 +686,7 @@ class MultiObjectiveBayesianDriver(Driver):
                 G = np.vstack([G, mu[:, self._n_obj:]])
                 ok = np.append(ok, True)
                 t_b = time.perf_counter()
-                self._fit(1, data=(X, F, G, ok))  # iteration 1: never a full refit
+                self._fit(iteration, data=(X, F, G, ok))
                 fit_time += time.perf_counter() - t_b
                 feas = np.flatnonzero(self._feasible(G, ok))
                 front_F = F[feas[non_dominated(F[feas])]] if feas.size else None
@@ -673,7 +694,7 @@ class MultiObjectiveBayesianDriver(Driver):
             u = self._maximize(value, rng, exclude)
             exclude = np.vstack([exclude, u])
             batch.append(u)
-        acq_time = time.perf_counter() - t_acq - (fit_time - (t_acq - t_fit))
+        acq_time = time.perf_counter() - t_acq - fit_time
         return np.array(batch), fit_time, acq_time
 
     def _report(self, iteration):
@@ -694,7 +715,9 @@ class MultiObjectiveBayesianDriver(Driver):
 
     def _predict_and_validate(self, iteration):
         """NSGA-II on the surrogate means; evaluate a spread of the predicted front."""
-        self.predicted_front, chosen = self._share(lambda: self._predict_front(iteration))
+        use_success = self._fit(0)  # a full refit on all the data, on every rank
+        self.predicted_front, chosen = self._share(
+            lambda: self._predict_front(iteration, use_success))
         t0 = time.perf_counter()
         entries = self._evaluate(chosen, "validation", iteration) if len(chosen) else []
         if entries:
@@ -710,14 +733,13 @@ class MultiObjectiveBayesianDriver(Driver):
         self.timing.append(dict(iteration=iteration, fit=0.0, acquisition=0.0,
                                 evaluation=time.perf_counter() - t0))
 
-    def _predict_front(self, iteration):
+    def _predict_front(self, iteration, use_success):
         """NSGA-II on the surrogate means: the predicted front and the designs to validate."""
         from pymoo.algorithms.moo.nsga2 import NSGA2
         from pymoo.core.problem import Problem
         from pymoo.optimize import minimize
 
         opts = self.options
-        use_success = self._fit(0)  # a full refit on all the data
         n_obj, n_con = self._n_obj, self._n_con
         dim = self._lower.size
         driver = self

@@ -154,3 +154,11 @@ def _smt_options(cls, options):
     if "random_state" not in declared and "seed" in declared:
         options["seed"] = options.pop("random_state")
     return {k: v for k, v in options.items() if k in declared}
+
+
+def fitted(model, X, y, full):
+    """``model.fit(X, y, full)``, returned: a picklable task for an evaluator's ``map``.
+
+    In a worker process the model is a copy; the fitted copy is what comes back.
+    """
+    return model.fit(X, y, full=full)
