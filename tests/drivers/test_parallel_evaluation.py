@@ -55,10 +55,10 @@ def test_pool_gives_the_in_process_results_and_records_every_case(tmp_path):
 _FIT_LOG = []  # [path]: where _logged_fit writes the pid of the process fitting
 
 
-def _logged_fit(model, X, y, full):
+def _logged_fit(model, X, y, full, part, parts):
     with open(_FIT_LOG[0], "a") as fh:  # from whichever process fits
-        fh.write(f"{os.getpid()}\n")
-    return _FITTED(model, X, y, full)
+        fh.write(f"{os.getpid()} {part} {parts}\n")
+    return _FITTED(model, X, y, full, part, parts)
 
 
 _FITTED = mobo_driver.fitted
@@ -70,12 +70,15 @@ def test_the_likelihood_fits_run_in_the_workers_and_give_the_in_process_models(
     _FIT_LOG[:] = [log]
     monkeypatch.setattr(mobo_driver, "fitted", _logged_fit)
     serial, _, _ = _run(tmp_path, "serial", workers=1, problem="branin_currin")
-    in_process = set(log.read_text().split())
+    in_process = [line.split() for line in log.read_text().splitlines()]
     log.unlink()
     pooled, _, _ = _run(tmp_path, "pool", workers=2, problem="branin_currin")
-    in_pool = log.read_text().split()
-    assert in_process == {str(os.getpid())}
-    assert in_pool and str(os.getpid()) not in in_pool  # none in the parent
+    in_pool = [line.split() for line in log.read_text().splitlines()]
+    assert {pid for pid, _, _ in in_process} == {str(os.getpid())}
+    assert {parts for _, _, parts in in_process} == {"1"}
+    # in the pool: none in the parent, each surrogate's starts in two parts
+    assert in_pool and str(os.getpid()) not in {pid for pid, _, _ in in_pool}
+    assert {(part, parts) for _, part, parts in in_pool} == {("0", "2"), ("1", "2")}
     for a, b in zip(serial._models, pooled._models):
         np.testing.assert_array_equal(a.theta, b.theta)
         np.testing.assert_array_equal(a._gamma, b._gamma)

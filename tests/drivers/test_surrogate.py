@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from uas_codesign_mdao.drivers.doe import maximin_lhs
-from uas_codesign_mdao.drivers.surrogate import KrigingSurrogate, _matern52
+from uas_codesign_mdao.drivers.surrogate import KrigingSurrogate, _matern52, best_fit
 
 
 def _data(n=25, seed=0):
@@ -70,3 +70,28 @@ def test_maximin_lhs_is_a_latin_hypercube_and_deterministic():
     for j in range(4):
         np.testing.assert_array_equal(np.sort(np.floor(A[:, j] * 39)), np.arange(39))
     assert not np.allclose(A, maximin_lhs(39, 4, seed=8))
+
+
+@pytest.mark.parametrize("warm", [False, True])
+def test_likelihood_starts_run_in_parts_give_the_whole_fit_bitwise(warm):
+    # the parts run in separate processes in a parallel run; together they must be
+    # SMT's multistart exactly, or the run would depend on the number of processes
+    X, y = _data(18, seed=4)
+    whole = KrigingSurrogate(n_start=5, seed=3)
+    if warm:
+        whole.theta = np.array([0.5, 2.0, 1.0])  # a warm start: SMT's two starts
+    start = whole.theta
+    assert whole.n_starts() == (2 if warm else 7)
+    whole.fit(X, y)
+    for parts in (2, whole.n_starts()):
+        pieces = []
+        for part in range(parts):
+            m = KrigingSurrogate(n_start=5, seed=3)
+            m.theta = start
+            pieces.append(m.fit(X, y, part=part, parts=parts))
+        best = best_fit(pieces)
+        np.testing.assert_array_equal(best.theta, whole.theta)
+        np.testing.assert_array_equal(best._gamma, whole._gamma)
+        assert best.rlf == whole.rlf
+    # the parts really are different starts: not every part finds the best
+    assert len({tuple(p.theta) for p in pieces}) > 1

@@ -21,9 +21,9 @@ fits = []  # the surrogates whose likelihood this process fitted
 _fitted = mobo_driver.fitted
 
 
-def counted(model, X, y, full):
+def counted(model, X, y, full, part, parts):
     fits.append(model.seed)
-    return _fitted(model, X, y, full)
+    return _fitted(model, X, y, full, part, parts)
 
 
 mobo_driver.fitted = counted

@@ -35,7 +35,8 @@ _WORKER_DRIVER = None  # the driver a forked worker evaluates with
 class SerialEvaluator:
     """Evaluate in this process, one design after the other."""
 
-    parallel = 1
+    parallel = 1  # designs evaluated at once
+    processes = 1  # processes ``map`` spreads its tasks over
 
     def __init__(self, driver):
         self.driver = driver
@@ -85,7 +86,7 @@ class PoolEvaluator:
             raise RuntimeError(f"{driver.msginfo}: workers > 1 needs the 'fork' start method "
                                "(not available on this platform); use MPI instead")
         self.driver = driver
-        self.parallel = int(workers)
+        self.parallel = self.processes = int(workers)
         self._pool = None
 
     def _executor(self, workers):
@@ -159,6 +160,7 @@ class MPIEvaluator:
         self.driver = driver
         self.comm = driver._problem_comm
         self.parallel = driver._n_colors
+        self.processes = self.comm.size
 
     def run(self, jobs):
         """Evaluate this colour's share of ``jobs``, gather all; yield in index order."""

@@ -33,7 +33,7 @@ from .acquisition import log_ehvi, log_probability_of_feasibility
 from .doe import maximin_lhs
 from .ledger import Ledger, LedgerError, LedgerView, write_checkpoint
 from .pareto import box_decomposition, hypervolume, non_dominated
-from .surrogate import KrigingSurrogate, fitted
+from .surrogate import KrigingSurrogate, best_fit, fitted
 
 PHASES = ("doe", "infill", "validation")
 
@@ -494,9 +494,15 @@ class MultiObjectiveBayesianDriver(Driver):
         train = [(j, y) for j, y in jobs if full or everyone[j].theta is None]
         # the believer's updates (data given) run on rank 0 alone: no collective map
         spread = self._evaluator.map if data is None else evaluators.SerialEvaluator.map
-        trained = spread(fitted, [(everyone[j], X, y, True) for j, y in train])
-        for (j, _), model in zip(train, trained):
-            everyone[j] = model
+        processes = self._evaluator.processes if data is None else 1
+        # each surrogate's likelihood starts in as many parts as there are processes
+        tasks = [(j, everyone[j], y, part, parts) for j, y in train
+                 for parts in [min(processes, everyone[j].n_starts())]
+                 for part in range(parts)]
+        trained = spread(fitted, [(m, X, y, True, part, parts)
+                                  for _, m, y, part, parts in tasks])
+        for j, _ in train:
+            everyone[j] = best_fit([m for t, m in zip(tasks, trained) if t[0] == j])
         refitted = {j for j, _ in train}
         for j, y in jobs:
             if j not in refitted:

@@ -61,11 +61,14 @@ class KrigingSurrogate:
         self._smt = None
 
     # ------------------------------------------------------------------ fitting
-    def fit(self, X, y, full=True):
+    def fit(self, X, y, full=True, part=0, parts=1):
         """Fit to (X, y): re-estimate the hyperparameters (``full``) or keep them.
 
         A full fit starts SMT from the previous correlation lengths (one start) when
-        it has them, else from SMT's multistart.
+        it has them, else from SMT's multistart. ``part``/``parts`` runs only the
+        likelihood starts ``part, part + parts, ...`` (SMT draws the same starts in
+        every part): :func:`best_fit` of the parts is the fit of all the starts,
+        bitwise, so the starts of one surrogate can run in separate processes.
         """
         from smt.surrogate_models import KRG
 
@@ -77,6 +80,7 @@ class KrigingSurrogate:
         if not self._y_std > 0:
             self._y_std = 1.0
         ys = (y - self._y_mean) / self._y_std
+        self.rlf, self.first_best = None, None
         if full or self.theta is None:
             options = dict(poly=self.poly, corr=self.corr, print_global=False,
                            hyper_opt=self.hyper_opt, random_state=self.seed)
@@ -84,16 +88,41 @@ class KrigingSurrogate:
                 options.update(theta0=list(self.theta), n_start=1)
             else:
                 options.update(n_start=self.n_start)
-            model = KRG(**_smt_options(KRG, options))
+            if parts == 1:
+                model = KRG(**_smt_options(KRG, options))
+            else:
+                model = _krg_class()(**_smt_options(KRG, options))
+                model.starts = (part, parts)
             model.set_training_values(X, ys)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                model.train()
-            self._smt = model
+                try:
+                    model.train()
+                except _NoValidStart:
+                    # none of this part's starts gave a finite likelihood: another
+                    # part's best is the fit (as the whole multistart skips them)
+                    self.rlf, self.first_best = -np.inf, part
+                    return self
+            # (a part's model is of a class local to this module: not kept, it would
+            # not pickle back from a worker; only smt_predict, for tests, needs it)
+            self._smt = model if parts == 1 else None
             self.theta = np.array(model.optimal_theta, dtype=float)
             self._nugget = float(model.options["nugget"])
+            self.rlf = float(model.optimal_rlf_value)
+            self.first_best = getattr(model, "first_best", None)
+            if self.first_best is None:
+                self.first_best = part
         self._posterior(X, ys)
         return self
+
+    def n_starts(self):
+        """Likelihood starts of this surrogate's next full fit (SMT's count), or 1 if
+        this SMT cannot run a part of them (before 2.15: no ``_create_optimizer``)."""
+        if not _splits_starts():
+            return 1
+        # SMT starts from theta0 and one random point, plus an LHS of n_start if > 1
+        n = 1 if self.theta is not None else self.n_start
+        return 2 + (n if n > 1 else 0)
 
     def _posterior(self, X, ys):
         # SMT's normalization and GLS equations, with the hyperparameters fixed
@@ -141,6 +170,8 @@ class KrigingSurrogate:
 
     def smt_predict(self, X):
         """SMT's own prediction with the last full fit's model (for tests)."""
+        if self._smt is None:
+            raise RuntimeError("no SMT model kept: the last full fit ran in parts")
         X = np.atleast_2d(np.asarray(X, dtype=float))
         mean = self._smt.predict_values(X).ravel()
         var = self._smt.predict_variances(X).ravel()
@@ -156,9 +187,73 @@ def _smt_options(cls, options):
     return {k: v for k, v in options.items() if k in declared}
 
 
-def fitted(model, X, y, full):
-    """``model.fit(X, y, full)``, returned: a picklable task for an evaluator's ``map``.
+def fitted(model, X, y, full, part=0, parts=1):
+    """``model.fit(X, y, full, part, parts)``, returned: a picklable task for an
+    evaluator's ``map``. In a worker process the model is a copy; the fitted copy is
+    what comes back."""
+    return model.fit(X, y, full=full, part=part, parts=parts)
 
-    In a worker process the model is a copy; the fitted copy is what comes back.
+
+def best_fit(parts):
+    """The fit of all the starts from the fits of their parts (``fit(part=k)``).
+
+    SMT keeps the first start with the lowest minus log likelihood; so does this (the
+    highest likelihood, ties to the part whose best start came first).
     """
-    return model.fit(X, y, full=full)
+    if len(parts) == 1:
+        return parts[0]
+    best = min(parts, key=lambda m: (-m.rlf, m.first_best))
+    if best.rlf == -np.inf:
+        raise ValueError("Kriging likelihood optimization: no start gave a finite "
+                         "likelihood")
+    return best
+
+
+class _NoValidStart(Exception):
+    """A part of the likelihood starts found no finite likelihood."""
+
+
+def _splits_starts():
+    from smt.surrogate_models import KRG
+
+    return hasattr(KRG, "_create_optimizer")
+
+
+_KRG = None
+
+
+def _krg_class():
+    """SMT's KRG whose likelihood optimizer can run a part of the starts."""
+    global _KRG
+    if _KRG is not None:
+        return _KRG
+    from smt.surrogate_models import KRG
+
+    class _Part:
+        """Run the starts ``part::parts`` of SMT's optimizer; note the first best."""
+
+        def __init__(self, base, model, part, parts):
+            self.base, self.model, self.part, self.parts = base, model, part, parts
+
+        def optimize(self, objective, theta_starts, *args, **kwargs):
+            mine = np.arange(len(theta_starts))[self.part::self.parts]
+            best, first = {"fun": np.inf}, None
+            for k in mine:  # the base optimizer's multistart, one start at a time
+                result = self.base.optimize(objective, theta_starts[k:k + 1], *args, **kwargs)
+                if result is not None and result.get("fun", np.inf) < best["fun"]:
+                    best, first = result, int(k)
+            if "x" not in best:
+                raise _NoValidStart()
+            self.model.first_best = first
+            return best
+
+    class _Parts(KRG):
+        starts = (0, 1)
+
+        def _create_optimizer(self):
+            base = super()._create_optimizer()
+            part, parts = self.starts
+            return base if parts == 1 else _Part(base, self, part, parts)
+
+    _KRG = _Parts
+    return _KRG
