@@ -116,8 +116,10 @@ class KrigingSurrogate:
         return self
 
     def n_starts(self):
-        """Likelihood starts of this surrogate's next full fit (SMT's count), or 1 if
-        this SMT cannot run a part of them (before 2.15: no ``_create_optimizer``)."""
+        """Likelihood starts of this surrogate's next full fit (SMT's count).
+
+        1 if this SMT cannot run a part of them (before 2.15: no ``_create_optimizer``).
+        """
         if not _splits_starts():
             return 1
         # SMT starts from theta0 and one random point, plus an LHS of n_start if > 1
@@ -188,9 +190,10 @@ def _smt_options(cls, options):
 
 
 def fitted(model, X, y, full, part=0, parts=1):
-    """``model.fit(X, y, full, part, parts)``, returned: a picklable task for an
-    evaluator's ``map``. In a worker process the model is a copy; the fitted copy is
-    what comes back."""
+    """``model.fit(X, y, full, part, parts)``, returned: a task for an evaluator's map.
+
+    In a worker process the model is a copy; the fitted copy is what comes back.
+    """
     return model.fit(X, y, full=full, part=part, parts=parts)
 
 
