@@ -10,8 +10,9 @@ Part 1, wall time of a fixed co-design budget (the paper's problem and mission, 
 * ``mpirun -n 2 --procs-per-model 2``: one model on two ranks, the two trajectory
   solves of a design in the ParallelGroup on separate ranks (batch 1: other designs).
 
-and, as the machine's ceiling, four fixed designs evaluated by the model alone in one
-process, then in a pool of two (no driver: what two cores give this workload).
+and, as the machine's ceiling at the start of each round, four fixed designs evaluated
+by the model alone in one process, then in a pool of two (no driver: what two cores
+give this workload at that moment).
 
 Part 2, hypervolume per evaluation for batch sizes q = 1, 2, 4 at equal evaluations
 (11 d - 5 + ``--hv-infill``) on ZDT1, Branin-Currin and DTLZ2, ``--seeds`` seeds: the
@@ -21,8 +22,10 @@ Targets: speed-up >= 1.7x with 2 workers on 2 cores; q = 2 and 4 lose at most 2 
 hypervolume at equal evaluations.
 
 The host of this VM steals up to half of the cores' time when it is busy (``steal``,
-from /proc/stat, is printed per run): the speed-up variants run ``--repeat`` times,
-interleaved, and the fastest run of each is compared (the median is printed too).
+from /proc/stat, is printed per run) and its speed varies by 1.7x between runs minutes
+apart even without steal (measured): the speed-up variants run in ``--repeat``
+interleaved rounds, each variant compared with the same round's workers=1 run, and
+the median of the rounds' ratios is the speed-up.
 
 Run: ``python3 benchmarks/bench_parallel.py [--initial 12] [--infill 12] [--batch 4] [--seeds 3]
 [--repeat 3] [--skip-hv] [--skip-codesign]``
@@ -92,15 +95,17 @@ def machine_ceiling():
     global _EVALUATE
     _EVALUATE = evaluate
     with threadpool_limits(1):
-        evaluate(designs[0])  # lazy set-up outside the timing
-        t0 = time.perf_counter()
-        for d in designs:
-            evaluate(d)
-        serial = time.perf_counter() - t0
+        # lazy set-up outside the timing, on a design not timed (a design evaluated
+        # twice is a cache hit); the workers are forked after it, before the serial
+        # loop, so each starts from the same warm state as the serial loop
+        evaluate(dict(taper=0.4, sweep_le=25, twist_tip=-1, control_fraction=0.55))
         with mp.get_context("fork").Pool(2) as pool:
-            pool.map(_call, designs[:2])  # the same warm-up in each worker
             t0 = time.perf_counter()
-            pool.map(_call, designs, chunksize=2)
+            for d in designs:
+                evaluate(d)
+            serial = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            pool.map(_call, designs, chunksize=1)
             parallel = time.perf_counter() - t0
     return serial, parallel
 
@@ -147,20 +152,20 @@ def run_codesign(args, label, workers=1, mpi=0, procs_per_model=1, batch=None):
 
 def part_codesign(args):
     n = args.initial + args.infill + args.validate
-    cpu0 = cpu_times()
-    serial, parallel = machine_ceiling()
-    print(f"machine ceiling: 4 designs through the bare model, 1 process {serial:.1f} s, 2 "
-          f"processes {parallel:.1f} s: {serial / parallel:.2f}x (host stole "
-          f"{steal_since(cpu0):.0%} of the cores' time)")
     print(f"co-design, paper model, seed 0: {args.initial} DoE + {args.infill} infill "
           f"(batches of {args.batch}) + {args.validate} validation = {n} designs")
     variants = [("workers=1 (baseline)", {}), ("workers=2", dict(workers=2)),
                 ("mpirun -n 2", dict(mpi=2))]
-    # the host steals up to half of the cores' time when it is busy (measured): every
-    # variant runs --repeat times, interleaved, and the fastest run of each counts
-    # (the least disturbed one, as timeit); the median is printed beside it
+    # the host steals up to half of the cores' time when it is busy, and its speed
+    # varies between runs minutes apart (measured): every variant runs once per round,
+    # rounds interleaved, and is compared with its own round's workers=1 run
     repeats = {label: [] for label, _ in variants}
-    for _ in range(args.repeat):
+    for k in range(args.repeat):
+        cpu0 = cpu_times()
+        serial, parallel = machine_ceiling()
+        print(f"round {k + 1}, machine ceiling: 4 designs through the bare model, 1 process "
+              f"{serial:.1f} s, 2 processes {parallel:.1f} s: {serial / parallel:.2f}x (host "
+              f"stole {steal_since(cpu0):.0%} of the cores' time)", flush=True)
         for label, kwargs in variants:
             repeats[label].append(run_codesign(args, label, **kwargs))
     runs = [min(repeats[label], key=lambda r: r["wall"]) for label, _ in variants]
@@ -172,19 +177,33 @@ def part_codesign(args):
     runs[3]["median"] = runs[3]["wall"]
     runs[4]["median"] = runs[4]["wall"]
     base = runs[0]
-    print(f"{args.repeat} interleaved runs of each of the first three variants: fastest "
-          "(median)")
+    print(f"{args.repeat} interleaved rounds of the first three variants; per round, wall s "
+          "and speed-up against the same round's workers=1 run:")
+    for k in range(args.repeat):
+        w1 = repeats[variants[0][0]][k]
+        cells = [f"{label} {repeats[label][k]['wall']:.1f} s "
+                 f"({w1['wall'] / repeats[label][k]['wall']:.2f}x, steal "
+                 f"{repeats[label][k]['steal']:.0%})" for label, _ in variants]
+        print(f"  round {k + 1}: " + ", ".join(cells))
+    print("speed-up: median of the rounds' ratios; driver s: fastest run (median run)")
     print(f"{'variant':<40} {'driver s':>15} {'speed-up':>9} {'DoE s':>7} {'DoE x':>6} "
           f"{'eval s':>7} {'fit+acq s':>9} {'failed':>6} {'steal':>6} same designs")
     for r in runs:
-        ref = base if "q=1" not in r["label"] else runs[4]
+        if r["label"] in repeats:
+            ratio = float(np.median([a["wall"] / b["wall"] for a, b in
+                                     zip(repeats[variants[0][0]], repeats[r["label"]])]))
+            ref = base
+        else:
+            ref = runs[4]
+            ratio = ref["wall"] / r["wall"]
         same = r["x"] == ref["x"] and all(x["x"] == ref["x"] for x in repeats.get(r["label"], []))
         wall = f"{r['wall']:.1f} ({r['median']:.1f})"
-        print(f"{r['label']:<40} {wall:>15} {ref['wall'] / r['wall']:8.2f}x "
+        print(f"{r['label']:<40} {wall:>15} {ratio:8.2f}x "
               f"{r['doe']:7.1f} {ref['doe'] / r['doe']:5.2f}x {r['evaluation']:7.1f} "
               f"{r['fit'] + r['acquisition']:9.1f} {r['failed']:6d} {r['steal']:6.0%} {same}")
-    print("(speed-up of the procs_per_model=2 line against the q=1 serial line; steal: share "
-          "of the cores' time the host gave to other machines during the run, /proc/stat)")
+    print("(speed-up of the procs_per_model=2 line against the q=1 serial line, one run each; "
+          "steal: share of the cores' time the host gave to other machines during the run, "
+          "/proc/stat)")
 
 
 def hv_run(name, q, seed, infill):
