@@ -86,8 +86,8 @@ def test_the_likelihood_fits_run_in_the_workers_and_give_the_in_process_models(
         np.testing.assert_array_equal(a["x"], b["x"])
 
 
-def _square(v):
-    return v * v
+def _pid_square(v):
+    return os.getpid(), v * v
 
 
 def _fail(v):
@@ -97,31 +97,39 @@ def _fail(v):
 def _die(v):
     if os.getpid() != PARENT:
         os.kill(os.getpid(), signal.SIGKILL)
-    return v
+    return os.getpid(), v
 
 
 PARENT = os.getpid()
 
 
-def test_pool_map_raises_task_errors_and_survives_a_dying_worker():
+def test_pool_map_spreads_tasks_raises_their_errors_and_survives_a_dying_worker():
     driver = MultiObjectiveBayesianDriver()
+    prob, _ = build_problem("zdt1", driver)  # the workers' initializer needs the problem
     pool = evaluators.PoolEvaluator(driver, 2)
     try:
-        assert pool.map(_square, [(k,) for k in range(5)]) == [0, 1, 4, 9, 16]
+        out = pool.map(_pid_square, [(k,) for k in range(6)])
+        assert [v for _, v in out] == [0, 1, 4, 9, 16, 25]
+        assert PARENT not in {pid for pid, _ in out}  # done by the workers
         with pytest.raises(ValueError, match="bad task 1"):
             pool.map(_fail, [(1,), (2,)])
         # a worker dies: the (pure) tasks are done in this process instead
-        assert pool.map(_die, [(3,), (4,)]) == [3, 4]
-        assert pool.map(_square, [(2,), (3,)]) == [4, 9]  # a fresh pool afterwards
+        assert pool.map(_die, [(3,), (4,)]) == [(PARENT, 3), (PARENT, 4)]
+        out = pool.map(_pid_square, [(2,), (3,)])  # a fresh pool afterwards
+        assert [v for _, v in out] == [4, 9] and PARENT not in {pid for pid, _ in out}
     finally:
         pool.close()
+        del prob
 
 
 def test_a_dying_worker_fails_its_design_and_the_run_goes_on(tmp_path, monkeypatch):
     compute = AnalyticComp.compute
+    test_process = os.getpid()
 
     def dying(self, inputs, outputs):
-        if inputs["x"][0] < 0.02:  # this design kills the process evaluating it
+        if inputs["x"][0] < 0.02:  # this design kills the (worker) process evaluating it
+            # never the test's own process: that would take the test runner down
+            assert os.getpid() != test_process, "the parent evaluated a design itself"
             os.kill(os.getpid(), signal.SIGKILL)
         compute(self, inputs, outputs)
 
