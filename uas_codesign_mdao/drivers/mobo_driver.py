@@ -157,6 +157,10 @@ class MultiObjectiveBayesianDriver(Driver):
                      "problem's outputs directory. A checkpoint is written beside it.")
         declare("restart_from", default=None, allow_none=True, types=(str, pathlib.Path),
                 desc="Ledger of a crashed run to continue (same problem and settings)")
+        declare("ledger_metadata", default=None, types=dict, allow_none=True,
+                desc="JSON-able facts about the model that a resume must match (e.g. a hash "
+                     "of the mission); each key enters the ledger's signature as "
+                     "'metadata.<key>'")
         declare("verbose", default=False, types=bool, desc="Print one line per iteration")
         declare("callback", default=None, allow_none=True, recordable=False,
                 desc="Called as callback(driver, evaluation) after every evaluation "
@@ -317,6 +321,7 @@ class MultiObjectiveBayesianDriver(Driver):
             "constraints": [[n, sgn, b] for n, sgn, b in self._con_rows],
             "doe": self._doe_unit, "ref_point": self._given_ref,
             **{k: opts[k] for k in keys},
+            **{f"metadata.{k}": v for k, v in (opts["ledger_metadata"] or {}).items()},
         }
 
     # ------------------------------------------------------------- evaluation
