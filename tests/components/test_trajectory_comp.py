@@ -5,6 +5,7 @@ import pytest
 
 import uas_codesign_mdao.api as uas
 from uas_codesign_mdao.flight import get_optimizer
+from uas_codesign_mdao.flight.trajectory import TrajectoryOptimizer
 
 AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
 
@@ -21,7 +22,11 @@ def _problem(**kw):
 def test_component_reports_the_optimum():
     prob = _problem(objective="effectiveness")
     prob.run_model()
-    ref = get_optimizer(objective="effectiveness").solve(AERO)
+    # an independent optimizer (not the cached one the component used, whose last
+    # cold solve would be handed back as is)
+    fresh = TrajectoryOptimizer(objective="effectiveness")
+    ref = fresh.solve(AERO)
+    assert ref is not prob.model.traj.last_result
     assert prob.get_val("success")[0] == 1.0
     assert prob.get_val("J_time", units="s")[0] == pytest.approx(ref.flight_time, rel=1e-9)
     assert prob.get_val("J_energy", units="N*s")[0] == pytest.approx(ref.J_energy, rel=1e-9)
@@ -34,10 +39,19 @@ def test_component_reports_the_optimum():
 
 
 def test_inputs_take_units():
+    """kL given in g/m (and k_m in g) is the same design as in kg/m: same optimum."""
     prob = _problem(objective="effectiveness")
-    prob.set_val("kL", AERO["kL"] * 1000.0, units="g/m")
     prob.run_model()
-    assert prob.get_val("success")[0] == 1.0
+    in_si = prob.get_val("J_time", units="s")[0]
+    prob.set_val("kL", AERO["kL"] * 1000.0, units="g/m")
+    prob.set_val("k_m", AERO["k_m"] * 1000.0, units="g")
+    prob.run_model()
+    assert prob.get_val("kL", units="kg/m")[0] == pytest.approx(AERO["kL"], rel=1e-12)
+    assert prob.get_val("J_time", units="s")[0] == pytest.approx(in_si, rel=1e-9)
+    # and a value that is really different in kg/m changes the optimum
+    prob.set_val("kL", AERO["kL"] * 1100.0, units="g/m")
+    prob.run_model()
+    assert prob.get_val("J_time", units="s")[0] < in_si - 1e-3
 
 
 def test_failed_solve_raises_analysis_error():

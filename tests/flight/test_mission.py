@@ -72,6 +72,11 @@ def _base():
     (lambda d: d["limits"].update(alpha_min=20), r"^limits\.alpha_min: must be below"),
     (lambda d: d["altitude"].update(min=float("nan")), r"^altitude\.min: expected a finite"),
     (lambda d: d.update(outlet=[0, 100, 60]), r"^outlet: altitude 60"),
+    # the ground is at z = 0: a band below it is refused, not flown
+    (lambda d: d["altitude"].update(min=-3.0), r"^altitude\.min: must be >= 0, got -3.0$"),
+    (lambda d: d["vehicle"].update(inertia="plate"),
+     r"^vehicle\.Ixx: give the inertias or vehicle\.inertia \('plate'\), not both$"),
+    (lambda d: d["vehicle"].update(Iyy=-1e-3), r"^vehicle\.Iyy: must be positive"),
 ])
 def test_bad_mission_fields_are_named(edit, message):
     data = _base()

@@ -1,6 +1,6 @@
 """Forward rigid-body model of the tailless UAS (paper eqs. 5-6, as corrected).
 
-Pure numpy/CasADi/SciPy. Conventions (``../shared/DESIGN.md`` section 6):
+Pure numpy/CasADi/SciPy. Conventions (``docs/modelling.md``):
 
 * world x, y horizontal, z up, gravity ``-g e_z``; body FLU (x forward along the
   thrust line, y left, z up); attitude ZXY, ``R = Rz(psi) Rx(phi) Ry(theta)`` maps
@@ -24,11 +24,25 @@ COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n")
 STATE_NAMES = ("x", "y", "z", "psi", "phi", "theta", "vx", "vy", "vz", "wx", "wy", "wz")
 
 
-def _plate_inertia(mass=2.5):
+#: The paper's mass properties (section IV.B): m [kg], I_xx, I_yy, I_zz [kg m^2].
+PAPER_MASS = 2.50
+PAPER_INERTIA = (8.35e-3, 1.18e-2, 1.99e-2)
+#: How the principal inertias can be chosen (``Vehicle.from_inertia_model``).
+INERTIA_MODELS = ("paper", "plate")
+
+
+def plate_inertia(mass=PAPER_MASS):
     """Inertia of a uniform flat plate of the default planform, about x_cg = 0.13 m.
 
-    The paper gives mass 2.5 kg (Gatewing UX5-like) but no inertias; a uniform
-    plate of the default design's planform is the plainest honest estimate.
+    An estimate for studies that change the mass or want the inertias to follow a
+    plausible planform distribution; not the default: the paper gives its own values
+    (:data:`PAPER_INERTIA`), which are 4-20x smaller (radius of gyration about 6 cm,
+    a vehicle whose mass sits near the CG).
+
+    Returns
+    -------
+    (float, float, float)
+        I_xx, I_yy, I_zz [kg m^2] (I_zz = I_xx + I_yy: a plate).
     """
     cr, ct, yb, ys, x_cg = 0.3, 0.141, 0.1, 0.5, 0.13
     t = np.tan(np.radians(37.499))
@@ -44,9 +58,6 @@ def _plate_inertia(mass=2.5):
     return float(ixx), float(iyy), float(ixx + iyy)
 
 
-_IXX, _IYY, _IZZ = _plate_inertia()
-
-
 @dataclass(frozen=True)
 class Vehicle:
     """Mass properties and propulsion of the vehicle.
@@ -54,10 +65,11 @@ class Vehicle:
     Attributes
     ----------
     mass : float
-        [kg]; the paper's 2.5 kg.
+        [kg]; the paper's 2.50 kg.
     Ixx, Iyy, Izz : float
         Principal inertias in body axes [kg m^2] (diagonal tensor, paper III.A).
-        Defaults: a uniform plate of the default planform (the paper gives none).
+        Defaults: the paper's (section IV.B) 8.35e-3, 1.18e-2, 1.99e-2.
+        ``Vehicle.from_inertia_model('plate')`` gives a uniform-plate estimate instead.
     kT : float
         Thrust per rotor speed squared [N/(rad/s)^2] (not given by the paper:
         25 N at 1000 rad/s).
@@ -65,19 +77,46 @@ class Vehicle:
         Gravity [m/s^2].
     """
 
-    mass: float = 2.5
-    Ixx: float = _IXX
-    Iyy: float = _IYY
-    Izz: float = _IZZ
+    mass: float = PAPER_MASS
+    Ixx: float = PAPER_INERTIA[0]
+    Iyy: float = PAPER_INERTIA[1]
+    Izz: float = PAPER_INERTIA[2]
     kT: float = 2.5e-5
     g: float = 9.81
 
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)):
+                raise ValueError(f"vehicle.{f.name} must be a number; got {value!r}")
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"vehicle.{f.name} must be a finite positive number; "
                                  f"got {value!r}")
+
+    @classmethod
+    def from_inertia_model(cls, model="paper", **kwargs):
+        """A vehicle whose inertias come from ``model``.
+
+        Parameters
+        ----------
+        model : {'paper', 'plate'}
+            ``'paper'``: the paper's values (the default vehicle); ``'plate'``: a uniform
+            flat plate of the default planform with the vehicle's mass
+            (:func:`plate_inertia`).
+        **kwargs
+            Other fields (``mass``, ``kT``, ``g``); not ``Ixx``, ``Iyy``, ``Izz``.
+        """
+        if model not in INERTIA_MODELS:
+            raise ValueError(f"vehicle.inertia must be one of {list(INERTIA_MODELS)}; "
+                             f"got {model!r}")
+        given = sorted({"Ixx", "Iyy", "Izz"} & set(kwargs))
+        if given:
+            raise ValueError(f"vehicle.{given[0]}: give either the inertias or an inertia "
+                             f"model ({model!r}), not both")
+        if model == "plate":
+            ixx, iyy, izz = plate_inertia(kwargs.get("mass", PAPER_MASS))
+            kwargs.update(Ixx=ixx, Iyy=iyy, Izz=izz)
+        return cls(**kwargs)
 
     @property
     def inertia(self):

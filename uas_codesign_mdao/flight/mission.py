@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import yaml
 
-from .dynamics import Vehicle
+from .dynamics import INERTIA_MODELS, Vehicle
 
 
 class MissionError(ValueError):
@@ -184,7 +184,8 @@ def mission_from_dict(data, source="mission"):
                                       nonnegative=True)))
     alt = _mapping(data.get("altitude", {}), "altitude")
     _no_unknown(alt, ["min", "max"], "altitude")
-    alt_min = _number(alt.get("min", 1.0), "altitude.min")
+    # the ground is at z = 0: a band reaching below it cannot be flown
+    alt_min = _number(alt.get("min", 1.0), "altitude.min", nonnegative=True)
     alt_max = _number(alt.get("max", 50.0), "altitude.max")
     if alt_max <= alt_min:
         raise MissionError(f"altitude.max: must exceed altitude.min ({alt_min}), got {alt_max}")
@@ -229,9 +230,21 @@ def mission_from_dict(data, source="mission"):
                                 _number(r["width"], f"{path}.width", positive=True)))
 
     veh = _mapping(data.get("vehicle", {}), "vehicle")
-    _no_unknown(veh, ["mass", "Ixx", "Iyy", "Izz", "kT", "g"], "vehicle")
-    vkw = {key: _number(value, f"vehicle.{key}", positive=True) for key, value in veh.items()}
-    vehicle = Vehicle(**vkw)
+    _no_unknown(veh, ["mass", "Ixx", "Iyy", "Izz", "inertia", "kT", "g"], "vehicle")
+    vkw = {key: _number(value, f"vehicle.{key}", positive=True) for key, value in veh.items()
+           if key != "inertia"}
+    model = veh.get("inertia", "paper")
+    if model not in INERTIA_MODELS:
+        raise MissionError(f"vehicle.inertia: expected one of {list(INERTIA_MODELS)}, "
+                           f"got {model!r}")
+    given = [key for key in ("Ixx", "Iyy", "Izz") if key in vkw]
+    if "inertia" in veh and given:
+        raise MissionError(f"vehicle.{given[0]}: give the inertias or vehicle.inertia "
+                           f"({model!r}), not both")
+    try:
+        vehicle = Vehicle.from_inertia_model(model, **vkw) if not given else Vehicle(**vkw)
+    except ValueError as exc:
+        raise MissionError(str(exc)) from None
 
     mission = Mission(name=name, inlet=inlet, outlet=outlet, targets=tuple(targets),
                       altitude_min=alt_min, altitude_max=alt_max, equal_end_speeds=equal,

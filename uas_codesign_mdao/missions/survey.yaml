@@ -1,6 +1,6 @@
-# The paper's survey mission (section IV.A, Fig. 3), with the bounds of
-# ../shared/DESIGN.md section 7. Positions in m (world frame: x, y horizontal,
-# z up), angles in deg, thrust in N, torque in N m.
+# The paper's survey mission (section IV.A, Fig. 3), with the bounds described in
+# docs/missions.md (every key, unit and default). Positions in m (world frame: x, y
+# horizontal, z up), angles in deg, thrust in N, torque in N m.
 name: survey
 inlet: [0.0, 0.0, 5.0]
 outlet: [0.0, 100.0, 5.0]
@@ -30,7 +30,10 @@ limits:
 #   ridges:
 #     - {start: [-50.0, 50.0], end: [50.0, 50.0], height: 10.0, width: 5.0}
 vehicle:
-  mass: 2.5          # kg (paper)
-  # principal inertias [kg m^2]: the paper gives none; omitted keys default to a
-  # uniform plate of the default planform
+  mass: 2.5          # kg (paper, section IV.B)
+  # principal inertias [kg m^2], the paper's (section IV.B); `inertia: plate` instead
+  # estimates them as a uniform plate of the default planform carrying `mass`
+  Ixx: 8.35e-3
+  Iyy: 1.18e-2
+  Izz: 1.99e-2
   kT: 2.5e-5         # N/(rad/s)^2: 25 N at 1000 rad/s (not given by the paper)
