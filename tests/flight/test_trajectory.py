@@ -1,10 +1,14 @@
 """Trajectory optimization: flyability, limits on an independent grid, coupling, failures."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from uas_codesign_mdao.flight import get_optimizer, solve_trajectory
 from uas_codesign_mdao.flight.trajectory import TrajectoryOptimizer
+
+from ..regression import regression
 
 #: the aero chain's default-design coefficients (paper model, 12 x 40 lattice)
 AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
@@ -30,8 +34,10 @@ def test_default_mission_solves_and_every_constraint_holds_on_a_fine_grid(soluti
     res = solutions[objective, name]
     assert res.success, res.message
     viol = res.check(1001)
+    opt = get_optimizer(objective=objective)
+    # every limit within 0.1 % of its own range (rad, N, N m and m alike)
     for key in ("alpha", "beta", "thrust", "bank", "deflection", "yaw_torque", "altitude"):
-        assert viol[key] <= 1e-3 * 25, (key, viol[key])  # within 0.1 % of any limit's range
+        assert opt.relative_violation({key: viol[key]}) <= 1e-3, (key, viol[key])
     assert viol["target_miss"] < 1e-6
     assert viol["inlet"] < 1e-9 and viol["outlet"] < 1e-9
     assert viol["end_speeds"] < 1e-6
@@ -66,14 +72,17 @@ def test_efficiency_trades_time_for_energy(solutions):
     eff, fast = solutions["efficiency", "aero"], solutions["effectiveness", "aero"]
     assert eff.J_energy < 0.85 * fast.J_energy
     assert eff.flight_time > 1.2 * fast.flight_time
-    # measured optima with the aero chain's default-design coefficients, level ends
-    assert eff.J_energy == pytest.approx(279.5, rel=0.01)
-    assert fast.flight_time == pytest.approx(15.03, rel=0.005)
+    # regression values (tests/regression/values.json: command, commit and versions)
+    assert eff.J_energy == pytest.approx(
+        regression("trajectory.efficiency.aero.level.J_energy"), rel=1e-3)
+    assert fast.flight_time == pytest.approx(
+        regression("trajectory.effectiveness.aero.level.flight_time"), rel=1e-4)
     # efficiency climbs and comes back down: altitude stores energy
     z = eff.sample(np.linspace(0, eff.flight_time, 201))["position"][:, 2]
     assert z.max() > 8.0
     proto = solutions["efficiency", "proto"]
-    assert proto.J_energy == pytest.approx(73.7, rel=0.02)
+    assert proto.J_energy == pytest.approx(
+        regression("trajectory.efficiency.proto.level.J_energy"), rel=1e-3)
 
 
 def test_coupling_lift_and_drag_move_the_efficiency_optimum(solutions):
@@ -149,7 +158,7 @@ def test_paper_coefficients_need_far_more_speed():
                                         np.cos(np.radians(15))))
     assert level_speed == pytest.approx(40.0, abs=0.5)
     assert np.mean(smp["speed"]) > level_speed
-    assert res.flight_time > 2 * 15.03
+    assert res.flight_time > 2 * regression("trajectory.effectiveness.aero.level.flight_time")
 
 
 def test_hopeless_design_fails_cleanly():
@@ -184,7 +193,8 @@ def test_level_ends_cost_little_against_the_papers_free_ends(solutions):
     level = solutions["efficiency", "aero"]
     free = get_optimizer(objective="efficiency", level_ends=False).solve(AERO)
     assert free.success, free.message
-    assert free.J_energy == pytest.approx(276.6, rel=0.005)
+    assert free.J_energy == pytest.approx(
+        regression("trajectory.efficiency.aero.free.J_energy"), rel=1e-3)
     assert 0 < level.J_energy / free.J_energy - 1 < 0.02
     ends = level.sample([0.0, level.flight_time])
     np.testing.assert_allclose(ends["attitude"][:, 1], 0.0, atol=1e-6)
@@ -202,22 +212,62 @@ def test_efficiency_warmed_up_from_the_effectiveness_optimum(solutions):
         TrajectoryOptimizer(objective="effectiveness", warmup="effectiveness")
 
 
-def test_a_failed_cold_start_falls_back_to_other_starts():
-    # coefficients of two designs met in co-design runs: from the Fourier guess, the
-    # efficiency solve needs ~400 iterations (the co-design caps a start at 200) and the
-    # effectiveness solve wanders until its time limit
-    k = dict(kL=0.4977, kD=0.02741, k_l=0.1332, k_m=0.09868, k_n=0.007336)
-    res = get_optimizer(objective="efficiency", max_iter=200).solve(k)
+def _sabotaged_first_guess(monkeypatch, opt):
+    """The optimizer's first cold guess flies the survey 8x too slowly, so that start fails.
+
+    With the paper's inertias no design met so far fails from the Fourier guess under
+    the co-design's 200-iteration cap (60 random designs scanned), so the failure is
+    injected: the fallbacks then really have to recover.
+    """
+    calls = []
+    honest = opt.initial_guess
+
+    def guess(k):
+        base = honest(k)
+        calls.append(base.source)
+        if len(calls) > 1:
+            return base
+        return dataclasses.replace(base, flight_time=8.0 * base.flight_time,
+                                   coefficients=base.coefficients[::-1].copy())
+
+    monkeypatch.setattr(opt, "initial_guess", guess)
+    return calls
+
+
+def test_a_failed_cold_start_falls_back_to_other_starts(monkeypatch):
+    k = dict(AERO, kL=1.01 * AERO["kL"])  # not a cached cold solve
+    opt = TrajectoryOptimizer(objective="efficiency", max_iter=60)
+    calls = _sabotaged_first_guess(monkeypatch, opt)
+    res = opt.solve(k)
     assert res.success, res.message
+    assert len(calls) >= 2
     assert res.guess_source.endswith("after a failed cold start")
-    assert res.iterations > 200  # the failed attempt's iterations are counted
-    warmed = get_optimizer(objective="efficiency", warmup="effectiveness").solve(k)
-    assert warmed.iterations < 150
-    assert res.J_energy == pytest.approx(warmed.J_energy, rel=1e-3)
-    cold_only = get_optimizer(objective="efficiency", fallback=False, max_iter=100).solve(k)
-    assert not cold_only.success
-    k = dict(kL=0.4783, kD=0.02213, k_l=0.1278, k_m=0.1087, k_n=0.005913)
-    res = get_optimizer(objective="effectiveness", max_time=10.0).solve(k)
+    assert res.iterations > 60  # the failed attempt's iterations are counted
+    honest = TrajectoryOptimizer(objective="efficiency").solve(k)
+    assert honest.success and res.check()["target_miss"] < 1e-6
+    # a real optimum, no worse than the honest cold start's (measured: 1.1 % better,
+    # 277.1 against 280.1 N s: the cold start's optimum is a local one)
+    assert res.J_energy <= honest.J_energy * (1 + 1e-3)
+    # without fallbacks the sabotaged start is the answer: a failure
+    cold_only = TrajectoryOptimizer(objective="efficiency", fallback=False, max_iter=60)
+    _sabotaged_first_guess(monkeypatch, cold_only)
+    assert not cold_only.solve(k).success
+
+
+def test_efficiency_warm_up_poses_the_same_problem():
+    """The effectiveness twin of a warm-up takes every setting but objective and warm-up."""
+    import inspect
+
+    settings = dict(num_points=61, margin=0.02, limit_tolerance=5e-3, max_refinements=1,
+                    check_points=501, fallback=False, max_iter=300,
+                    solver_options={"ipopt.tol": 1e-7})
+    opt = TrajectoryOptimizer(objective="efficiency", warmup="effectiveness", **settings)
+    every = set(inspect.signature(TrajectoryOptimizer.__init__).parameters)
+    assert set(opt._shared_options) == every - {"self", "mission", "objective", "warmup"}
+    res = opt.solve(AERO)
     assert res.success, res.message
-    assert res.guess_source == "fourier, 1.25 x flight time, after a failed cold start"
-    assert res.solve_time > 9.0  # the wandering first start is counted
+    twin = get_optimizer(opt.mission, "effectiveness", **opt._shared_options)
+    for name, value in settings.items():
+        assert getattr(twin, name) == value, name
+    # the warm-up's own solve is the twin's cached cold solve, with those settings
+    assert twin.cached_cold_solve(AERO) is not None

@@ -5,7 +5,7 @@ k_n)`` the optimizer finds the B-spline flat trajectory ``s = [p; psi]`` through
 mission's targets that minimizes the paper's efficiency (l1) or effectiveness (l2)
 integrand, subject to the flight limits on a dense grid.
 
-Formulation (``../shared/DESIGN.md`` section 7), built once per optimizer with the
+Formulation (``docs/modelling.md``, trajectory section), built once per optimizer with the
 coefficients as NLP parameters:
 
 * decision variables: the 52 spline coefficients (13 per flat output; the clamped
@@ -292,13 +292,17 @@ class TrajectoryOptimizer:
         if derivatives not in DERIVATIVES:
             raise ValueError(f"derivatives must be one of {DERIVATIVES}; got {derivatives!r}")
         self.derivatives = derivatives
-        # what an effectiveness twin needs to pose the same problem (warm-up)
+        # what an effectiveness twin needs to pose the same problem (warm-up): every
+        # setting but the objective and the warm-up itself, so that the warm-up never
+        # solves with other settings than the ones asked for
         self._shared_options = dict(
             num_points=num_points, degree=degree, num_breakpoints=num_breakpoints,
             tau_end=tau_end, yaw_model=yaw_model, margin=margin, weights=weights,
             min_forward_speed=min_forward_speed, max_flight_time=max_flight_time,
-            max_iter=max_iter, max_time=max_time, level_ends=level_ends,
-            derivatives=derivatives)
+            max_iter=max_iter, max_time=max_time, lifted=lifted,
+            limit_tolerance=limit_tolerance, max_refinements=max_refinements,
+            check_points=check_points, level_ends=level_ends, derivatives=derivatives,
+            fallback=fallback, solver_options=dict(solver_options or {}))
         self.solver_options = dict(solver_options or {})
         self._build()
 
