@@ -65,6 +65,28 @@ def test_failed_solve_raises_analysis_error():
         prob.run_model()
 
 
-def test_no_partials_are_declared():
+def test_partials_are_never_a_silent_zero():
+    """Totals through the nested optimization match re-solves done independently.
+
+    objective_value is exact (post-optimality -lambda_p); J_time and J_energy come from
+    the component's central differences. The reference: a fresh optimizer, central
+    differences of solves warm-started from the unperturbed optimum.
+    """
     prob = _problem(objective="effectiveness")
-    assert not prob.model.traj._declared_partials_patterns
+    prob.run_model()
+    totals = prob.compute_totals(["objective_value", "J_time", "J_energy"], ["kL", "kD"])
+    fresh = TrajectoryOptimizer(objective="effectiveness")
+    base = fresh.solve(AERO)
+    for name in ("kL", "kD"):
+        h = 1e-3 * AERO[name]
+        up = fresh.solve(dict(AERO, **{name: AERO[name] + h}), initial_guess=base)
+        down = fresh.solve(dict(AERO, **{name: AERO[name] - h}), initial_guess=base)
+        for out, attr in (("objective_value", "objective_value"), ("J_time", "flight_time"),
+                          ("J_energy", "J_energy")):
+            fd = (getattr(up, attr) - getattr(down, attr)) / (2 * h)
+            assert totals[out, name][0, 0] != 0.0
+            assert totals[out, name][0, 0] == pytest.approx(fd, rel=0.02), (out, name)
+    # more lift makes the survey faster, more drag slower
+    assert totals["J_time", "kL"][0, 0] < 0 < totals["J_time", "kD"][0, 0]
+    # the unperturbed result is what the component reports after differentiating
+    assert prob.model.traj.last_result.design_coefficients[0] == AERO["kL"]

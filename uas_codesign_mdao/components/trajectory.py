@@ -40,10 +40,19 @@ class TrajectoryComp(om.ExplicitComponent):
 
     The NLP is built once per setting (and process) and solved in ``compute``; a
     failed solve raises :class:`openmdao.api.AnalysisError` with the solver's reason,
-    which drivers record as a failed evaluation. No partials are declared: the
-    outputs come from an optimizer, and finite differences across it would be
-    noise. With ``warm_start=True`` each solve starts from the previous one's
-    solution (faster, but the result then depends on evaluation order).
+    which drivers record as a failed evaluation. With ``warm_start=True`` each solve
+    starts from the previous one's solution (faster, but the result then depends on
+    evaluation order).
+
+    Partials (a gradient-based driver or ``check_totals`` must never see a silent
+    zero): ``objective_value`` is exact, the post-optimality sensitivity
+    dJ*/dk = -lambda_p of the NLP; ``J_energy``, ``J_time`` and the ``max_*`` outputs
+    by central finite differences of re-solves, each warm-started from the solution at
+    the unperturbed point so that every perturbed solve stays on the same local
+    optimum (relative step 1e-3: the solves converge to about 1e-7, the difference
+    error is then about 1e-4 relative). ``iterations`` and ``success`` are piecewise
+    constant: their derivative is zero. ``max_*`` are maxima over the flight: where
+    the maximum switches between points their derivative is one-sided.
     """
 
     def initialize(self):
@@ -70,11 +79,22 @@ class TrajectoryComp(om.ExplicitComponent):
         self._optimizer = get_optimizer(self.options["mission"], self.options["objective"],
                                         **(self.options["trajectory_options"] or {}))
         self._last = None
+        self._base = None
+        inputs = ["kL", "kD", "k_l", "k_m", "k_n"]
+        self.declare_partials("objective_value", inputs)
+        self.declare_partials(["J_energy", "J_time", *_MAXIMA], inputs, method="fd",
+                              form="central", step=1e-3, step_calc="rel_element",
+                              minimum_step=1e-7)
 
     def compute(self, inputs, outputs):
         """Solve the trajectory optimization."""
         k = {name: float(inputs[name][0]) for name in ("kL", "kD", "k_l", "k_m", "k_n")}
-        guess = self._last if self.options["warm_start"] else None
+        perturbed = self.under_approx and self._base is not None
+        if perturbed:
+            # a finite-difference step: stay on the unperturbed point's optimum
+            guess = self._base
+        else:
+            guess = self._last if self.options["warm_start"] else None
         try:
             result = self._optimizer.solve(k, initial_guess=guess)
         except ValueError as exc:  # bad coefficients: name them
@@ -87,10 +107,22 @@ class TrajectoryComp(om.ExplicitComponent):
                 f"({result.message}, {result.iterations} iterations) for "
                 + ", ".join(f"{n}={v:.4g}" for n, v in k.items()))
         self._last = result
-        self.last_result = result
+        if not perturbed:
+            self._base = result
+            self.last_result = result
         outputs["J_energy"] = result.J_energy
         outputs["J_time"] = result.flight_time
         outputs["objective_value"] = result.objective_value
         for name, (key, angle) in _MAXIMA.items():
             value = result.maxima[key]
             outputs[name] = np.degrees(value) if angle else value
+
+    def compute_partials(self, inputs, partials):
+        """Exact sensitivity of the optimal objective (post-optimality, -lambda_p)."""
+        base = self._base
+        k = np.array([float(inputs[name][0]) for name in ("kL", "kD", "k_l", "k_m", "k_n")])
+        if base is None or not np.array_equal(base.design_coefficients, k):
+            raise om.AnalysisError(f"{self.msginfo}: no converged trajectory at these "
+                                   "inputs to differentiate (run the model first)")
+        for name, value in base.objective_sensitivity.items():
+            partials["objective_value", name] = value
