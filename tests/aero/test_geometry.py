@@ -5,11 +5,13 @@ import warnings
 import numpy as np
 import pytest
 
-from uas_codesign_mdao.aero import DesignOutOfBoundsWarning, PlanformOptions
+from uas_codesign_mdao.aero import BOUND_TOLERANCE, DesignOutOfBoundsWarning, PlanformOptions
 from uas_codesign_mdao.aero.geometry import (
+    DESIGN_BOUNDS,
     avl_chordwise_spacing,
     avl_spanwise_spacing,
     build_lattice,
+    check_design,
     planform_properties,
 )
 
@@ -115,6 +117,83 @@ def test_bad_design_values_name_the_variable(name, value, message):
     design[name] = value
     with pytest.raises(ValueError, match=message):
         build_lattice(**design)
+
+
+DEFAULT = dict(taper=0.47, sweep_le=37.5, twist_tip=-4.5, control_fraction=0.7)
+#: the hard ranges (twist: the accepted one, wider than the paper's box)
+HARD = dict(DESIGN_BOUNDS, twist_tip=(-10.0, 10.0))
+
+
+def _past(name, ranges, fraction):
+    """Designs ``fraction`` of the tolerance past each end of ``ranges[name]``."""
+    low, high = ranges[name]
+    tol = BOUND_TOLERANCE * (high - low)
+    return [dict(DEFAULT, **{name: low - fraction * tol}),
+            dict(DEFAULT, **{name: high + fraction * tol})]
+
+
+@pytest.mark.parametrize("name", list(DESIGN_BOUNDS))
+def test_values_a_tolerance_past_a_bound_are_accepted_silently(name):
+    """A finite-difference step off a bound (OpenMDAO: 1e-6) evaluates, without a warning."""
+    assert BOUND_TOLERANCE == 1e-4
+    for design in _past(name, DESIGN_BOUNDS, 0.99):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            assert check_design(**design) == tuple(design.values())
+    for design in _past(name, HARD, 1.01):
+        with pytest.raises(ValueError, match=rf"^{name} must lie in \[.*\]( deg)?.*; got "):
+            check_design(**design)
+    if HARD[name] != DESIGN_BOUNDS[name]:  # the twist: warnings between box and range
+        for design in _past(name, DESIGN_BOUNDS, 1.01) + _past(name, HARD, 0.99):
+            with pytest.warns(DesignOutOfBoundsWarning, match=name):
+                check_design(**design)
+
+
+def test_elevon_stays_on_the_outer_wing_past_the_bounds():
+    opts = PlanformOptions(num_chordwise=4, num_spanwise=12)
+    tol = BOUND_TOLERANCE
+    full = build_lattice(0.47, 37.5, -4.5, 1.0, opts).deflected
+    assert np.array_equal(build_lattice(0.47, 37.5, -4.5, 1.0 + 0.5 * tol, opts).deflected,
+                          full)
+    assert np.all(full[:opts.num_body_strips] == 0)
+    assert np.all(full[opts.num_body_strips:].sum(axis=1) > 0)
+    assert np.all(build_lattice(0.47, 37.5, -4.5, -0.5 * tol, opts).deflected == 0)
+
+
+@pytest.mark.parametrize("fc", [0.0, 1.0])
+def test_elevon_derivative_on_a_bound_is_the_forward_difference(fc):
+    """The elevon's edge is on a strip edge at f_C = 0 and 1: the complex step gives the
+    derivative for increasing f_C, as OpenMDAO's forward difference does (at 1 the
+    elevon cannot grow, so zero; at 0 it grows on the tip strip)."""
+    opts = PlanformOptions(num_chordwise=4, num_spanwise=12)
+    h = 1e-7
+
+    def mask(f):
+        return build_lattice(0.47, 37.5, -4.5, f, opts).deflected
+
+    complex_step = np.imag(mask(fc + 1e-30j)) / 1e-30
+    forward = (mask(fc + h) - mask(fc)) / h
+    assert complex_step == pytest.approx(forward, rel=1e-6, abs=1e-6)
+    assert (np.abs(complex_step).sum() > 1.0) == (fc == 0.0)
+
+
+def test_elevon_centroid_is_smooth_down_to_no_elevon():
+    """As f_C -> 0 the elevon shrinks onto the tip chord behind the hinge: its centroid
+    tends to that chord's middle, so the paper model's pitch lever arm is continuous."""
+    opts = PlanformOptions()
+    taper, sweep = 0.47, 37.5
+    ct = taper * opts.c_root
+    w = opts.semispan - opts.body_half_width
+    x_tip = w * np.tan(np.radians(sweep)) + (opts.hinge + 0.5 * (1 - opts.hinge)) * ct
+    for fc in (0.0, 1e-9):
+        geo = planform_properties(taper, sweep, fc, opts)
+        assert geo.elevon_x_centroid == pytest.approx(x_tip, abs=1e-8)
+        assert geo.elevon_y_centroid == pytest.approx(opts.semispan, abs=1e-8)
+    assert planform_properties(taper, sweep, 0.0, opts).elevon_area == 0.0
+    # complex-step slope of the centroid at 0 equals the forward difference
+    cs = np.imag(planform_properties(taper, sweep, 1e-30j, opts).elevon_x_centroid) / 1e-30
+    fd = (planform_properties(taper, sweep, 1e-6, opts).elevon_x_centroid - x_tip) / 1e-6
+    assert cs == pytest.approx(fd, rel=1e-5)
 
 
 def test_table1_design3_twist_warns_but_is_accepted():

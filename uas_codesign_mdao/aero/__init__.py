@@ -9,8 +9,9 @@ from .coefficients import (
     PAPER_REFERENCE_COEFFICIENTS,
     flat_model_coefficients,
 )
-from .designs import NAMED_DESIGNS
+from .designs import DEFAULT_X_CG, NAMED_DESIGNS
 from .geometry import (
+    BOUND_TOLERANCE,
     DESIGN_BOUNDS,
     DesignOutOfBoundsWarning,
     PlanformOptions,
@@ -24,7 +25,8 @@ BACKENDS = ("builtin", "avl")
 
 
 def analyze_design(taper, sweep_le, twist_tip, control_fraction, num_chordwise=12,
-                   num_spanwise=40, backend="builtin", alpha=6.0, **options):
+                   num_spanwise=40, backend="builtin", alpha=6.0, x_cg=DEFAULT_X_CG,
+                   **options):
     """Aerodynamic analysis of one design at the cruise point (alpha 6 deg).
 
     Parameters
@@ -37,6 +39,9 @@ def analyze_design(taper, sweep_le, twist_tip, control_fraction, num_chordwise=1
         Tip twist [deg], in [-5, 5] (down to -10 accepted with a warning).
     control_fraction : float
         Elevon fraction of the outer wing span [-], in [0, 1].
+
+        Every range is widened by :data:`BOUND_TOLERANCE` (1e-4) of its width
+        (finite-difference steps off a bound).
     num_chordwise : int
         Chordwise vortices per strip.
     num_spanwise : int
@@ -45,9 +50,12 @@ def analyze_design(taper, sweep_le, twist_tip, control_fraction, num_chordwise=1
         Our vortex lattice, or real AVL through optvl (extra ``avl``).
     alpha : float
         Angle of attack [deg].
+    x_cg : float
+        Centre of gravity aft of the root leading edge [m]: every moment (Cm, its
+        derivatives, x_np, static_margin, the lateral moments) is about it.
     **options
         Further :class:`PlanformOptions` fields (``c_root``, ``body_width``, ``span``,
-        ``x_cg``, ``hinge``, ``twist_law``).
+        ``hinge``, ``twist_law``).
 
     Returns
     -------
@@ -63,7 +71,8 @@ def analyze_design(taper, sweep_le, twist_tip, control_fraction, num_chordwise=1
         raise TypeError(
             f"unknown option(s) {sorted(unknown)}; allowed: "
             f"{sorted(PlanformOptions.__dataclass_fields__)}")
-    opts = PlanformOptions(num_chordwise=num_chordwise, num_spanwise=num_spanwise, **options)
+    opts = PlanformOptions(num_chordwise=num_chordwise, num_spanwise=num_spanwise,
+                           x_cg=x_cg, **options)
     if backend == "avl":
         from .avl_backend import solve_avl
 
@@ -74,7 +83,8 @@ def analyze_design(taper, sweep_le, twist_tip, control_fraction, num_chordwise=1
 
 
 __all__ = [
-    "BACKENDS", "CALIBRATIONS", "COEFFICIENT_MODELS", "DESIGN_BOUNDS", "NAMED_DESIGNS",
+    "BACKENDS", "BOUND_TOLERANCE", "CALIBRATIONS", "COEFFICIENT_MODELS", "DEFAULT_X_CG",
+    "DESIGN_BOUNDS", "NAMED_DESIGNS",
     "PAPER_REFERENCE_COEFFICIENTS", "VLM_OUTPUTS", "DesignOutOfBoundsWarning",
     "PlanformOptions", "analyze_design", "build_lattice", "check_design",
     "flat_model_coefficients", "planform_properties", "solve_vlm",

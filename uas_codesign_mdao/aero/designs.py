@@ -1,8 +1,13 @@
-"""The paper's four named designs (section IV.B default and Table I designs 1-3).
+"""The paper's four named designs (section IV.B default and Table I designs 1-3), and its CG.
 
 Values as printed in the paper; J1, J2 are the paper's published objectives (its
 units "kNt" and "t" cannot be reconciled with the model, DESIGN.md section 7).
 """
+
+#: The CG rule: the centre of gravity 0.13 m aft of the root leading edge for every
+#: design [m]. The default of every ``x_cg`` (the OpenMDAO input of the aero chain,
+#: ``analyze_design``); the AVL reference data and the paper calibration are at it.
+DEFAULT_X_CG = 0.13
 
 NAMED_DESIGNS = {
     "default": dict(taper=0.470, sweep_le=37.499, twist_tip=-4.500, control_fraction=0.700),

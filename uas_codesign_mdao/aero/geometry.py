@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .designs import DEFAULT_X_CG
+
 #: Allowed ranges of the design variables (paper section IV.B). The tip twist has a
 #: hard range wider than the paper's box, because the paper's own Table I design 3
 #: has -6.083 deg; values between the soft and the hard limit warn.
@@ -44,6 +46,13 @@ DESIGN_HARD_BOUNDS = {
     "control_fraction": (0.0, 1.0),
 }
 DESIGN_UNITS = {"taper": None, "sweep_le": "deg", "twist_tip": "deg", "control_fraction": None}
+#: Values up to this fraction of a range past either of its ends are accepted (no error,
+#: no warning), so that a finite-difference step off a design variable sitting on its
+#: bound (OpenMDAO steps 1e-6 by default) evaluates: 9.5e-5 in taper, 4.5e-3 deg in
+#: sweep, 2e-3 deg in twist (1e-3 deg for the warning), 1e-4 in control fraction.
+#: The geometry is continued smoothly past the bound, except that the lattice's
+#: elevon never leaves the outer wing (control fraction clipped to [0, 1] there).
+BOUND_TOLERANCE = 1e-4
 
 TWIST_LAWS = ("avl", "linear")
 _DEG = np.pi / 180.0  # np.deg2rad rejects complex-step values
@@ -66,7 +75,9 @@ class PlanformOptions:
     span : float
         Total span [m].
     x_cg : float
-        Reference point (centre of gravity) aft of the root leading edge [m].
+        Moment reference point (the centre of gravity) aft of the root leading edge
+        [m] of the analyses here (default: the CG rule, ``DEFAULT_X_CG``). The
+        OpenMDAO components take the CG as their input ``x_cg`` instead.
     hinge : float
         Elevon hinge line as a fraction of the local chord [-].
     twist_law : str
@@ -80,7 +91,7 @@ class PlanformOptions:
     c_root: float = 0.3
     body_width: float = 0.2
     span: float = 1.0
-    x_cg: float = 0.13
+    x_cg: float = DEFAULT_X_CG
     hinge: float = 0.75
     twist_law: str = "avl"
     num_chordwise: int = 12
@@ -130,10 +141,18 @@ def _check_finite_positive(name, value):
         raise ValueError(f"{name} must be a finite positive number; got {value!r}")
 
 
-def check_design(taper, sweep_le, twist_tip, control_fraction):
-    """Validate design values, raising a ValueError that names the variable.
+def _within(value, low, high):
+    """True when value lies in [low, high] widened by BOUND_TOLERANCE of the range."""
+    tol = BOUND_TOLERANCE * (high - low)
+    return low - tol <= value <= high + tol
 
-    Values between the paper's box and the accepted range (tip twist only) give a
+
+def check_design(taper, sweep_le, twist_tip, control_fraction):
+    """Validate design values, raising a ValueError that names the variable and its range.
+
+    A value up to :data:`BOUND_TOLERANCE` of the range past a bound is accepted
+    as it is (for finite-difference steps off a bound); values between the
+    paper's box and the accepted range (tip twist only) give a
     :class:`DesignOutOfBoundsWarning`.
 
     Returns
@@ -155,12 +174,12 @@ def check_design(taper, sweep_le, twist_tip, control_fraction):
         low, high = DESIGN_HARD_BOUNDS[name]
         soft_low, soft_high = DESIGN_BOUNDS[name]
         unit = f" {DESIGN_UNITS[name]}" if DESIGN_UNITS[name] else ""
-        if not np.isfinite(real) or real < low or real > high:
+        if not np.isfinite(real) or not _within(real, low, high):
             allowed = f"[{soft_low}, {soft_high}]{unit}"
             if (low, high) != (soft_low, soft_high):
                 allowed += f" (accepted with a warning down to [{low}, {high}]{unit})"
             raise ValueError(f"{name} must lie in {allowed}; got {real!r}")
-        if real < soft_low or real > soft_high:
+        if not _within(real, soft_low, soft_high):
             warnings.warn(
                 f"{name} = {real} lies outside the paper's range [{soft_low}, {soft_high}]"
                 f"{unit}; accepted, as the paper's Table I does",
@@ -363,10 +382,13 @@ def build_lattice(taper, sweep_le, twist_tip, control_fraction, options=None):
     xle_c, ch_c, f_c = _section_law(y_cp, taper, sweep_le, opts)
     inc = _incidence(f_c, taper, twist_tip, opts)
 
-    # elevon: the span fraction of each strip outboard of the elevon's inboard edge
+    # elevon: the span fraction of each strip outboard of the elevon's inboard edge,
+    # on the outer wing only (past control_fraction = 1 it stays the whole outer wing)
     yb = opts.body_half_width
     y_in = opts.semispan - control_fraction * (opts.semispan - yb)
     span_frac = _ramp((y_edges[1:] - y_in) / np.diff(y_edges))
+    span_frac = np.where(np.arange(span_frac.size) < opts.num_body_strips, 0.0 * span_frac,
+                         span_frac)
     c_tip = taper * opts.c_root
     w = opts.semispan - yb
     hx = w * _tan_deg(sweep_le) + opts.hinge * (c_tip - opts.c_root)
@@ -457,9 +479,14 @@ def make_lattice(y_edges, y_cp, x_le_edges, chord_edges, x_le_cp, chord_cp, inci
 
 
 def _ramp(t):
-    """Clip t to [0, 1] by its real part, keeping complex-step derivatives."""
+    """Clip t to [0, 1] by its real part, keeping complex-step derivatives.
+
+    At t = 0 the ramp counts as rising, at t = 1 as flat: where the elevon's edge lies
+    on a strip edge (always at control_fraction 0 and 1), the derivative is the one
+    for increasing control_fraction, the direction of OpenMDAO's forward differences.
+    """
     tr = np.real(t)
-    return np.where(tr <= 0.0, 0.0 * t, np.where(tr >= 1.0, 0.0 * t + 1.0, t))
+    return np.where(tr < 0.0, 0.0 * t, np.where(tr >= 1.0, 0.0 * t + 1.0, t))
 
 
 def planform_properties(taper, sweep_le, control_fraction, options=None):
@@ -493,30 +520,24 @@ def planform_properties(taper, sweep_le, control_fraction, options=None):
     xcent_wing = xc_wing + 0.5 * c2_wing
     x_centroid = 2.0 * (xcent_body + xcent_wing) / S
 
-    # Elevon: eta from eta0 to 1, chord (1 - hinge) c behind the hinge.
-    eta0 = 1.0 - control_fraction
+    # Elevon: the outboard fraction f = control_fraction of the outer wing, chord
+    # (1 - hinge) c behind the hinge. With s = 1 - eta from the tip, the chord is
+    # c = ct - d s; the means over s in [0, f] of c, eta c and c^2 are polynomials
+    # in f, so area and centroid are smooth for every f (the centroid tends to the
+    # tip's as f -> 0, and is continued past the bounds 0 and 1).
+    f = control_fraction
     k = 1.0 - opts.hinge
-    d = ct - cr
-
-    def integ(p, q):
-        # int_{eta0}^{1} eta^p * c(eta)^q d eta for q in {1, 2}
-        if q == 1:
-            return cr * (1 - eta0 ** (p + 1)) / (p + 1) + d * (1 - eta0 ** (p + 2)) / (p + 2)
-        return (cr * cr * (1 - eta0 ** (p + 1)) / (p + 1)
-                + 2 * cr * d * (1 - eta0 ** (p + 2)) / (p + 2)
-                + d * d * (1 - eta0 ** (p + 3)) / (p + 3))
-
-    area = k * w * integ(0, 1)
+    mean_c = ct - d * f / 2.0
+    mean_eta_c = ct - (ct + d) * f / 2.0 + d * f * f / 3.0
+    mean_c2 = ct * ct - ct * d * f + d * d * f * f / 3.0
+    area = k * w * f * mean_c
     # x of the elevon strip centroid at eta: x_le + hinge c + k c / 2
-    x_moment = k * w * (w * t * integ(1, 1) + (opts.hinge + 0.5 * k) * integ(0, 2))
-    y_moment = k * w * (yb * integ(0, 1) + w * integ(1, 1))
-    safe = np.real(area) > 0
-    ex = x_moment / area if safe else opts.c_root
-    ey = y_moment / area if safe else opts.semispan
+    ex = (w * t * mean_eta_c + (opts.hinge + 0.5 * k) * mean_c2) / mean_c
+    ey = yb + w * mean_eta_c / mean_c
     return Planform(
         S=S, b=opts.span, AR=opts.span ** 2 / S, mac=mac, x_le_mac=x_le_mac,
         x_centroid=x_centroid, elevon_area=area, elevon_x_centroid=ex, elevon_y_centroid=ey,
-        elevon_y_inboard=yb + eta0 * w,
+        elevon_y_inboard=yb + (1.0 - f) * w,
     )
 
 

@@ -229,13 +229,14 @@ def solve_vlm(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=N
         Angle of attack of the cruise point [deg] (sideslip, rates and deflections
         are zero; the speed and density do not enter the coefficients).
     options : PlanformOptions, optional
-        Fixed parameters and panel counts.
+        Fixed parameters and panel counts; ``options.x_cg`` (the CG) is the moment
+        reference point of every moment and moment derivative.
 
     Returns
     -------
     dict
         The quantities of :data:`VLM_OUTPUTS` plus the planform reference values
-        ``S``, ``b``, ``AR``, ``mac``, ``x_le_mac`` and ``x_ref``.
+        ``S``, ``b``, ``AR``, ``mac``, ``x_le_mac`` and ``x_ref`` (= ``options.x_cg``).
     """
     opts = options or PlanformOptions()
     lat = build_lattice(taper, sweep_le, twist_tip, control_fraction, opts)
