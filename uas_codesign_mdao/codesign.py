@@ -155,9 +155,15 @@ def _attach(driver, recorder):
 
 
 def set_design(prob, design):
-    """Set taper, sweep_le [deg], twist_tip [deg], control_fraction on a problem."""
+    """Set taper, sweep_le [deg], twist_tip [deg], control_fraction on a problem.
+
+    A design that also carries ``x_cg`` [m] sets the centre of gravity; otherwise the
+    CG keeps its value (0.13 m, the CG rule, unless the user set another).
+    """
     for name, units in DESIGN_UNITS.items():
         prob.set_val(name, float(design[name]), units=units)
+    if "x_cg" in design:
+        prob.set_val("x_cg", float(design["x_cg"]), units="m")
 
 
 def design_of(prob):

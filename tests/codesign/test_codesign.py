@@ -72,7 +72,7 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
     x = codesign_xdsm(prob)
     components, edges = model_graph(prob)
     labels = {s.label for s in x.systems}
-    expected = {"aero.geometry", "aero.vlm", "aero.coefficients", "aero.stability",
+    expected = {"aero.geometry", "aero.vlm", "aero.coefficients",
                 "trajectories.efficiency", "trajectories.effectiveness"}
     assert {p for p, _ in components} == expected
     for path in expected:
@@ -89,7 +89,7 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
     assert edges["driver", "aero.geometry"] == ["control_fraction", "sweep_le", "taper",
                                                "twist_tip"]
     assert "J_energy" in edges["trajectories.efficiency", "driver"]
-    assert "Cn_beta" in edges["aero.stability", "driver"]
+    assert "Cn_beta" in edges["aero.vlm", "driver"]
     written = write_diagrams(tmp_path / "xdsm", pdf=True)
     assert (tmp_path / "xdsm" / "codesign.tex").exists()
     assert (tmp_path / "xdsm" / "sequential.tex").exists()

@@ -1,15 +1,28 @@
 """OpenMDAO components of the aero chain: partials, wiring, CG transfer, options."""
 
+import warnings
+
 import numpy as np
 import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 import uas_codesign_mdao.api as uas
-from uas_codesign_mdao.aero import NAMED_DESIGNS, analyze_design
-from uas_codesign_mdao.aero.coefficients import PAPER_REFERENCE_COEFFICIENTS
+from uas_codesign_mdao.aero import (
+    DESIGN_BOUNDS,
+    NAMED_DESIGNS,
+    VLM_OUTPUTS,
+    DesignOutOfBoundsWarning,
+    PlanformOptions,
+    analyze_design,
+    flat_model_coefficients,
+    planform_properties,
+)
+from uas_codesign_mdao.aero.coefficients import COEFFICIENT_NAMES, PAPER_REFERENCE_COEFFICIENTS
+from uas_codesign_mdao.codesign import DESIGN_UNITS, set_design
 
 COARSE = dict(num_chordwise=4, num_spanwise=12)
+K_NAMES = list(COEFFICIENT_NAMES)
 
 
 def _problem(comp, name="comp"):
@@ -26,6 +39,15 @@ def check_component_partials(prob, method="fd", **kw):
                                **kw)
     assert_check_partials(data, atol=1e-6, rtol=1e-5)
     return data
+
+
+def assert_totals_match(data, rtol, atol):
+    """Every sub-Jacobian of check_totals (OpenMDAO 3.45's assert_check_totals stops at
+    the first one)."""
+    assert data
+    for key, entry in data.items():
+        np.testing.assert_allclose(entry["J_fwd"], entry["J_fd"], rtol=rtol, atol=atol,
+                                   err_msg=str(key))
 
 
 def test_geometry_comp_partials_and_values():
@@ -85,19 +107,111 @@ def test_aero_group_chains_the_pieces():
     assert prob.get_val("Cm_alpha")[0] < 0 < prob.get_val("Cn_beta")[0]
 
 
-def test_moved_cg_equals_rerunning_the_lattice_there():
-    prob = _aero_group(**COARSE)
+def _coefficients_at(design, aero, x_cg, model):
+    geo = planform_properties(design["taper"], design["sweep_le"], design["control_fraction"],
+                              PlanformOptions(**COARSE))
+    return flat_model_coefficients(aero, design["control_fraction"], geo.elevon_x_centroid,
+                                   geo.elevon_y_centroid, x_cg, coefficient_model=model)
+
+
+@pytest.mark.parametrize("model", ["paper", "vlm"])
+def test_moved_cg_equals_rerunning_the_lattice_there(model):
+    """One CG: every output of the group follows the input x_cg, as a lattice run there."""
+    prob = _aero_group(coefficient_model=model, **COARSE)
+    design = dict(NAMED_DESIGNS["default"], sweep_le=30.0)
+    set_design(prob, design)
+    prob.run_model()
+    at_rule = {name: prob.get_val(name)[0] for name in list(VLM_OUTPUTS) + K_NAMES
+               + ["S", "MAC"]}
     for x_cg in (0.10, 0.16):
-        prob.set_val("x_cg", x_cg)
+        prob.set_val("x_cg", x_cg * 100.0, units="cm")
         prob.run_model()
-        rerun = analyze_design(**NAMED_DESIGNS["default"], **COARSE, x_cg=x_cg)
-        assert_near_equal(prob.get_val("Cm_alpha"), rerun["Cm_alpha"], 1e-9)
-        assert_near_equal(prob.get_val("Cn_beta"), rerun["Cn_beta"], 1e-9)
-        assert_near_equal(prob.get_val("static_margin"), rerun["static_margin"], 1e-9)
-    # an aft CG destabilizes: far enough aft the default design is unstable in pitch
+        rerun = analyze_design(**design, **COARSE, x_cg=x_cg)
+        assert rerun["x_ref"] == x_cg
+        for name in VLM_OUTPUTS:
+            assert prob.get_val(name)[0] == pytest.approx(rerun[name], rel=1e-12,
+                                                          abs=1e-15), name
+        k = _coefficients_at(design, rerun, x_cg, model)
+        for name in K_NAMES:
+            assert prob.get_val(name)[0] == pytest.approx(k[name], rel=1e-12), name
+        # the pitch stiffness moves with the normal force: exact transfer
+        dx = x_cg - 0.13
+        assert prob.get_val("Cm_alpha")[0] == pytest.approx(
+            at_rule["Cm_alpha"] + dx * at_rule["CN_alpha"] / at_rule["MAC"], rel=1e-10)
+        # lift, drag and the body-axis rolling moments do not depend on the CG
+        for name in ("CL", "CDi", "CL_alpha", "Cl_da_body", "kL", "kD", "k_l"):
+            assert prob.get_val(name)[0] == pytest.approx(at_rule[name], rel=1e-12), name
+        # the pitch torque does: the paper's lever arm shrinks as the CG moves aft,
+        # the lattice's elevon moment about the CG likewise
+        q = 0.5 * 1.225 * at_rule["S"]
+        if model == "paper":
+            assert prob.get_val("k_m")[0] - at_rule["k_m"] == pytest.approx(
+                -q * dx * design["control_fraction"] * at_rule["CL_alpha"], rel=1e-10)
+        assert (prob.get_val("k_m")[0] - at_rule["k_m"]) * dx < 0
+        assert (prob.get_val("static_margin")[0] - at_rule["static_margin"]) * dx < 0
+    # an aft CG destabilizes: far enough aft the design is unstable in pitch
     prob.set_val("x_cg", 0.2)
     prob.run_model()
     assert prob.get_val("Cm_alpha")[0] > 0
+
+
+def test_cg_partials_are_the_moment_transfer():
+    """d/dx_cg of the totals: Cm_alpha by CN_alpha/MAC, Cn_beta by cos(a) CY_beta/b."""
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("aero", uas.AeroGroup(**COARSE), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    prob.run_model()
+    of = ["Cm_alpha", "Cn_beta", "Cm", "k_m", "x_np", "CL"]
+    tot = prob.compute_totals(of=of, wrt=["x_cg"], return_format="flat_dict")
+    val = {name: prob.get_val(name)[0] for name in ("CN_alpha", "MAC", "CY_beta", "b", "S",
+                                                    "CL_alpha", "CL", "CD_near")}
+    cos_a, sin_a = np.cos(np.radians(6.0)), np.sin(np.radians(6.0))
+    assert tot["Cm_alpha", "x_cg"][0, 0] == pytest.approx(val["CN_alpha"] / val["MAC"],
+                                                          rel=1e-9)
+    assert tot["Cn_beta", "x_cg"][0, 0] == pytest.approx(cos_a * val["CY_beta"] / val["b"],
+                                                         rel=1e-9)
+    # Cm moves with the normal force CN = CL cos(a) + CD sin(a)
+    cn = val["CL"] * cos_a + val["CD_near"] * sin_a
+    assert tot["Cm", "x_cg"][0, 0] == pytest.approx(cn / val["MAC"], rel=1e-9)
+    q = 0.5 * 1.225 * val["S"]
+    assert tot["k_m", "x_cg"][0, 0] == pytest.approx(-q * 0.7 * val["CL_alpha"], rel=1e-9)
+    assert tot["CL", "x_cg"][0, 0] == 0.0
+    # and the whole chain's totals against finite differences
+    data = prob.check_totals(of=of, wrt=["x_cg"], method="fd", form="central", step=1e-6,
+                             out_stream=None)
+    assert_totals_match(data, rtol=1e-6, atol=1e-9)
+
+
+def test_cg_is_an_input_not_an_option():
+    for cls in (uas.AeroGroup, uas.VortexLatticeComp, uas.AeroCoefficientsComp):
+        with pytest.raises(ValueError, match=r"x_cg is an input \[m\].*prob.set_val\('x_cg'"):
+            cls(x_cg=0.15)
+
+
+def test_inputs_and_outputs_take_units():
+    """Angles in rad and the CG in cm give the numbers of deg and m; outputs convert."""
+    prob = _aero_group(**COARSE)
+    design = dict(NAMED_DESIGNS["default"], sweep_le=33.0, twist_tip=-2.0)
+    ref = analyze_design(**design, **COARSE, x_cg=0.16)
+    prob.set_val("taper", design["taper"])
+    prob.set_val("control_fraction", design["control_fraction"])
+    prob.set_val("sweep_le", np.radians(33.0), units="rad")
+    prob.set_val("twist_tip", np.radians(-2.0), units="rad")
+    prob.set_val("x_cg", 16.0, units="cm")
+    prob.run_model()
+    assert prob.get_val("sweep_le", units="deg")[0] == pytest.approx(33.0, rel=1e-14)
+    for name in VLM_OUTPUTS:
+        assert prob.get_val(name)[0] == pytest.approx(ref[name], rel=1e-12, abs=1e-15), name
+    k = _coefficients_at(design, ref, 0.16, "paper")
+    for name in K_NAMES:
+        assert prob.get_val(name)[0] == pytest.approx(k[name], rel=1e-12), name
+    # outputs read in other units are converted
+    assert prob.get_val("kL", units="g/m")[0] == pytest.approx(1e3 * k["kL"], rel=1e-12)
+    assert prob.get_val("k_m", units="g")[0] == pytest.approx(1e3 * k["k_m"], rel=1e-12)
+    assert prob.get_val("Cm_alpha", units="1/deg")[0] == pytest.approx(
+        ref["Cm_alpha"] * np.pi / 180.0, rel=1e-12)
+    assert prob.get_val("x_np", units="mm")[0] == pytest.approx(1e3 * ref["x_np"], rel=1e-12)
+    assert prob.get_val("S", units="cm**2")[0] == pytest.approx(1e4 * ref["S"], rel=1e-12)
 
 
 def test_paper_calibration_maps_the_default_design_onto_the_published_values():
@@ -152,3 +266,86 @@ def test_bad_design_input_fails_with_the_variable_name():
     prob.set_val("taper", 0.0)
     with pytest.raises(ValueError, match=r"taper must lie in \[0.05, 1.0\]"):
         prob.run_model()
+
+
+def _bound_problem(design):
+    """AeroGroup with the four design variables, on ``design`` (bounds active)."""
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("aero", uas.AeroGroup(**COARSE), promotes=["*"])
+    for name, units in DESIGN_UNITS.items():
+        low, high = DESIGN_BOUNDS[name]
+        prob.model.add_design_var(name, lower=low, upper=high, units=units)
+    prob.model.add_objective("kD")
+    prob.model.add_constraint("Cm_alpha", upper=0.0)
+    prob.model.add_constraint("Cn_beta", lower=0.0)
+    # every output that depends on the elevon's extent
+    for name in ("k_l", "k_m", "k_n", "Cm_de", "Cl_da", "Cn_da_body"):
+        prob.model.add_constraint(name, lower=-10.0)
+    prob.setup(force_alloc_complex=True)
+    set_design(prob, design)
+    prob.run_model()
+    return prob
+
+
+#: every design variable on a bound: upper taper, sweep, elevon; lower ones; the twist
+#: on the paper's box (-5 deg, past which a warning would be given)
+ON_BOUNDS = [dict(taper=1.0, sweep_le=45.0, twist_tip=-5.0, control_fraction=1.0),
+             dict(taper=0.05, sweep_le=0.0, twist_tip=5.0, control_fraction=0.0)]
+
+
+@pytest.mark.parametrize("design", ON_BOUNDS, ids=["upper", "lower"])
+@pytest.mark.parametrize("method", ["fd", "cs"])
+def test_check_totals_with_every_design_variable_on_a_bound(design, method):
+    """OpenMDAO's forward step (1e-6) goes past the upper bounds: it evaluates, matches
+    the analytic (complex-step partials) totals, and leaves the model where it was."""
+    prob = _bound_problem(design)
+    before = {name: prob.get_val(name).copy() for name in ("kD", "Cm_de", "k_m")}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DesignOutOfBoundsWarning)
+        data = prob.check_totals(method=method, out_stream=None)
+    # forward differences of step 1e-6 carry a truncation error ~ 1e-6 |f''|
+    assert_totals_match(data, rtol=2e-4 if method == "fd" else 1e-9, atol=1e-8)
+    # the checks are not trivially zero: the elevon derivatives move with f_C
+    assert abs(data["Cm_de", "control_fraction"]["J_fwd"][0, 0]) > 1e-3 or design[
+        "control_fraction"] == 1.0
+    assert abs(data["k_m", "control_fraction"]["J_fwd"][0, 0]) > 1e-3
+    for name, units in DESIGN_UNITS.items():
+        assert prob.get_val(name, units=units)[0] == design[name]
+    prob.run_model()
+    for name, value in before.items():
+        assert prob.get_val(name) == pytest.approx(value, rel=1e-14)
+
+
+def test_a_bad_value_leaves_nothing_behind():
+    """After an out-of-range value raises, the next valid design gives a fresh run's numbers."""
+    prob = _aero_group(**COARSE)
+    prob.set_val("taper", 1.5)
+    with pytest.raises(ValueError, match=r"taper must lie in \[0\.05, 1\.0\]; got 1\.5"):
+        prob.run_model()
+    prob.set_val("control_fraction", -0.2)
+    prob.set_val("taper", 0.9)
+    with pytest.raises(ValueError, match=r"control_fraction must lie in \[0\.0, 1\.0\]; got -0\.2"):
+        prob.run_model()
+    prob.set_val("control_fraction", 0.4)
+    prob.run_model()
+    fresh = _aero_group(**COARSE)
+    fresh.set_val("taper", 0.9)
+    fresh.set_val("control_fraction", 0.4)
+    fresh.run_model()
+    for name in list(VLM_OUTPUTS) + K_NAMES + ["S", "elevon_x_centroid"]:
+        assert prob.get_val(name)[0] == fresh.get_val(name)[0], name
+    ref = analyze_design(**dict(NAMED_DESIGNS["default"], taper=0.9, control_fraction=0.4),
+                         **COARSE)
+    assert prob.get_val("Cm_de")[0] == pytest.approx(ref["Cm_de"], rel=1e-12)
+
+
+def test_a_finite_difference_step_past_the_tolerance_says_so():
+    prob = _bound_problem(ON_BOUNDS[0])
+    with pytest.raises(ValueError, match=r"taper must lie in \[0\.05, 1\.0\]; got 1\.01 "
+                                         r"\(a finite-difference step past the bound"):
+        prob.check_totals(of=["kD"], wrt=["taper"], method="fd", step=1e-2, out_stream=None)
+    # OpenMDAO left its stepped value in the model; set again, the design runs
+    set_design(prob, ON_BOUNDS[0])
+    prob.run_model()
+    assert prob.get_val("kD")[0] == pytest.approx(
+        _bound_problem(ON_BOUNDS[0]).get_val("kD")[0], rel=1e-14)

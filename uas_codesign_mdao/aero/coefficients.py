@@ -14,9 +14,11 @@ Pure numpy. With q = rho S / 2 (``../shared/DESIGN.md`` section 5):
   paper's approximation overstates roll authority about 22x and gets the sign of
   the adverse yaw wrong;
 * ``calibration='paper'``: every coefficient scaled by the ratio that maps the
-  default design onto the paper's published values.
+  default design at the CG rule (x_cg = 0.13 m) onto the paper's published values
+  (constant factors: a calibrated k_m follows a moved CG as the uncalibrated one).
 """
 
+import dataclasses
 import functools
 
 import numpy as np
@@ -93,9 +95,12 @@ def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_
     return out
 
 
-@functools.lru_cache(maxsize=32)
 def calibration_factors(coefficient_model, options, rho=1.225):
     """Ratios paper / ours of the default design's coefficients, per coefficient.
+
+    The default design is taken at the CG rule (``DEFAULT_X_CG``, the paper's
+    vehicle) whatever ``options.x_cg`` says, so the factors are constants: with the
+    CG moved, a calibrated ``k_m`` moves as the uncalibrated one does.
 
     Parameters
     ----------
@@ -108,6 +113,14 @@ def calibration_factors(coefficient_model, options, rho=1.225):
     -------
     dict
     """
+    from .designs import DEFAULT_X_CG
+
+    return _calibration_factors(coefficient_model, dataclasses.replace(options, x_cg=DEFAULT_X_CG),
+                                rho)
+
+
+@functools.lru_cache(maxsize=32)
+def _calibration_factors(coefficient_model, options, rho):
     from .designs import NAMED_DESIGNS
     from .geometry import planform_properties
     from .vlm import solve_vlm

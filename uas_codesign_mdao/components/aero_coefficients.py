@@ -11,6 +11,7 @@ from ..aero.coefficients import (
     check_model,
     flat_model_coefficients,
 )
+from ..aero.designs import DEFAULT_X_CG
 from ._options import declare_planform_options, planform_options
 
 _INPUTS = {
@@ -27,6 +28,7 @@ _INPUTS = {
     "control_fraction": (None, 0.7, "elevon span fraction of the outer wing"),
     "elevon_x_centroid": ("m", 0.366, "x of the right elevon's centroid"),
     "elevon_y_centroid": ("m", 0.347, "y of the right elevon's centroid"),
+    "x_cg": ("m", DEFAULT_X_CG, "centre of gravity aft of the root leading edge"),
 }
 
 _DRAG = ["S", "CL", "CL_alpha", "e", "AR"]
@@ -35,7 +37,7 @@ _DEPENDS = {
         "kL": ["S", "CL_alpha"],
         "kD": _DRAG,
         "k_l": ["S", "CL_alpha", "control_fraction", "elevon_y_centroid"],
-        "k_m": ["S", "CL_alpha", "control_fraction", "elevon_x_centroid"],
+        "k_m": ["S", "CL_alpha", "control_fraction", "elevon_x_centroid", "x_cg"],
         "k_n": _DRAG + ["control_fraction", "elevon_y_centroid"],
     },
     "vlm": {
@@ -54,17 +56,20 @@ class AeroCoefficientsComp(om.ExplicitComponent):
     Inputs
     ------
     S, b, AR, MAC, CL, CL_alpha, e, Cl_da_body, Cm_de, Cn_da_body, control_fraction,
-    elevon_x_centroid, elevon_y_centroid
+    elevon_x_centroid, elevon_y_centroid, x_cg (the centre of gravity [m], default 0.13)
 
     Outputs
     -------
     kL, kD : kg/m
     k_l, k_m, k_n : kg
 
-    ``coefficient_model='paper'`` follows the paper's approximations,
-    ``'vlm'`` takes the torque coefficients from the lattice's elevon derivatives;
-    ``calibration='paper'`` scales each coefficient so that the default design gets
-    the paper's published values (the scale is computed once per lattice setting).
+    ``coefficient_model='paper'`` follows the paper's approximations (the pitch lever
+    arm is ``elevon_x_centroid - x_cg``; the roll and yaw lever arms are spanwise, from
+    the CG on the plane of symmetry), ``'vlm'`` takes the torque coefficients from the
+    lattice's elevon derivatives (about the CG: feed it the lattice at the same
+    ``x_cg``, as AeroGroup does); ``calibration='paper'`` scales each coefficient so
+    that the default design at the CG rule (x_cg = 0.13 m) gets the paper's published
+    values (the scale is computed once per lattice setting and does not follow x_cg).
     The planform options must equal the VLM's (AeroGroup passes them on).
     """
 
@@ -108,7 +113,7 @@ class AeroCoefficientsComp(om.ExplicitComponent):
         aero["mac"] = aero["MAC"]
         k = flat_model_coefficients(
             aero, aero["control_fraction"], aero["elevon_x_centroid"],
-            aero["elevon_y_centroid"], self.options["x_cg"], self.options["density"],
+            aero["elevon_y_centroid"], aero["x_cg"], self.options["density"],
             self.options["coefficient_model"])
         scale = self._factors()
         for name in COEFFICIENT_NAMES:

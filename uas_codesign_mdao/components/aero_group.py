@@ -1,30 +1,30 @@
-"""AeroGroup: geometry -> vortex lattice -> flat-model coefficients -> stability."""
+"""AeroGroup: geometry -> vortex lattice (about the CG) -> flat-model coefficients."""
 
 import openmdao.api as om
 
 from ..aero.coefficients import CALIBRATIONS, COEFFICIENT_MODELS
-from ..aero.vlm import VLM_OUTPUTS
+from ..aero.designs import DEFAULT_X_CG
 from ._options import declare_planform_options, pass_planform_options
 from .aero_coefficients import AeroCoefficientsComp
 from .geometry import GeometryComp
-from .stability import StabilityComp
 from .vlm import VortexLatticeComp
-
-# lattice outputs about its reference point, renamed so the CG-based constraint
-# outputs of StabilityComp can carry the plain names
-_REF_SUFFIXED = ("Cm_alpha", "Cn_beta", "static_margin")
 
 
 class AeroGroup(om.Group):
     """The aerodynamic chain of the co-design problem for one design.
 
     Promoted inputs: ``taper``, ``sweep_le`` [deg], ``twist_tip`` [deg],
-    ``control_fraction``, ``x_cg`` [m]. Promoted outputs: the geometry (``S``,
-    ``MAC``, ``mesh``, ...), every lattice output of :class:`VortexLatticeComp`
-    (``Cm_alpha``, ``Cn_beta`` and ``static_margin`` as ``*_ref``, about the lattice
-    reference point), the flat-model coefficients ``kL``, ``kD``, ``k_l``, ``k_m``,
-    ``k_n`` and the stability constraints ``Cm_alpha`` (< 0) and ``Cn_beta`` (> 0)
-    about the CG.
+    ``control_fraction`` and ``x_cg`` [m], the centre of gravity aft of the root
+    leading edge (default 0.13, the CG rule; set, connect or optimize it). Promoted
+    outputs: the geometry (``S``, ``MAC``, ``mesh``, ...), every lattice output of
+    :class:`VortexLatticeComp`, among them the stability constraints ``Cm_alpha``
+    (< 0) and ``Cn_beta`` (> 0), and the flat-model coefficients ``kL``, ``kD``,
+    ``k_l``, ``k_m``, ``k_n``.
+
+    The CG is one quantity: every moment output (Cm, Cm_alpha, Cm_q, Cm_de, the
+    lateral moments, x_np, static_margin) and the coefficients built on them (k_m
+    of both coefficient models, k_n of ``'vlm'``) are about ``x_cg``, with partials.
+    The former option ``x_cg`` is refused with a pointer to the input.
     """
 
     def initialize(self):
@@ -44,24 +44,20 @@ class AeroGroup(om.Group):
                              allow_none=True, desc="None or 'paper'")
 
     def setup(self):
-        """Add the four subsystems, passing the shared options on."""
+        """Add the three subsystems, passing the shared options on."""
         planform = pass_planform_options(self.options)
         design = ["taper", "sweep_le", "twist_tip", "control_fraction"]
         self.add_subsystem("geometry", GeometryComp(**planform), promotes=["*"])
-        vlm_out = [(n, f"{n}_ref") if n in _REF_SUFFIXED else n for n in VLM_OUTPUTS]
         self.add_subsystem(
             "vlm",
             VortexLatticeComp(alpha=self.options["alpha"], velocity=self.options["velocity"],
                               density=self.options["density"], backend=self.options["backend"],
                               **planform),
-            promotes_inputs=design, promotes_outputs=vlm_out)
+            promotes_inputs=design + ["x_cg"], promotes_outputs=["*"])
         self.add_subsystem(
             "coefficients",
             AeroCoefficientsComp(coefficient_model=self.options["coefficient_model"],
                                  calibration=self.options["calibration"],
                                  density=self.options["density"], **planform),
             promotes=["*"])
-        self.add_subsystem(
-            "stability",
-            StabilityComp(x_ref=self.options["x_cg"], alpha=self.options["alpha"]),
-            promotes=["*"])
+        self.set_input_defaults("x_cg", DEFAULT_X_CG, units="m")

@@ -25,8 +25,13 @@ class GeometryComp(om.ExplicitComponent):
     elevon_area : m**2, elevon_x_centroid : m, elevon_y_centroid : m
         One elevon's area and centroid.
 
-    Partials by complex step (every output is smooth in the design variables, as
-    the lattice topology is fixed).
+    Partials by complex step (every output is continuous in the design variables, as
+    the lattice topology is fixed). Design values up to ``BOUND_TOLERANCE`` (1e-4) of
+    their range past a bound are accepted, for finite-difference steps off a bound;
+    the elevon mask then stays on the outer wing (control fraction clipped to
+    [0, 1]), the other outputs are continued smoothly. Where the elevon's edge lies
+    on a strip edge (control fraction 0 and 1 among others) the mask's derivative is
+    the one for increasing control fraction, as a forward difference sees it.
     """
 
     def initialize(self):
@@ -67,7 +72,7 @@ class GeometryComp(om.ExplicitComponent):
     def compute(self, inputs, outputs):
         """Compute the outputs."""
         opts = planform_options(self.options)
-        taper, sweep, twist, fc = design_values(inputs)
+        taper, sweep, twist, fc = design_values(self, inputs)
         lat = build_lattice(taper, sweep, twist, fc, opts)
         geo = planform_properties(taper, sweep, fc, opts)
         outputs["mesh"] = lat.mesh

@@ -1,16 +1,22 @@
-"""StabilityComp: static stability constraints about the centre of gravity."""
+"""StabilityComp: static stability derivatives moved from one reference point to the CG."""
 
 import numpy as np
 import openmdao.api as om
+
+from ..aero.designs import DEFAULT_X_CG
 
 
 class StabilityComp(om.ExplicitComponent):
     """Pitch and yaw stiffness and static margin about the CG ``x_cg``.
 
-    The lattice's derivatives are about its reference point ``x_ref`` (an option,
-    the VLM's ``x_cg``); they are moved exactly to the CG input with the normal- and
-    side-force slopes: ``Cm_alpha = Cm_alpha_ref + (x_cg - x_ref) CN_alpha / MAC`` and
+    For derivatives computed about another reference point ``x_ref`` (an option:
+    the reference of the inputs, for example an AVL run's ``Xref``): they are moved
+    exactly to the CG input with the normal- and side-force slopes:
+    ``Cm_alpha = Cm_alpha_ref + (x_cg - x_ref) CN_alpha / MAC`` and
     ``Cn_beta = Cn_beta_ref + cos(alpha) (x_cg - x_ref) CY_beta / b``.
+    :class:`AeroGroup` does not need it: its lattice is solved about its ``x_cg``
+    input, so every moment output (damping and control derivatives too, which these
+    formulas do not move) is about the CG.
 
     Inputs
     ------
@@ -29,7 +35,7 @@ class StabilityComp(om.ExplicitComponent):
 
     def initialize(self):
         """Declare the options."""
-        self.options.declare("x_ref", default=0.13, types=float,
+        self.options.declare("x_ref", default=DEFAULT_X_CG, types=float,
                              desc="reference point of the input derivatives [m]")
         self.options.declare("alpha", default=6.0, types=float,
                              desc="angle of attack of the cruise point [deg]")

@@ -1,38 +1,56 @@
-"""VortexLatticeComp: cruise-point aerodynamics and stability derivatives."""
+"""VortexLatticeComp: cruise-point aerodynamics and stability derivatives about the CG."""
 
 import openmdao.api as om
 
 from ..aero.vlm import VLM_OUTPUTS, solve_vlm
-from ._options import add_design_inputs, declare_planform_options, design_values, planform_options
+from ._options import (
+    add_cg_input,
+    add_design_inputs,
+    declare_planform_options,
+    design_values,
+    planform_options,
+    with_cg,
+)
 
 _UNITS = {"-": None, "1/rad": "1/rad", "m": "m"}
 _CONTROL_OUTPUTS = ("CL_de", "Cm_de", "Cl_da", "Cn_da", "Cl_da_body", "Cn_da_body")
+#: outputs that do not depend on the moment reference point: the forces, and the
+#: body-axis rolling moments (a reference point moved along x keeps its x axis)
+_CG_INDEPENDENT = ("CL", "CL_alpha", "CD_near", "CDi", "CL_ff", "e", "CN_alpha", "CY_beta",
+                   "CL_de", "Cl_beta_body", "Cl_da_body")
 
 
 class VortexLatticeComp(om.ExplicitComponent):
-    """Vortex-lattice analysis of one design at the cruise point.
+    """Vortex-lattice analysis of one design at the cruise point, moments about the CG.
 
     The lattice is built from the four design variables with the same geometry core
     as :class:`GeometryComp` (not from its ``mesh`` output), so that the partials are
-    a complex step over four inputs rather than over thousands of mesh coordinates.
+    a complex step over five inputs rather than over thousands of mesh coordinates.
 
     Inputs
     ------
     taper [-], sweep_le [deg], twist_tip [deg], control_fraction [-]
+    x_cg : m
+        Centre of gravity aft of the root leading edge (default 0.13, the CG rule):
+        the reference point of every moment output.
 
     Outputs
     -------
     CL, CDi (Trefftz plane), CL_ff, CD_near, e, Cm : -
-    CL_alpha, CN_alpha, Cm_alpha (about the option ``x_cg``), CY_beta, Cn_beta,
-    Cl_beta (stability axes), Cn_beta_body, Cl_beta_body, Cl_p, Cm_q, Cn_r,
-    CL_de, Cm_de (symmetric elevon), Cl_da, Cn_da (antisymmetric, stability axes),
-    Cl_da_body, Cn_da_body : 1/rad
-    x_np : m, static_margin : - (about ``x_cg``)
+    CL_alpha, CN_alpha, Cm_alpha, CY_beta, Cn_beta, Cl_beta (stability axes),
+    Cn_beta_body, Cl_beta_body, Cl_p, Cm_q, Cn_r, CL_de, Cm_de (symmetric elevon),
+    Cl_da, Cn_da (antisymmetric, stability axes), Cl_da_body, Cn_da_body : 1/rad
+    x_np : m, static_margin : -
 
-    Options ``alpha``, ``velocity`` and ``density`` fix the cruise point (the
-    coefficients do not depend on speed and density: the lattice is inviscid and
-    incompressible). ``backend='avl'`` runs real AVL through optvl instead
-    (partials then by finite differences).
+    Every moment output (Cm, Cm_alpha, Cm_q, Cm_de, the rolling and yawing
+    derivatives, x_np, static_margin) is about ``x_cg``: the lattice is solved with
+    its reference point there (the damping derivatives are quadratic in it, so no
+    transfer formula of the static derivatives would do). Options ``alpha``,
+    ``velocity`` and ``density`` fix the cruise point (the coefficients do not depend
+    on speed and density: the lattice is inviscid and incompressible).
+    ``backend='avl'`` runs real AVL through optvl instead (partials then by finite
+    differences). Design values up to ``BOUND_TOLERANCE`` (1e-4) of their range past
+    a bound are accepted (see :class:`GeometryComp`).
     """
 
     def initialize(self):
@@ -50,6 +68,7 @@ class VortexLatticeComp(om.ExplicitComponent):
     def setup(self):
         """Declare inputs, outputs and partials."""
         add_design_inputs(self)
+        add_cg_input(self)
         for name, (unit, desc) in VLM_OUTPUTS.items():
             self.add_output(name, val=0.0, units=_UNITS[unit], desc=desc)
         if self.options["backend"] == "avl":
@@ -58,18 +77,21 @@ class VortexLatticeComp(om.ExplicitComponent):
             _import_optvl()  # fail at setup, with the install hint, not mid-run
             method = dict(method="fd", step=1e-4, form="central")
         else:
+            # with only x_cg stepped the lattice stays real (cheap); see design_values
             method = dict(method="cs")
-        # only the elevon derivatives depend on the elevon's extent
         for name in VLM_OUTPUTS:
             wrt = ["taper", "sweep_le", "twist_tip"]
+            # only the elevon derivatives depend on the elevon's extent
             if name in _CONTROL_OUTPUTS:
                 wrt.append("control_fraction")
+            if name not in _CG_INDEPENDENT:
+                wrt.append("x_cg")
             self.declare_partials(name, wrt, **method)
 
     def compute(self, inputs, outputs):
         """Compute the outputs."""
-        opts = planform_options(self.options)
-        design = design_values(inputs)
+        opts = with_cg(planform_options(self.options), inputs["x_cg"][0])
+        design = design_values(self, inputs)
         if self.options["backend"] == "avl":
             from ..aero.avl_backend import solve_avl
 
