@@ -242,6 +242,28 @@ def test_vlm_torque_coefficients_from_the_elevon_derivatives():
     assert paper.get_val("k_l")[0] / prob.get_val("k_l")[0] > 5
 
 
+def test_avl_backend_totals_on_a_bound():
+    """Its central differences stay inside the bound tolerance: they evaluate with taper
+    and elevon on their upper bounds, and d/dx_cg is AVL's own moment transfer."""
+    probs = {}
+    for backend in ("avl", "builtin"):
+        prob = om.Problem(reports=False)
+        prob.model.add_subsystem("aero", uas.AeroGroup(backend=backend, **COARSE),
+                                 promotes=["*"])
+        prob.setup()
+        set_design(prob, ON_BOUNDS[0])
+        prob.run_model()
+        probs[backend] = prob, prob.compute_totals(
+            of=["Cm_alpha", "Cn_beta"], wrt=["taper", "sweep_le", "x_cg"],
+            return_format="flat_dict")
+    prob, avl = probs["avl"]
+    assert avl["Cm_alpha", "x_cg"][0, 0] == pytest.approx(
+        prob.get_val("CN_alpha")[0] / prob.get_val("MAC")[0], rel=1e-6)
+    _, ours = probs["builtin"]
+    for key in (("Cm_alpha", "taper"), ("Cm_alpha", "sweep_le"), ("Cn_beta", "x_cg")):
+        assert avl[key][0, 0] == pytest.approx(ours[key][0, 0], rel=0.05), key
+
+
 def test_avl_backend_in_the_group():
     prob = _aero_group(backend="avl", num_chordwise=4, num_spanwise=12)
     prob.run_model()
@@ -265,6 +287,10 @@ def test_bad_design_input_fails_with_the_variable_name():
     prob = _aero_group(**COARSE)
     prob.set_val("taper", 0.0)
     with pytest.raises(ValueError, match=r"taper must lie in \[0.05, 1.0\]"):
+        prob.run_model()
+    prob.set_val("taper", 0.47)
+    prob.set_val("x_cg", np.nan)
+    with pytest.raises(ValueError, match=r"x_cg must be a finite number \[m\]; got nan"):
         prob.run_model()
 
 

@@ -106,7 +106,7 @@ class PlanformOptions:
                 f"span={self.span}"
             )
         if not np.isfinite(self.x_cg):
-            raise ValueError(f"x_cg must be a finite number [m]; got {self.x_cg!r}")
+            raise ValueError(f"x_cg must be a finite number [m]; got {float(np.real(self.x_cg))!r}")
         if not (0.0 < self.hinge < 1.0):
             raise ValueError(f"hinge must lie in (0, 1) (fraction of chord); got {self.hinge!r}")
         if self.twist_law not in TWIST_LAWS:

@@ -2,8 +2,10 @@
 
 import openmdao.api as om
 
+from ..aero.geometry import BOUND_TOLERANCE, DESIGN_BOUNDS
 from ..aero.vlm import VLM_OUTPUTS, solve_vlm
 from ._options import (
+    DESIGN_NAMES,
     add_cg_input,
     add_design_inputs,
     declare_planform_options,
@@ -13,6 +15,10 @@ from ._options import (
 )
 
 _UNITS = {"-": None, "1/rad": "1/rad", "m": "m"}
+#: finite-difference steps of the AVL backend: half the bound tolerance (deg for angles)
+_AVL_STEPS = {name: 0.5 * BOUND_TOLERANCE * (high - low)
+              for name, (low, high) in DESIGN_BOUNDS.items()}
+_AVL_STEPS["x_cg"] = 1e-4
 _CONTROL_OUTPUTS = ("CL_de", "Cm_de", "Cl_da", "Cn_da", "Cl_da_body", "Cn_da_body")
 #: outputs that do not depend on the moment reference point: the forces, and the
 #: body-axis rolling moments (a reference point moved along x keeps its x axis)
@@ -48,9 +54,10 @@ class VortexLatticeComp(om.ExplicitComponent):
     transfer formula of the static derivatives would do). Options ``alpha``,
     ``velocity`` and ``density`` fix the cruise point (the coefficients do not depend
     on speed and density: the lattice is inviscid and incompressible).
-    ``backend='avl'`` runs real AVL through optvl instead (partials then by finite
-    differences). Design values up to ``BOUND_TOLERANCE`` (1e-4) of their range past
-    a bound are accepted (see :class:`GeometryComp`).
+    ``backend='avl'`` runs real AVL through optvl instead (partials then by central
+    differences with steps inside the bound tolerance). Design values up to
+    ``BOUND_TOLERANCE`` (1e-4) of their range past a bound are accepted (see
+    :class:`GeometryComp`).
     """
 
     def initialize(self):
@@ -75,10 +82,14 @@ class VortexLatticeComp(om.ExplicitComponent):
             from ..aero.avl_backend import _import_optvl
 
             _import_optvl()  # fail at setup, with the install hint, not mid-run
-            method = dict(method="fd", step=1e-4, form="central")
-        else:
-            # with only x_cg stepped the lattice stays real (cheap); see design_values
-            method = dict(method="cs")
+            # central differences whose steps stay inside the bound tolerance, so that
+            # they evaluate on a bound; AVL's strip layout moves with the elevon edge,
+            # so every output depends on control_fraction there
+            for wrt in DESIGN_NAMES + ("x_cg",):
+                self.declare_partials(list(VLM_OUTPUTS), wrt, method="fd", form="central",
+                                      step=_AVL_STEPS[wrt])
+            return
+        # complex step; with only x_cg stepped the lattice stays real (see design_values)
         for name in VLM_OUTPUTS:
             wrt = ["taper", "sweep_le", "twist_tip"]
             # only the elevon derivatives depend on the elevon's extent
@@ -86,7 +97,7 @@ class VortexLatticeComp(om.ExplicitComponent):
                 wrt.append("control_fraction")
             if name not in _CG_INDEPENDENT:
                 wrt.append("x_cg")
-            self.declare_partials(name, wrt, **method)
+            self.declare_partials(name, wrt, method="cs")
 
     def compute(self, inputs, outputs):
         """Compute the outputs."""
