@@ -11,12 +11,17 @@
   whose one design then gets its trajectory optimizations.
 """
 
+import dataclasses
+import hashlib
+import json
+
 import numpy as np
 import openmdao.api as om
 
 from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
 from .components import AeroGroup, TrajectoryComp
 from .drivers import MultiObjectiveBayesianDriver
+from .flight.mission import load_mission
 
 #: design variables: name -> units at the interface (paper's bounds in DESIGN_BOUNDS)
 DESIGN_UNITS = {"taper": None, "sweep_le": "deg", "twist_tip": "deg", "control_fraction": None}
@@ -69,6 +74,54 @@ def _trajectories(model, mission, trajectory_options):
     return par
 
 
+def mission_record(mission=None):
+    """The mission as the code reads it (every default filled in), and its SHA-256.
+
+    Parameters
+    ----------
+    mission : None, path, dict or Mission
+        As :func:`build_codesign_problem` takes it.
+
+    Returns
+    -------
+    record : dict
+        The validated :class:`Mission` as plain JSON values (SI units, angles in rad).
+    sha256 : str
+        Hash of the record's canonical JSON (sorted keys): equal for equal missions,
+        whatever the file's layout, comments or key order.
+    """
+    m = load_mission(mission)
+    record = json.loads(json.dumps(dataclasses.asdict(m),
+                                   default=lambda value: np.asarray(value).tolist()))
+    text = json.dumps(record, sort_keys=True, separators=(",", ":"))
+    return record, hashlib.sha256(text.encode()).hexdigest()
+
+
+def _jsonable(value):
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return repr(value)
+
+
+def ledger_metadata(mission=None, coefficient_model="paper", calibration=None,
+                    trajectory_options=None, lattice=None):
+    """What a resumed co-design ledger must match beyond the driver's own settings.
+
+    The mission's content (hash of :func:`mission_record`), the coefficient model and
+    calibration, the trajectory options and the lattice: the driver folds it into its
+    ledger signature (option ``ledger_metadata``), so ``restart_from`` refuses a ledger
+    written for another mission or other model settings.
+    """
+    return {"mission_sha256": mission_record(mission)[1],
+            "coefficient_model": coefficient_model, "calibration": calibration,
+            "trajectory_options": _jsonable(dict(trajectory_options or {})),
+            "lattice": list(lattice) if lattice is not None else None}
+
+
 def build_codesign_problem(mission=None, coefficient_model="paper", calibration=None,
                            driver_options=None, recorder=None, trajectory_options=None,
                            lattice=None):
@@ -83,7 +136,8 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     calibration : None or 'paper'
     driver_options : dict, optional
         MultiObjectiveBayesianDriver options (``n_initial``, ``max_infill``, ``seed``,
-        ``ledger_file``, ...).
+        ``ledger_file``, ...). Its ``ledger_metadata`` gets :func:`ledger_metadata`
+        (the mission and model settings a resume must match) added.
     recorder : None, str or CaseRecorder
         A SqliteRecorder file name (or a recorder) attached to the driver; it records
         the design variables, objectives, constraints and the scalars in ``RECORDED``.
@@ -104,7 +158,11 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     prob.model.add_objective("J_energy", units="N*s")
     prob.model.add_objective("J_time", units="s")
     _stability(prob.model)
-    prob.driver = MultiObjectiveBayesianDriver(**(driver_options or {}))
+    options = dict(driver_options or {})
+    options["ledger_metadata"] = {
+        **ledger_metadata(mission, coefficient_model, calibration, trajectory_options, lattice),
+        **(options.get("ledger_metadata") or {})}
+    prob.driver = MultiObjectiveBayesianDriver(**options)
     _attach(prob.driver, recorder)
     prob.setup()
     set_design(prob, NAMED_DESIGNS["default"])
@@ -140,6 +198,14 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
     prob.setup(force_alloc_complex=True)
     set_design(prob, NAMED_DESIGNS["default"])
     return prob
+
+
+def attach_recorder(driver, recorder):
+    """Record the driver's cases (design variables, responses, ``RECORDED``) in ``recorder``.
+
+    A recorder added after ``setup`` starts at the next ``final_setup`` (``run_driver``).
+    """
+    _attach(driver, recorder)
 
 
 def _attach(driver, recorder):

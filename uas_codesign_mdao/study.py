@@ -1,29 +1,58 @@
 """A co-design study on disk: run, resume and report (what ``uas-codesign run`` does).
 
-The output folder holds:
+The output folder holds everything a report or a resume reads; nothing outside it is
+read again (editing the mission file after the run changes neither):
 
 * ``settings.json``: the study's settings (a resume reuses them);
-* ``ledger.jsonl`` and ``ledger.checkpoint.json``: the driver's evaluation ledger;
+* ``mission.yaml``: the mission as given (its YAML text; the packaged survey's when
+  none was given);
+* ``mission.json``: that mission as the code read it (every default filled in, SI
+  units, angles in rad) and the SHA-256 of its canonical form;
+* ``versions.json``: the Python and package versions that started the study;
+* ``study.lock``: locked by the process working on the folder (released when it ends,
+  or is killed), so a second process cannot run, resume or report it at the same time;
+* ``ledger.jsonl`` and ``ledger.checkpoint.json``: the driver's evaluation ledger (its
+  signature holds the mission's hash and the model settings: a resume against another
+  mission is refused);
 * ``cases.sql`` (``cases_resume<N>.sql`` for resumed parts): OpenMDAO case databases
   (under MPI with several colours, OpenMDAO's parallel files ``cases.sql_<rank>`` and
   ``cases.sql_meta``);
 * ``driver.json``: the driver's results (fronts, hypervolume history, timing);
 * ``summary.json``, ``table1.md`` and the PNG figures, rebuilt by :func:`report`.
 
-Under ``mpirun`` every process runs the same call; rank 0 alone checks and writes the
-folder, and the others get its result (or its error).
+Every setting, the mission and the output folder are checked before the folder is
+made, so a run that is refused leaves nothing behind. Under ``mpirun`` every process
+runs the same call; rank 0 alone checks and writes the folder, and the others get its
+result (or its error).
 """
 
+import importlib.metadata
+import importlib.resources
 import json
+import multiprocessing
+import os
 import pathlib
+import platform
 import re
+import sqlite3
 import sys
+import tempfile
 import time
+import warnings
 
 import numpy as np
+import yaml
 
-from .aero import NAMED_DESIGNS
-from .codesign import DESIGN_UNITS, build_codesign_problem, evaluate_design
+from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
+from .aero.coefficients import CALIBRATIONS, COEFFICIENT_MODELS
+from .codesign import (
+    DESIGN_UNITS,
+    attach_recorder,
+    build_codesign_problem,
+    evaluate_design,
+    mission_record,
+)
+from .drivers import MultiObjectiveBayesianDriver
 from .drivers.evaluators import root_first, world_comm
 from .drivers.ledger import write_checkpoint
 from .drivers.pareto import hypervolume, non_dominated
@@ -31,84 +60,414 @@ from .flight.mission import load_mission
 
 DESIGN_NAMES = tuple(DESIGN_UNITS)
 OBJECTIVES = ("J_energy", "J_time")
+#: layout of the folder; 1 (no ``format`` key) kept the mission by path only
+FORMAT = 2
+#: packages whose versions a study records (with Python's)
+PACKAGES = ("uas-codesign-mdao", "openmdao", "numpy", "scipy", "casadi", "smt", "pymoo")
+#: seconds a resume waits for a case file another process holds locked
+LOCK_WAIT = 2.0
+#: the case files a study writes (not SQLite's -journal files beside them)
+_CASE_FILE = re.compile(r"cases(_resume\d+)?\.sql(_\d+|_meta)?")
+#: the tables OpenMDAO's SqliteRecorder creates (``metadata`` after the case tables)
+_RECORDER_TABLES = {"global_iterations", "driver_iterations", "driver_derivatives",
+                    "problem_cases", "system_iterations", "solver_iterations", "metadata",
+                    "driver_metadata", "system_metadata", "solver_metadata"}
+#: terms of SMT's Kriging trends in d dimensions (the DoE needs one more design)
+_TREND_TERMS = {"constant": lambda d: 1, "linear": lambda d: d + 1,
+                "quadratic": lambda d: (d + 1) * (d + 2) // 2}
 
 
 class StudyError(RuntimeError):
     """The output folder cannot be used (message says why)."""
 
 
+class StudyWarning(UserWarning):
+    """Something about a study the user should know; the work goes on."""
+
+
 def _settings_path(out):
     return pathlib.Path(out) / "settings.json"
 
 
+def package_versions():
+    """Python's and the :data:`PACKAGES`' versions (None for a package not installed)."""
+    versions = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+# ------------------------------------------------------------------ checks
+def check_output_folder(out, what="output folder"):
+    """Raise StudyError unless folder ``out`` exists or can be made, and can be written.
+
+    Nothing is created: the nearest existing parent gets a temporary file, removed at once.
+    """
+    out = pathlib.Path(out)
+    if out.exists() and not out.is_dir():
+        raise StudyError(f"{what} {str(out)!r} is a file, not a folder")
+    parent = out
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        raise StudyError(f"cannot make {what} {str(out)!r}: {str(parent)!r} is a file, not a "
+                         "folder")
+    try:
+        tempfile.TemporaryFile(dir=parent).close()
+    except OSError as exc:
+        raise StudyError(f"cannot write {what} {str(out)!r}: {str(parent)!r} is not writable "
+                         f"({exc.strerror or exc})") from None
+
+
+def _integer(value, name, flag, low, why=""):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+        raise ValueError(f"{name} ({flag}) must be an integer >= {low}{why}; got {value!r}")
+
+
+def check_settings(settings, workers=1, procs_per_model=1):
+    """Raise ValueError naming the first setting a study cannot run with.
+
+    Checks what the driver would only find once the folder exists: the budgets, the
+    seed, the coefficient model and calibration, the lattice and the driver options.
+    (The mission, the trajectory options and the lattice are checked again when the
+    problem is built, before the folder is made.)
+    """
+    s = settings
+    options = s.get("driver_options") or {}
+    if not isinstance(options, dict):
+        raise ValueError(f"driver_options must be a dict; got {options!r}")
+    dim = len(DESIGN_UNITS)
+    _integer(s["max_infill"], "max_infill", "--infill", 1)
+    _integer(s["n_validate"], "n_validate", "--validate", 0)
+    _integer(s["batch_size"], "batch_size", "--batch", 1)
+    _integer(s["seed"], "seed", "--seed", 0)
+    poly = options.get("poly", "linear")
+    if (options.get("doe_points") is None and poly in _TREND_TERMS
+            and s["n_initial"] is not None):  # None: the driver's 11 d - 5
+        terms = _TREND_TERMS[poly](dim)
+        _integer(s["n_initial"], "n_initial", "--initial", terms + 1,
+                 f" (a {poly} Kriging trend in {dim} design variables has {terms} terms)")
+    if s["coefficient_model"] not in COEFFICIENT_MODELS:
+        raise ValueError(f"coefficient_model (--coefficient-model) must be one of "
+                         f"{list(COEFFICIENT_MODELS)}; got {s['coefficient_model']!r}")
+    if s["calibration"] not in CALIBRATIONS:
+        raise ValueError(f"calibration (--calibration) must be one of {list(CALIBRATIONS)}; "
+                         f"got {s['calibration']!r}")
+    lattice = s.get("lattice")
+    if lattice is not None and (len(lattice) != 2 or not all(
+            isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in lattice)):
+        raise ValueError(f"lattice must be two integers (chordwise, spanwise); got {lattice!r}")
+    if not isinstance(s.get("trajectory_options") or {}, dict):
+        raise ValueError(f"trajectory_options must be a dict; got {s['trajectory_options']!r}")
+    _integer(workers, "workers", "--workers", 1)
+    _integer(procs_per_model, "procs_per_model", "--procs-per-model", 1)
+    if workers > 1 and "fork" not in multiprocessing.get_all_start_methods():
+        raise ValueError("workers (--workers) > 1 needs the 'fork' start method, which this "
+                         "platform lacks; use --workers 1 or mpirun")
+    try:
+        MultiObjectiveBayesianDriver(**{**options, "n_initial": s["n_initial"],
+                                        "max_infill": s["max_infill"], "seed": s["seed"],
+                                        "n_validate": s["n_validate"],
+                                        "batch_size": s["batch_size"]})
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"driver_options: {exc.args[0] if exc.args else exc}") from None
+
+
+def _mission_copy(mission):
+    """The mission as given, read once: (YAML text, where it came from, parsed data)."""
+    if mission is None:
+        text = importlib.resources.files("uas_codesign_mdao").joinpath(
+            "missions/survey.yaml").read_text()
+        source = None
+    elif isinstance(mission, dict):
+        text = yaml.safe_dump(mission, sort_keys=False)
+        source = "dict"
+    elif isinstance(mission, (str, os.PathLike)):
+        path = pathlib.Path(mission)
+        load_mission(path)  # a bad file fails here, its messages naming the file
+        text = path.read_text()
+        source = str(path.resolve())
+    else:
+        raise TypeError("mission must be None (the paper's survey), a YAML file or a dict: a "
+                        f"study stores its mission as YAML; got {type(mission).__name__}")
+    data = yaml.safe_load(text)
+    record, sha256 = mission_record(data)  # what was read is what is validated and stored
+    return dict(text=text, source=source, data=data, record=record, sha256=sha256)
+
+
+def _flat(value, prefix=""):
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            out.update(_flat(v, f"{prefix}{k}."))
+        return out
+    return {prefix.rstrip("."): value}
+
+
+def _check_format(out, settings):
+    """Refuse a folder of another layout (before anything is written into it)."""
+    out = pathlib.Path(out)
+    version = settings.get("format", 1)
+    if isinstance(version, int) and version > FORMAT:
+        raise StudyError(f"{str(out)!r} was written by a newer version of uas-codesign-mdao "
+                         f"(folder format {version}; this one reads {FORMAT}): use that one")
+    if version != FORMAT or not (out / "mission.yaml").exists():
+        raise StudyError(
+            f"{str(out)!r} was written by an earlier version of uas-codesign-mdao that kept "
+            "the mission by path only (no mission.yaml), and that file may have changed "
+            "since: such a study can be neither reported nor resumed; run it again")
+
+
+def _stored_mission(out, settings):
+    """The study's own copy of its mission (parsed ``mission.yaml``), checked."""
+    out = pathlib.Path(out)
+    _check_format(out, settings)
+    try:
+        data = yaml.safe_load((out / "mission.yaml").read_text())
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise StudyError(f"{str(out / 'mission.yaml')!r} cannot be read ({exc})") from None
+    stored = _load_json(out / "mission.json")
+    if not isinstance(stored, dict) or "sha256" not in stored:
+        raise StudyError(f"{str(out / 'mission.json')!r} is missing or corrupt")
+    record, sha256 = mission_record(data)
+    if sha256 != stored["sha256"]:
+        theirs, ours = _flat(stored.get("mission") or {}), _flat(record)
+        diff = sorted(k for k in set(theirs) | set(ours) if theirs.get(k) != ours.get(k))
+        raise StudyError(
+            f"the mission of {str(out)!r} (mission.yaml) reads differently with this version "
+            f"of the code than when the study started (differs in: {', '.join(diff) or '?'}); "
+            "use the versions in versions.json")
+    return data
+
+
+def _warn_versions(out):
+    stored = _load_json(pathlib.Path(out) / "versions.json") or {}
+    now = package_versions()
+    changed = [f"{k} {stored.get(k)} -> {now[k]}" for k in now if stored.get(k) != now[k]]
+    if changed:
+        warnings.warn(f"{str(out)!r} was started with other versions ({', '.join(changed)}): "
+                      "evaluations before and after this resume may differ", StudyWarning,
+                      stacklevel=3)
+
+
+class _FolderLock:
+    """An exclusive lock on ``<out>/study.lock`` while a process works on the folder.
+
+    A POSIX record lock (``lockf``): the kernel releases it when the process ends, killed
+    or not, and forked evaluation workers do not inherit it. Not available on Windows
+    (there the folder is unguarded).
+    """
+
+    def __init__(self, out):
+        self.path = pathlib.Path(out) / "study.lock"
+        self._fh = None
+
+    def acquire(self):
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - Windows
+            return
+        try:
+            fh = open(self.path, "a+")
+        except OSError as exc:
+            raise StudyError(f"cannot write {str(self.path)!r} ({exc.strerror or exc})") from None
+        try:
+            fcntl.lockf(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.seek(0)
+            pid = fh.read().strip()
+            fh.close()
+            raise StudyError(f"{str(self.path.parent)!r} is in use by another process"
+                             f"{f' (pid {pid})' if pid else ''}: wait until it ends, or stop "
+                             "it") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"{os.getpid()}\n")
+        fh.flush()
+        self._fh = fh
+
+    def release(self):
+        if self._fh is not None:
+            import fcntl
+
+            fcntl.lockf(self._fh, fcntl.LOCK_UN)
+            self._fh.close()
+            self._fh = None
+
+
+# ------------------------------------------------------------- run, resume
 def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
         calibration=None, mission=None, n_validate=5, batch_size=1, driver_options=None,
         trajectory_options=None, lattice=None, progress=True, figures=True, workers=1,
         procs_per_model=1):
     """Run a co-design study into folder ``out`` (created; must not hold a study).
 
-    ``workers`` (local processes) and ``procs_per_model`` (MPI) say how designs are
-    evaluated, not what is computed: they are not settings of the study, and a resume
-    may use others. ``batch_size`` is a setting (it changes the designs proposed).
+    ``mission`` is None (the paper's survey), a YAML file or a dict; the folder keeps
+    its content. ``workers`` (local processes) and ``procs_per_model`` (MPI) say how
+    designs are evaluated, not what is computed: they are not settings of the study,
+    and a resume may use others. ``batch_size`` is a setting (it changes the designs
+    proposed). Every setting, the mission and the folder are checked, and the problem
+    is built, before the folder is made: a refused run leaves nothing behind.
     """
     out = pathlib.Path(out)
+    comm = world_comm()
+    settings = dict(format=FORMAT, n_initial=n_initial, max_infill=max_infill, seed=seed,
+                    coefficient_model=coefficient_model, calibration=calibration,
+                    n_validate=n_validate, batch_size=batch_size,
+                    driver_options=dict(driver_options or {}),
+                    trajectory_options=dict(trajectory_options or {}),
+                    lattice=list(lattice) if lattice else None)
 
-    def prepare():
+    def check():
         if _settings_path(out).exists():
             raise StudyError(f"{str(out)!r} already holds a study: use 'resume' or another "
                              "--out")
-        path = mission
-        if path is not None:
-            load_mission(path)  # a bad mission file fails here, before any work
-            path = str(pathlib.Path(path).resolve())
-        settings = dict(n_initial=n_initial, max_infill=max_infill, seed=seed,
-                        coefficient_model=coefficient_model, calibration=calibration,
-                        mission=path, n_validate=n_validate, batch_size=batch_size,
-                        driver_options=driver_options or {},
-                        trajectory_options=trajectory_options or {},
-                        lattice=list(lattice) if lattice else None)
-        out.mkdir(parents=True, exist_ok=True)
-        write_checkpoint(_settings_path(out), settings)
-        return settings
+        check_output_folder(out)
+        check_settings(settings, workers, procs_per_model)
+        return _mission_copy(mission)
 
-    settings = root_first(world_comm(), prepare)
-    return _execute(out, settings, resume=False, progress=progress, figures=figures,
-                    workers=workers, procs_per_model=procs_per_model)
+    copy = root_first(comm, check)
+    settings["mission_source"] = copy["source"]
+    # the model's own checks (mission, lattice, trajectory options) before the folder
+    prob = _build(out, settings, copy["data"], False, workers, procs_per_model)
+    lock = _FolderLock(out)
+
+    def create():
+        out.mkdir(parents=True, exist_ok=True)
+        lock.acquire()
+        if _settings_path(out).exists():  # another process made it meanwhile
+            lock.release()
+            raise StudyError(f"{str(out)!r} already holds a study: use 'resume' or another "
+                             "--out")
+        (out / "mission.yaml").write_text(copy["text"])
+        write_checkpoint(out / "mission.json", {"sha256": copy["sha256"],
+                                                "mission": copy["record"]})
+        write_checkpoint(out / "versions.json", package_versions())
+        write_checkpoint(_settings_path(out), settings)  # last: a study exists from here
+
+    try:
+        root_first(comm, create)
+        return _execute(out, prob, out / "cases.sql", False, progress, figures)
+    finally:
+        lock.release()
 
 
 def resume(out, progress=True, figures=True, workers=1, procs_per_model=1):
-    """Continue a crashed or interrupted study in folder ``out``."""
+    """Continue a crashed or interrupted study in folder ``out``.
+
+    It runs with the folder's own copy of the mission (``mission.yaml``), never the
+    file the study was started with.
+    """
     out = pathlib.Path(out)
+    comm = world_comm()
+    lock = _FolderLock(out)
 
     def read():
         try:
             settings = json.loads(_settings_path(out).read_text())
-        except OSError:
+        except FileNotFoundError:
             raise StudyError(f"{str(out)!r} holds no study (no settings.json)") from None
+        except OSError as exc:
+            raise StudyError(f"cannot read {str(_settings_path(out))!r} "
+                             f"({exc.strerror})") from None
         except json.JSONDecodeError as exc:
             raise StudyError(f"{str(_settings_path(out))!r} is corrupt ({exc})") from None
-        return settings, (out / "ledger.jsonl").exists()
-
-    settings, started = root_first(world_comm(), read)
-    # killed before the driver wrote its ledger: nothing was evaluated, start afresh
-    return _execute(out, settings, resume=started, progress=progress, figures=figures,
-                    workers=workers, procs_per_model=procs_per_model)
-
-
-def _drop_unstarted_case_files(out):
-    """Remove case files of processes killed while the recorder was being set up.
-
-    SQLite creates the file before OpenMDAO writes its metadata table; a file without
-    one holds no case (cases are recorded after it) and no CaseReader can open it.
-    """
-    import sqlite3
-
-    for path in sorted(out.glob("cases*.sql*")):
+        _check_format(out, settings)
+        lock.acquire()
         try:
-            with sqlite3.connect(f"file:{path}?mode=ro", uri=True) as con:
-                con.execute("SELECT count(*) FROM metadata").fetchone()
-        except sqlite3.DatabaseError:
+            data = _stored_mission(out, settings)
+            try:
+                check_settings(settings, workers, procs_per_model)
+            except ValueError as exc:
+                raise StudyError(f"the settings of {str(out)!r} cannot run ({exc})") from None
+            _warn_versions(out)
+            # killed before the driver wrote its ledger: nothing was evaluated, start afresh
+            started = (out / "ledger.jsonl").exists()
+            cases = out / "cases.sql"
+            if started:
+                _drop_unstarted_case_files(out)
+                cases = out / f"cases_resume{_resume_part(out)}.sql"
+            return settings, data, started, cases
+        except BaseException:
+            lock.release()
+            raise
+
+    settings, data, started, cases = root_first(comm, read)
+    try:
+        prob = _build(out, settings, data, started, workers, procs_per_model)
+        return _execute(out, prob, cases, started, progress, figures)
+    finally:
+        lock.release()
+
+
+def _drop_unstarted_case_files(out, wait=LOCK_WAIT):
+    """Remove the case files of processes killed while their recorder was being set up.
+
+    OpenMDAO's SqliteRecorder creates its tables one statement at a time, the
+    ``metadata`` table after the case tables; a process killed before that leaves a
+    file that holds no case and that no CaseReader opens. Only such a file is removed,
+    and only when that is proven: SQLite opens it, no other process holds a lock on it
+    (this one takes SQLite's write lock, waiting up to ``wait`` s), and it has only the
+    recorder's tables, no ``metadata`` among them and no row in any. A file SQLite
+    reports as locked stops the resume (another process is using it); any other file
+    SQLite cannot read is kept, with a warning.
+
+    Raises
+    ------
+    StudyError
+        A case file is locked by another process (nothing is removed).
+    """
+    for path in sorted(pathlib.Path(out).iterdir()):
+        if not (_CASE_FILE.fullmatch(path.name) and path.is_file()):
+            continue
+        verdict, error = _case_file_verdict(path, wait)
+        if verdict == "unstarted":
             path.unlink()
+        elif verdict == "locked":
+            raise StudyError(f"case file {str(path)!r} is locked by another process (SQLite: "
+                             f"{error}); is it still running? Nothing was removed; resume "
+                             "when it has ended")
+        elif verdict == "unreadable":
+            warnings.warn(f"case file {str(path)!r} is not readable (SQLite: {error}); kept "
+                          "as it is", StudyWarning, stacklevel=2)
+
+
+def _is_lock_error(exc):
+    code = getattr(exc, "sqlite_errorcode", None)  # Python >= 3.11
+    if code is not None:
+        return code & 0xFF in (sqlite3.SQLITE_BUSY, sqlite3.SQLITE_LOCKED)
+    return "locked" in str(exc) or "busy" in str(exc)
+
+
+def _case_file_verdict(path, wait):
+    """``('kept' | 'unstarted' | 'locked' | 'unreadable', SQLite error or None)``."""
+    try:
+        # mode=rw: never creates a file; a hot journal left by a killed writer is
+        # rolled back on opening, as any SQLite reader does
+        con = sqlite3.connect(pathlib.Path(path).resolve().as_uri() + "?mode=rw", uri=True,
+                              timeout=wait, isolation_level=None)
+    except sqlite3.Error as exc:
+        return ("locked" if _is_lock_error(exc) else "unreadable"), exc
+    try:
+        con.execute("BEGIN IMMEDIATE")  # SQLite's write lock: no live writer holds one
+        tables = {row[0] for row in con.execute(
+            "SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if "metadata" in tables or not tables <= _RECORDER_TABLES:
+            return "kept", None
+        rows = sum(con.execute(f'SELECT count(*) FROM "{name}"').fetchone()[0]
+                   for name in tables)
+        return ("unstarted" if rows == 0 else "kept"), None
+    except sqlite3.Error as exc:
+        return ("locked" if _is_lock_error(exc) else "unreadable"), exc
+    finally:
+        con.close()  # rolls the (empty) transaction back
+
+
+def _case_files(out):
+    return sorted(p.name for p in pathlib.Path(out).iterdir() if _CASE_FILE.fullmatch(p.name))
 
 
 def _resume_part(out):
@@ -117,33 +476,30 @@ def _resume_part(out):
     return 1 + max(parts, default=0)
 
 
-def _execute(out, settings, resume, progress, figures, workers, procs_per_model):
-    comm = world_comm()
-    ledger = out / "ledger.jsonl"
+def _model_kwargs(settings, mission):
+    return dict(mission=mission, coefficient_model=settings["coefficient_model"],
+                calibration=settings["calibration"],
+                trajectory_options=settings["trajectory_options"] or None,
+                lattice=tuple(settings["lattice"]) if settings["lattice"] else None)
+
+
+def _build(out, settings, mission, resume, workers, procs_per_model):
+    """The study's problem (set up, no recorder yet: nothing is written)."""
     options = dict(settings["driver_options"])
     options.update(n_initial=settings["n_initial"], max_infill=settings["max_infill"],
                    seed=settings["seed"], n_validate=settings["n_validate"],
                    batch_size=settings["batch_size"], workers=workers,
                    procs_per_model=procs_per_model)
-    if resume:
-        options["restart_from"] = str(ledger)
+    options["restart_from" if resume else "ledger_file"] = str(out / "ledger.jsonl")
+    return build_codesign_problem(driver_options=options, **_model_kwargs(settings, mission))
 
-        def part():
-            _drop_unstarted_case_files(out)
-            return _resume_part(out)
 
-        cases = out / f"cases_resume{root_first(comm, part)}.sql"
-    else:
-        options["ledger_file"] = str(ledger)
-        cases = out / "cases.sql"
+def _execute(out, prob, cases, resume, progress, figures):
+    comm = world_comm()
+    attach_recorder(prob.driver, str(cases))
     bar = ProgressBar() if progress and (comm is None or comm.rank == 0) else None
     if bar is not None:
-        options["callback"] = bar
-    prob = build_codesign_problem(
-        mission=settings["mission"], coefficient_model=settings["coefficient_model"],
-        calibration=settings["calibration"], driver_options=options, recorder=str(cases),
-        trajectory_options=settings["trajectory_options"] or None,
-        lattice=tuple(settings["lattice"]) if settings["lattice"] else None)
+        prob.driver.options["callback"] = bar
     t0 = time.perf_counter()
     prob.run_driver()
     prob.cleanup()
@@ -153,8 +509,22 @@ def _execute(out, settings, resume, progress, figures, workers, procs_per_model)
     return root_first(comm, lambda: _finish(out, prob.driver, wall, resume, figures))
 
 
+def _physical(u):
+    """A unit-cube design (the driver's ``evaluations[i]['x']``) in the interface units."""
+    lower = np.array([DESIGN_BOUNDS[name][0] for name in DESIGN_NAMES])
+    upper = np.array([DESIGN_BOUNDS[name][1] for name in DESIGN_NAMES])
+    return lower + np.asarray(u, dtype=float) * (upper - lower)
+
+
 def _finish(out, driver, wall, resume, figures):
     previous = _load_json(out / "driver.json") or {}
+    evaluations = driver.evaluations
+    # the unit cube maps onto the design bounds: checked on the driver's own front
+    for k, index in enumerate(driver.pareto["index"]):
+        theirs = [float(np.ravel(driver.pareto["X"][name][k])[0]) for name in DESIGN_NAMES]
+        if not np.allclose(_physical(evaluations[index]["x"]), theirs, rtol=1e-9, atol=1e-12):
+            raise RuntimeError(f"evaluation {index}: the driver's design {theirs} is not its "
+                               "unit-cube design mapped onto the design bounds")
     results = {
         "wall_time_s": wall + (previous.get("wall_time_s", 0.0) if resume else 0.0),
         "ref_point": driver.ref_point,
@@ -162,13 +532,13 @@ def _finish(out, driver, wall, resume, figures):
         "timing": driver.timing,
         "predicted_front": _front_dict(driver.predicted_front),
         "validated_index": driver.validated_front["index"],
-        "evaluations": [dict(index=e["index"], phase=e["phase"],
-                             x=driver._to_physical(e["x"]), F=e["F"], G=e["G"],
-                             success=e["success"], msg=e["msg"]) for e in driver.evaluations],
-        "case_files": sorted(p.name for p in out.glob("cases*.sql*")),
+        "evaluations": [dict(index=e["index"], phase=e["phase"], x=_physical(e["x"]),
+                             F=e["F"], G=e["G"], success=e["success"], msg=e["msg"])
+                        for e in evaluations],
+        "case_files": _case_files(out),
     }
     write_checkpoint(out / "driver.json", results)
-    return report(out, figures=figures)
+    return _report(out, figures)
 
 
 def _load_json(path):
@@ -205,8 +575,12 @@ def choose_designs(front):
             "knee": int(np.argmin(np.linalg.norm(Z, axis=1)))}
 
 
+# ------------------------------------------------------------------ report
 def report(out, figures=True):
     """Rebuild ``summary.json``, ``table1.md`` and the figures of a study from its records.
+
+    The default design and the chosen designs are solved with the folder's own copy of
+    the mission (``mission.yaml``), never the file the study was started with.
 
     Returns
     -------
@@ -215,9 +589,23 @@ def report(out, figures=True):
     """
     out = pathlib.Path(out)
     settings = _load_json(_settings_path(out))
+    if settings is None or _load_json(out / "driver.json") is None:
+        raise StudyError(f"{str(out)!r} holds no finished study (settings.json, driver.json)")
+    _check_format(out, settings)
+    lock = _FolderLock(out)
+    lock.acquire()
+    try:
+        return _report(out, figures)
+    finally:
+        lock.release()
+
+
+def _report(out, figures):
+    settings = _load_json(_settings_path(out))
     results = _load_json(out / "driver.json")
     if settings is None or results is None:
         raise StudyError(f"{str(out)!r} holds no finished study (settings.json, driver.json)")
+    mission = _stored_mission(out, settings)
     evals = results["evaluations"]
     feasible = [e for e in evals if e["success"] and all(g is not None and g <= 0
                                                          for g in e["G"])]
@@ -225,10 +613,7 @@ def report(out, figures=True):
     front_idx = non_dominated(F) if len(F) else np.zeros(0, int)
     front = [feasible[i] for i in front_idx]
     front.sort(key=lambda e: e["F"][0])
-    kwargs = dict(mission=settings["mission"], coefficient_model=settings["coefficient_model"],
-                  calibration=settings["calibration"],
-                  trajectory_options=settings["trajectory_options"] or None,
-                  lattice=tuple(settings["lattice"]) if settings["lattice"] else None)
+    kwargs = _model_kwargs(settings, mission)
     default = evaluate_design(NAMED_DESIGNS["default"], **kwargs)
     ref = np.asarray(results["ref_point"], dtype=float)
     pareto = [dict(zip(DESIGN_NAMES, e["x"]), J_energy=e["F"][0], J_time=e["F"][1],
@@ -248,6 +633,8 @@ def report(out, figures=True):
         "ref_point": ref.tolist(),
         "seed": settings["seed"],
         "coefficient_model": settings["coefficient_model"],
+        "mission_sha256": (_load_json(out / "mission.json") or {}).get("sha256"),
+        "versions": _load_json(out / "versions.json"),
         "wall_time_s": results["wall_time_s"],
         "case_files": results["case_files"],
         "dominates_default": [p["index"] for p in pareto
@@ -315,7 +702,8 @@ class ProgressBar:
 
     def __call__(self, driver, entry):
         """Redraw the line after one evaluation."""
-        done = len(driver.evaluations)
+        evaluations = driver.evaluations
+        done = len(evaluations)
         total = max(driver.budget, done)
         if not entry.get("resumed"):
             self.fresh += 1
@@ -323,12 +711,13 @@ class ProgressBar:
         rate = elapsed / self.fresh if self.fresh else 0.0
         eta = rate * (total - done)
         filled = int(self.width * done / total)
-        _, F, G, ok = driver._arrays()
-        feas = driver._feasible(G, ok)
+        F = np.array([np.asarray(e["F"], dtype=float) for e in evaluations]).reshape(done, -1)
+        feas = np.array([bool(e["success"]) and bool(np.all(np.nan_to_num(
+            np.asarray(e["G"], dtype=float), nan=1.0) <= 0.0)) for e in evaluations], bool)
         best = (f"best J_energy {np.nanmin(F[feas, 0]):.1f} N s, J_time "
                 f"{np.nanmin(F[feas, 1]):.2f} s" if np.any(feas) else "no feasible design yet")
         hv = f"HV {driver.hv_history[-1]:.4g}  " if driver.hv_history else ""
-        failed = int(np.sum(~ok))
+        failed = sum(not e["success"] for e in evaluations)
         self.stream.write(f"\r[{'#' * filled}{'.' * (self.width - filled)}] {done}/{total} "
                           f"ETA {int(eta // 60)}m{int(eta % 60):02d}s  {hv}{best}"
                           f"  failed {failed}   ")
