@@ -1,6 +1,10 @@
 """The uas-codesign command line."""
 
 import json
+import os
+import shutil
+import subprocess
+import sys
 
 import pytest
 
@@ -45,3 +49,93 @@ def test_bad_input_is_one_clear_line(capsys):
 def test_compare_avl(capsys):
     assert main(["designs", "--chordwise", "4", "--spanwise", "12", "--compare-avl"]) == 0
     assert "real AVL" in capsys.readouterr().out
+
+
+def _no_model(*args, **kwargs):
+    raise AssertionError("the problem was built before the settings were checked")
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--initial", "2"], "n_initial (--initial) must be an integer >= 6 (a linear Kriging "
+                         "trend in 4 design variables has 5 terms); got 2"),
+    (["--infill", "0"], "max_infill (--infill) must be an integer >= 1; got 0"),
+    (["--validate", "-1"], "n_validate (--validate) must be an integer >= 0; got -1"),
+    (["--seed", "-1"], "seed (--seed) must be an integer >= 0; got -1"),
+    (["--batch", "0"], "--batch must be >= 1; got 0"),
+    (["--workers", "0"], "--workers must be >= 1; got 0"),
+    (["--mission", "no_such_mission.yaml"], "cannot read mission file 'no_such_mission.yaml'"),
+])
+def test_run_with_invalid_settings_is_one_line_and_leaves_no_folder(tmp_path, capsys,
+                                                                    monkeypatch, flags,
+                                                                    message):
+    from uas_codesign_mdao import study
+
+    monkeypatch.setattr(study, "build_codesign_problem", _no_model)  # no work before checks
+    out = tmp_path / "study"
+    assert main(["run", *flags, "--quiet", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("uas-codesign run: error: ")
+    assert message in err[0]
+    assert not out.exists()
+
+
+def test_an_unwritable_out_is_one_line_before_any_work(tmp_path, capsys, monkeypatch):
+    from uas_codesign_mdao import study
+
+    monkeypatch.setattr(study, "build_codesign_problem", _no_model)
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    for command in (["run", "--quiet"], ["xdsm"]):
+        assert main([*command, "--out", str(blocker / "out")]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert err == [f"uas-codesign {command[0]}: error: cannot make output folder "
+                       f"'{blocker / 'out'}': '{blocker}' is a file, not a folder"]
+    assert blocker.read_text() == "not a folder"
+
+
+def test_xdsm_without_pyxdsm_names_the_install_command_and_leaves_no_folder(tmp_path):
+    out = tmp_path / "xdsm"
+    code = ("import sys; sys.modules['pyxdsm'] = None  # as if not installed\n"
+            "from uas_codesign_mdao.cli import main; sys.exit(main(sys.argv[1:]))")
+    res = subprocess.run([sys.executable, "-c", code, "xdsm", "--out", str(out)],
+                         capture_output=True, text=True)
+    assert res.returncode == 2
+    assert res.stderr.splitlines() == [
+        "uas-codesign xdsm: error: the XDSM diagrams need pyXDSM, which is not installed: "
+        'pip install "uas-codesign-mdao[xdsm]" (from a checkout: pip install ".[xdsm]")']
+    assert not out.exists()
+
+
+def _path_without(folder, program):
+    """A PATH holding every program of this one but ``program`` (symbolic links)."""
+    folder.mkdir()
+    for directory in os.environ.get("PATH", "").split(os.pathsep):
+        try:
+            names = os.listdir(directory)
+        except OSError:
+            continue
+        for name in names:
+            target = os.path.join(directory, name)
+            if (name != program and not (folder / name).exists()
+                    and os.path.isfile(target) and os.access(target, os.X_OK)):
+                (folder / name).symlink_to(target)
+    return str(folder)
+
+
+def test_xdsm_without_pdflatex_says_the_pdfs_were_not_built(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("PATH", _path_without(tmp_path / "bin", "pdflatex"))
+    assert shutil.which("pdflatex") is None
+    out = tmp_path / "xdsm"
+    assert main(["xdsm", "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    notes = [line for line in captured.err.splitlines() if line.startswith("uas-codesign")]
+    assert notes == ["uas-codesign xdsm: PDFs not built: pdflatex not found (install a LaTeX "
+                     "distribution with TikZ, e.g. TeX Live; or pass --no-pdf); the .tex files "
+                     "are written"]
+    assert captured.out.split() == [str(out / "codesign.tex"), str(out / "sequential.tex")]
+    for name in ("codesign", "sequential"):
+        assert r"\begin{document}" in (out / f"{name}.tex").read_text()
+        assert not (out / f"{name}.pdf").exists()
+    # --no-pdf asks for none: nothing to say
+    assert main(["xdsm", "--out", str(out), "--no-pdf"]) == 0
+    assert "uas-codesign" not in capsys.readouterr().err

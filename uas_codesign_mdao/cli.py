@@ -31,7 +31,7 @@ from .aero.coefficients import (
 from .aero.geometry import DESIGN_BOUNDS, PlanformOptions, planform_properties
 from .drivers.ledger import LedgerError
 from .flight.mission import MissionError
-from .study import StudyError
+from .study import StudyError, StudyWarning
 
 _TABLE_COLUMNS = [
     # key, header, format
@@ -170,7 +170,8 @@ def _study_summary(summary, out):
         print(fh.read())
     print(f"default design: J_energy {d['J_energy']:.2f} N s, J_time {d['J_time']:.3f} s")
     print(f"written to {out}: summary.json, table1.md, pareto.png, trajectories_*.png, "
-          "planforms.png, hypervolume.png, cases*.sql, ledger.jsonl")
+          "planforms.png, hypervolume.png, cases*.sql, ledger.jsonl; the study's own copy "
+          "of its mission (mission.yaml, mission.json) and versions.json")
 
 
 def cmd_run(args):
@@ -293,7 +294,10 @@ def cmd_xdsm(args):
     """
     from .xdsm import write_diagrams
 
-    for path in write_diagrams(args.out, pdf=not args.no_pdf):
+    def note(text):
+        print(f"uas-codesign xdsm: {text}", file=sys.stderr)
+
+    for path in write_diagrams(args.out, pdf=not args.no_pdf, note=note):
         print(path)
     return 0
 
@@ -410,6 +414,15 @@ def main(argv=None):
     if args.command is None:
         parser.print_help()
         return 0
+    show = warnings.showwarning
+
+    def one_line(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, StudyWarning):
+            print(f"uas-codesign {args.command}: warning: {message}", file=sys.stderr)
+        else:
+            show(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = one_line
     try:
         _check_parallel_args(args)
         return args.func(args)
@@ -418,6 +431,8 @@ def main(argv=None):
         # bad input: one clear line, no traceback
         print(f"uas-codesign {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    finally:
+        warnings.showwarning = show
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -15,12 +15,25 @@ from the driver's design variables, and to its objectives and constraints) appea
 
 import pathlib
 import shutil
+import subprocess
+import warnings
 
 from openmdao.core.component import Component
 
 from .components import TrajectoryComp
 
 _AUTO_IVC = "_auto_ivc"
+#: how to get pyXDSM (the package's ``xdsm`` extra)
+INSTALL = 'pip install "uas-codesign-mdao[xdsm]" (from a checkout: pip install ".[xdsm]")'
+
+
+def require_pyxdsm():
+    """Raise ImportError naming the install command when pyXDSM is missing."""
+    try:
+        import pyxdsm.XDSM  # noqa: F401
+    except ImportError:
+        raise ImportError(f"the XDSM diagrams need pyXDSM, which is not installed: "
+                          f"{INSTALL}") from None
 
 
 def _tex(name):
@@ -118,20 +131,44 @@ def sequential_xdsm(prob, trajectory_prob):
     return x
 
 
-def write_diagrams(out, pdf=True):
-    """Write both diagrams into folder ``out``; returns the written files."""
-    from .codesign import build_codesign_problem, build_sequential_problem
+def write_diagrams(out, pdf=True, note=None):
+    """Write both diagrams into folder ``out``; returns the written files.
 
+    pyXDSM and the folder are checked before anything is made. The ``.tex`` (and
+    ``.tikz``) files are always written; with ``pdf`` the PDFs too when ``pdflatex``
+    exists and succeeds. Otherwise ``note`` (default: ``warnings.warn``) gets one line
+    saying that PDFs were not built, and why.
+    """
+    from .codesign import build_codesign_problem, build_sequential_problem
+    from .study import check_output_folder
+
+    require_pyxdsm()
     out = pathlib.Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    build = pdf and shutil.which("pdflatex") is not None
+    check_output_folder(out)
+    note = note or (lambda text: warnings.warn(text, stacklevel=3))
+    # the problems are only set up: nothing is written into out by them
     codesign = build_codesign_problem(driver_options=dict(ledger_file=str(out / "unused.jsonl")))
     diagrams = {"codesign": codesign_xdsm(codesign),
                 "sequential": sequential_xdsm(build_sequential_problem(), codesign)}
+    out.mkdir(parents=True, exist_ok=True)
+    build = pdf and shutil.which("pdflatex") is not None
+    if pdf and not build:
+        note("PDFs not built: pdflatex not found (install a LaTeX distribution with TikZ, "
+             "e.g. TeX Live; or pass --no-pdf); the .tex files are written")
     written = []
     for name, diagram in diagrams.items():
-        diagram.write(name, build=build, outdir=str(out), quiet=True)
+        diagram.write(name, build=False, outdir=str(out), quiet=True)
         written.append(out / f"{name}.tex")
         if build:
+            try:
+                # pdflatex resolves the .tex and its .tikz from the working directory
+                subprocess.run(["pdflatex", "-halt-on-error", "-interaction=batchmode",
+                                f"{name}.tex"], cwd=out, check=True, capture_output=True)
+            except subprocess.CalledProcessError:
+                note(f"PDF of {name} not built: pdflatex failed on {out / (name + '.tex')} "
+                     f"(see {out / (name + '.log')})")
+                continue
+            for ext in ("aux", "log"):
+                (out / f"{name}.{ext}").unlink(missing_ok=True)
             written.append(out / f"{name}.pdf")
     return written
