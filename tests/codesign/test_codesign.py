@@ -1,12 +1,12 @@
 """The assembled co-design and sequential problems, the study folder, the CLI, XDSM."""
 
 import json
-import shutil
 
 import numpy as np
 import openmdao.api as om
 import pytest
 
+from tests.conftest import available
 from uas_codesign_mdao.cli import main
 from uas_codesign_mdao.codesign import (
     build_codesign_problem,
@@ -93,7 +93,7 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
     written = write_diagrams(tmp_path / "xdsm", pdf=True)
     assert (tmp_path / "xdsm" / "codesign.tex").exists()
     assert (tmp_path / "xdsm" / "sequential.tex").exists()
-    if shutil.which("pdflatex"):
+    if available("pdflatex"):  # skipped part, failed under UAS_CODESIGN_REQUIRE_ALL=1
         assert (tmp_path / "xdsm" / "codesign.pdf").stat().st_size > 1000
         assert tmp_path / "xdsm" / "sequential.pdf" in written
 

@@ -149,6 +149,7 @@ def test_bad_coefficients_are_named():
         state_derivative(np.ones(12), [1, 0, 0], {k: v for k, v in K.items() if k != "k_n"})
 
 
+@pytest.mark.requires("c_compiler")
 def test_compiled_flat_map_equals_the_interpreted_one(tmp_path):
     import os
     import subprocess

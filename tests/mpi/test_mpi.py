@@ -4,26 +4,32 @@ results; with procs_per_model=2 a design's two trajectory solves run on separate
 import json
 import os
 import pathlib
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 import openmdao.api as om
+import pytest
 
 from uas_codesign_mdao.codesign import evaluate_design
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.problems import build_problem
 
+from ..conftest import mpi_launcher
+
+# OpenMDAO refuses to run under MPI without petsc4py's PETScVector
+pytestmark = pytest.mark.requires("mpi", "petsc")
+
 HERE = pathlib.Path(__file__).parent
+# Open MPI as root, and more ranks than cores (Open MPI 4: OMPI_MCA_..., 5: PRTE_MCA_...)
 ENV = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
-       "OMPI_MCA_rmaps_base_oversubscribe": "1"}
+       "OMPI_MCA_rmaps_base_oversubscribe": "1",
+       "PRTE_MCA_rmaps_default_mapping_policy": ":oversubscribe"}
 
 
 def mpirun(n, *args, timeout=600):
-    exe = shutil.which("mpirun")
-    assert exe is not None, "OpenMPI's mpirun is needed (apt-get install openmpi-bin)"
-    return subprocess.run([exe, "-n", str(n), *args], env=ENV, capture_output=True,
+    # the launcher of the MPI library mpi4py loads, never another installation's
+    return subprocess.run([mpi_launcher(), "-n", str(n), *args], env=ENV, capture_output=True,
                           text=True, timeout=timeout)
 
 
