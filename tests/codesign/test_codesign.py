@@ -1,6 +1,7 @@
 """The assembled co-design and sequential problems, the study folder, the CLI, XDSM."""
 
 import json
+import pathlib
 
 import numpy as np
 import openmdao.api as om
@@ -17,7 +18,10 @@ from uas_codesign_mdao.codesign import (
 from uas_codesign_mdao.study import choose_designs
 from uas_codesign_mdao.xdsm import codesign_xdsm, model_graph, write_diagrams
 
-DEFAULT_ENERGY = 278.8  # measured: default design, paper coefficient model, level ends
+#: default design, paper coefficient model, co-design settings: a regression value
+#: (tests/regression/values.json holds its command, commit and versions)
+DEFAULT_ENERGY = json.loads((pathlib.Path(__file__).parents[1] / "regression" / "values.json")
+                            .read_text())["values"]["codesign.default.paper.J_energy"]
 
 
 def test_small_codesign_run_records_every_case(tmp_path):
@@ -27,7 +31,7 @@ def test_small_codesign_run_records_every_case(tmp_path):
         recorder=str(tmp_path / "cases.sql"))
     # the default design is loaded, and the model runs it
     prob.run_model()
-    assert prob.get_val("J_energy")[0] == pytest.approx(DEFAULT_ENERGY, rel=0.01)
+    assert prob.get_val("J_energy")[0] == pytest.approx(DEFAULT_ENERGY, rel=1e-3)
     assert prob.get_val("Cm_alpha")[0] < 0 < prob.get_val("Cn_beta")[0]
     prob.run_driver()
     prob.cleanup()
@@ -109,7 +113,7 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
     cases = om.CaseReader(str(out / "cases.sql")).get_cases("driver")
     assert summary["n_evaluations"] == len(cases) == 8
     assert summary["n_failed"] == sum(not c.success for c in cases)
-    assert summary["default"]["J_energy"] == pytest.approx(DEFAULT_ENERGY, rel=0.01)
+    assert summary["default"]["J_energy"] == pytest.approx(DEFAULT_ENERGY, rel=1e-3)
     assert summary["seed"] == 1 and len(summary["ref_point"]) == 2
     for p in summary["pareto"]:
         case = cases[p["index"]]
