@@ -108,7 +108,7 @@ def mapped():
         return []
 try:
     from mpi4py import MPI
-    out["mpi"] = MPI.Get_library_version().strip().splitlines()[0]
+    out["mpi"] = MPI.Get_library_version().strip(" \n\x00").splitlines()[0]
     out["libmpi"] = mapped()
 except Exception as exc:
     out["mpi_error"] = f"{type(exc).__name__}: {exc}"

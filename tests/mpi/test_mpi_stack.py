@@ -13,7 +13,8 @@ from .test_mpi import ENV
 pytestmark = pytest.mark.requires("mpi")
 
 RANK = ("import json; from mpi4py import MPI; c = MPI.COMM_WORLD; "
-        "print(json.dumps([c.rank, c.size, MPI.Get_library_version().strip().splitlines()[0]]))")
+        "v = MPI.Get_library_version().strip(' \\n\\x00').splitlines()[0]; "
+        "print(json.dumps([c.rank, c.size, v]))")
 
 
 def test_the_launcher_starts_ranks_of_the_library_mpi4py_loads():
