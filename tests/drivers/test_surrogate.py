@@ -2,9 +2,17 @@
 
 import numpy as np
 import pytest
+from scipy.linalg import solve_triangular
 
 from uas_codesign_mdao.drivers.doe import maximin_lhs
-from uas_codesign_mdao.drivers.surrogate import KrigingSurrogate, _matern52, best_fit
+from uas_codesign_mdao.drivers.surrogate import (
+    CORR,
+    POLY,
+    KrigingSurrogate,
+    best_fit,
+    correlation,
+    regression,
+)
 
 
 def _data(n=25, seed=0):
@@ -14,34 +22,66 @@ def _data(n=25, seed=0):
     return X, y
 
 
-def test_mean_equals_smts_prediction_and_interpolates():
-    X, y = _data()
-    model = KrigingSurrogate(n_start=2, seed=1).fit(X, y)
+KINDS = [(poly, corr) for poly in POLY for corr in CORR]
+
+
+def _wavy(n, seed=0):
+    # no dimension a quadratic trend captures (else its length scale runs to SMT's
+    # bound and the variance is rounding)
+    rng = np.random.default_rng(seed)
+    X = rng.random((n, 3))
+    y = 3.0 * np.sin(4.0 * X[:, 0]) + np.cos(5.0 * X[:, 1]) + np.sin(6.0 * X[:, 2]) * X[:, 0]
+    return X, y + 7.0
+
+
+@pytest.mark.parametrize("poly, corr", KINDS)
+def test_mean_and_variance_equal_smts_prediction_for_every_trend_and_kernel(poly, corr):
+    X, y = _wavy(22)
+    model = KrigingSurrogate(n_start=1, seed=1, poly=poly, corr=corr).fit(X, y)
+    assert model._smt.options["poly"] == poly and model._smt.options["corr"] == corr
     P = np.random.default_rng(1).random((200, 3))
     mean, sd = model.predict(P)
     smt_mean, smt_sd = model.smt_predict(P)
     np.testing.assert_allclose(mean, smt_mean, rtol=1e-8, atol=1e-8 * np.ptp(y))
-    # SMT solves with G^T as if upper triangular; ours is the exact formula (below)
-    np.testing.assert_allclose(sd, smt_sd, atol=0.02 * sd.max())
+    # SMT's variance solves with G^T as if it were upper triangular (G is R of the QR
+    # of the trend): with a one-column (constant) trend that is exact, and ours equals
+    # SMT's; with more columns SMT's is off (up to 40 % here, quadratic), and SMT's
+    # value is reproduced from our factors with SMT's solve: the only difference
+    Pn = (P - model._X_offset) / model._X_scale
+    r = correlation(corr, Pn, model._Xn, model.theta)
+    rt = model._C_inv @ r.T
+    u_smt = solve_triangular(model._G.T, model._Ft.T @ rt - regression(poly, Pn).T,
+                             lower=False)
+    terms = np.sum(rt ** 2, axis=0), np.sum(u_smt ** 2, axis=0)
+    mse_smt = model._sigma2 * (1.0 - terms[0] + terms[1])
+    scale2 = (model._y_std * model._ysd) ** 2
+    # the variance is a difference of terms up to 1e6 times larger here (ill-conditioned
+    # R): compare to rounding of those terms
+    rounding = 1e-10 * model._sigma2 * scale2 * (1.0 + terms[0] + terms[1])
+    np.testing.assert_array_less(np.abs(np.maximum(mse_smt, 0.0) * scale2 - smt_sd ** 2),
+                                 rounding)
+    if poly == "constant":
+        assert np.all(np.abs(sd ** 2 - smt_sd ** 2) < rounding)
     mean_at_data, sd_at_data = model.predict(X)
     np.testing.assert_allclose(mean_at_data, y, atol=1e-5 * np.ptp(y))
     assert np.all(sd_at_data < 1e-3 * sd.max())
 
 
-def test_variance_is_the_universal_kriging_formula():
+@pytest.mark.parametrize("poly, corr", KINDS)
+def test_variance_is_the_universal_kriging_formula(poly, corr):
     X, y = _data(15, seed=2)
-    model = KrigingSurrogate(n_start=1).fit(X, y)
+    model = KrigingSurrogate(n_start=1, poly=poly, corr=corr).fit(X, y)
     model.theta = np.array([3.0, 2.0, 4.0])  # well conditioned for the dense check
     model._nugget = 1e-10
     model.fit(X, y, full=False)
     P = np.random.default_rng(3).random((20, 3))
     _, sd = model.predict(P)
     Xn = model._Xn
-    R = _matern52(Xn, Xn, model.theta) + model._nugget * np.eye(len(X))
-    F = np.column_stack([np.ones(len(X)), Xn])
+    R = correlation(corr, Xn, Xn, model.theta) + model._nugget * np.eye(len(X))
+    F = regression(poly, Xn)
     Pn = (P - model._X_offset) / model._X_scale
-    r = _matern52(Pn, Xn, model.theta)
-    f = np.column_stack([np.ones(len(P)), Pn])
+    r = correlation(corr, Pn, Xn, model.theta)
+    f = regression(poly, Pn)
     Ri = np.linalg.inv(R)
     A = F.T @ Ri @ F
     w = f - r @ Ri @ F
@@ -49,6 +89,30 @@ def test_variance_is_the_universal_kriging_formula():
                            + np.einsum("ij,jk,ik->i", w, np.linalg.inv(A), w))
     expected = np.sqrt(mse) * model._y_std * model._ysd
     np.testing.assert_allclose(sd, expected, rtol=1e-7)
+
+
+def test_kernels_and_trends_are_smts_formulas():
+    rng = np.random.default_rng(5)
+    A, B, theta = rng.random((4, 2)), rng.random((3, 2)), np.array([0.7, 2.5])
+    d = np.abs(A[:, None, :] - B[None])
+    ll = theta * d
+    expected = {
+        "matern52": np.prod(1 + np.sqrt(5) * ll + 5 / 3 * ll ** 2, axis=2)
+        * np.exp(-np.sqrt(5) * ll.sum(axis=2)),
+        "matern32": np.prod(1 + np.sqrt(3) * ll, axis=2) * np.exp(-np.sqrt(3) * ll.sum(axis=2)),
+        "squar_exp": np.exp(-np.sum(theta * d ** 2, axis=2)),
+        "abs_exp": np.exp(-ll.sum(axis=2)),
+    }
+    for corr in CORR:
+        np.testing.assert_allclose(correlation(corr, A, B, theta), expected[corr], rtol=1e-13)
+    x = np.array([[2.0, 3.0]])
+    np.testing.assert_array_equal(regression("constant", x), [[1.0]])
+    np.testing.assert_array_equal(regression("linear", x), [[1.0, 2.0, 3.0]])
+    np.testing.assert_array_equal(regression("quadratic", x), [[1.0, 2.0, 3.0, 4.0, 6.0, 9.0]])
+    with pytest.raises(ValueError, match=r"corr must be one of .*got 'pow_exp'"):
+        KrigingSurrogate(corr="pow_exp")
+    with pytest.raises(ValueError, match=r"poly must be one of .*got 'cubic'"):
+        KrigingSurrogate(poly="cubic")
 
 
 def test_posterior_update_keeps_the_hyperparameters():

@@ -1,21 +1,30 @@
 """Universal Kriging surrogates: SMT estimates the hyperparameters, numpy predicts.
 
-SMT's ``KRG(poly='linear', corr='matern52')`` (universal Kriging with a linear trend
-and a Matern 5/2 kernel) maximizes the likelihood. SMT's own prediction costs about
-0.1 s per 1000 points, and a genetic algorithm asks for 10^5 of them per infill, so
-the posterior is recomputed here from SMT's fitted correlation lengths, with SMT's
-normalization and equations (equal to its ``predict_values`` and
-``predict_variances`` to rounding, tested), vectorized over the candidates. Between
-full fits the hyperparameters are kept and only the posterior is updated with the new
-data (a Cholesky factorization), which is what "warm-starting" buys most of.
+SMT's ``KRG`` (universal Kriging: a polynomial trend ``poly`` and a correlation kernel
+``corr``) maximizes the likelihood. SMT's own prediction costs about 0.1 s per 1000
+points, and a genetic algorithm asks for 10^5 of them per infill, so the posterior is
+recomputed here from SMT's fitted correlation lengths, with SMT's normalization,
+trend basis, kernel and equations (equal to its ``predict_values`` to rounding, and
+to its ``predict_variances`` where SMT's formula is right; tested for every trend and
+kernel offered), vectorized over the candidates. Between full fits the
+hyperparameters are kept and only the posterior is updated with the new data (a
+Cholesky factorization), which is what "warm-starting" buys most of.
 """
 
 import warnings
 
 import numpy as np
-from scipy.linalg import cholesky, qr, solve_triangular
+from scipy.linalg import LinAlgError, cholesky, qr, solve_triangular
 
+_SQRT3 = np.sqrt(3.0)
 _SQRT5 = np.sqrt(5.0)
+
+#: SMT trends implemented by the fast posterior: name -> number of basis functions in d
+POLY = {"constant": lambda d: 1, "linear": lambda d: d + 1,
+        "quadratic": lambda d: (d + 1) * (d + 2) // 2}
+#: SMT kernels implemented by the fast posterior (SMT's pow_exp, with its extra
+#: exponent, and the periodic squar_sin_exp are not)
+CORR = ("matern52", "matern32", "squar_exp", "abs_exp")
 
 
 def _matern52(A, B, theta):
@@ -34,6 +43,50 @@ def _matern52(A, B, theta):
     return r * np.exp(-_SQRT5 * total)
 
 
+def correlation(corr, A, B, theta):
+    """SMT's kernel ``corr`` between the rows of A (p, d) and B (n, d), per dimension.
+
+    With ``l_j = theta_j |a_j - b_j|``: ``matern52`` (above), ``matern32`` ``prod_j (1 +
+    sqrt3 l_j) exp(-sqrt3 sum_j l_j)``; ``squar_exp`` ``exp(-sum_j theta_j (a_j -
+    b_j)^2)`` and ``abs_exp`` ``exp(-sum_j l_j)`` (SMT's ``PowExp`` with power 2 and 1).
+    """
+    if corr == "matern52":
+        return _matern52(A, B, theta)
+    total = np.zeros((A.shape[0], B.shape[0]))
+    r = np.ones_like(total) if corr == "matern32" else None
+    for j in range(A.shape[1]):
+        d = np.abs(A[:, j:j + 1] - B[None, :, j])
+        if corr == "squar_exp":
+            total += theta[j] * d * d
+        else:
+            ll = theta[j] * d
+            total += ll
+            if r is not None:
+                r *= 1.0 + _SQRT3 * ll
+    if corr == "matern32":
+        return r * np.exp(-_SQRT3 * total)
+    if corr in ("squar_exp", "abs_exp"):
+        return np.exp(-total)
+    raise ValueError(f"corr must be one of {CORR}; got {corr!r}")
+
+
+def regression(poly, X):
+    """SMT's trend basis at the rows of X (p, d), in SMT's column order.
+
+    ``constant`` [1]; ``linear`` [1, x_1..x_d]; ``quadratic`` adds ``x_k x_j`` for
+    ``j >= k`` (SMT's ``quadratic``).
+    """
+    ones = np.ones((X.shape[0], 1))
+    if poly == "constant":
+        return ones
+    f = np.hstack([ones, X])
+    if poly == "linear":
+        return f
+    if poly == "quadratic":
+        return np.hstack([f] + [X[:, k:k + 1] * X[:, k:] for k in range(X.shape[1])])
+    raise ValueError(f"poly must be one of {tuple(POLY)}; got {poly!r}")
+
+
 class KrigingSurrogate:
     """One output's universal Kriging model on inputs in the unit cube.
 
@@ -44,14 +97,19 @@ class KrigingSurrogate:
     hyper_opt : str
         SMT's likelihood optimizer ('Cobyla' or 'TNC'). Measured at 139 points in 4-D:
         Cobyla 0.8 s, TNC 2.0 s per start, same optimum.
-    poly, corr : str
-        SMT trend and kernel; the fast posterior implements 'linear' / 'matern52'
-        (other choices fall back to SMT's own prediction).
+    poly : {'constant', 'linear', 'quadratic'}
+        SMT trend (:data:`POLY`).
+    corr : {'matern52', 'matern32', 'squar_exp', 'abs_exp'}
+        SMT kernel (:data:`CORR`).
     seed : int
         SMT's random state for the multistart.
     """
 
     def __init__(self, n_start=5, hyper_opt="Cobyla", poly="linear", corr="matern52", seed=0):
+        if poly not in POLY:
+            raise ValueError(f"poly must be one of {tuple(POLY)}; got {poly!r}")
+        if corr not in CORR:
+            raise ValueError(f"corr must be one of {CORR}; got {corr!r}")
         self.n_start = int(n_start)
         self.hyper_opt = hyper_opt
         self.poly = poly
@@ -136,10 +194,9 @@ class KrigingSurrogate:
         ysd = ysd if ysd > 0 else 1.0
         Y = (ys - ym) / ysd
         n = Xn.shape[0]
-        R = _matern52(Xn, Xn, self.theta)
-        R[np.diag_indices(n)] = 1.0 + self._nugget
-        C = cholesky(R, lower=True)
-        F = np.column_stack([np.ones(n), Xn])
+        R = correlation(self.corr, Xn, Xn, self.theta)
+        C = self._cholesky(R)
+        F = regression(self.poly, Xn)
         Ft = solve_triangular(C, F, lower=True)
         Q, G = qr(Ft, mode="economic")
         Yt = solve_triangular(C, Y, lower=True)
@@ -148,6 +205,7 @@ class KrigingSurrogate:
         self._sigma2 = float(rho @ rho) / n
         self._gamma = solve_triangular(C.T, rho)
         self._beta = beta
+        self._Ft, self._G = Ft, G  # (for tests: SMT's variance from the same factors)
         self._Xn, self._ym, self._ysd = Xn, ym, ysd
         # explicit inverses of the triangular factors: prediction is then two matrix
         # products per batch of candidates
@@ -155,13 +213,42 @@ class KrigingSurrogate:
         self._G_inv_T = solve_triangular(G.T, np.eye(G.shape[0]), lower=True)
         self._FtC = self._G_inv_T @ Ft.T @ self._C_inv          # (k, n)
 
+    def _cholesky(self, R):
+        """Lower Cholesky factor of R with ``1 + nugget`` on its diagonal.
+
+        SMT's nugget (100 machine epsilons) keeps R positive definite in every case
+        measured, exact and 1e-12 near-duplicate designs included. Should rounding still
+        break the factorization (the posterior update keeps hyperparameters fitted to
+        other data), the nugget grows tenfold, up to 1e-6, with a warning, instead of
+        ending the run; ``self.nugget`` is the one used.
+        """
+        diagonal = np.diag_indices(R.shape[0])
+        nugget = self._nugget
+        while True:
+            R[diagonal] = 1.0 + nugget
+            try:
+                C = cholesky(R, lower=True)
+            except LinAlgError:
+                if nugget >= 1e-6:
+                    raise LinAlgError(f"Kriging correlation matrix ({self.corr}, theta "
+                                      f"{self.theta}) is not positive definite even with a "
+                                      f"nugget of {nugget:.1e}") from None
+                nugget = max(10.0 * nugget, 1e-15)
+                continue
+            if nugget != self._nugget:
+                warnings.warn(f"Kriging correlation matrix not positive definite with SMT's "
+                              f"nugget {self._nugget:.1e} (near-duplicate designs?): "
+                              f"factorized with {nugget:.1e}", RuntimeWarning, stacklevel=3)
+            self.nugget = nugget
+            return C
+
     # --------------------------------------------------------------- prediction
     def predict(self, X):
         """Posterior mean and standard deviation at X (p, d), in the output's units."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         Xn = (X - self._X_offset) / self._X_scale
-        r = _matern52(Xn, self._Xn, self.theta)  # (p, n)
-        f = np.column_stack([np.ones(X.shape[0]), Xn])
+        r = correlation(self.corr, Xn, self._Xn, self.theta)  # (p, n)
+        f = regression(self.poly, Xn)
         mean = f @ self._beta + r @ self._gamma
         rt = self._C_inv @ r.T                                                    # (n, p)
         u = self._FtC @ r.T - self._G_inv_T @ f.T
