@@ -11,7 +11,7 @@ For 8 x 20 and 16 x 60 vortices per semispan this prints, measured in one run:
 * the largest deviation from AVL per quantity over the paper's four named designs.
 
 Targets (issue 2): <= 10 ms at 8 x 20 and <= 0.3 s at 16 x 60 on 2 cores, at least 5x
-faster than AVL at equal density, within DESIGN.md's tolerances.
+faster than AVL at equal density, within the tolerances of docs/modelling.md section 2.
 
 Run: ``python3 benchmarks/bench_vlm.py [--quick]``
 """

@@ -13,7 +13,7 @@ def test_aero_chain_example():
                           "--avl"], capture_output=True, text=True, check=True).stdout
     match = re.search(r"stable in pitch from ([\d.]+) deg of sweep, in yaw from ([\d.]+)", out)
     pitch, yaw = float(match.group(1)), float(match.group(2))
-    # DESIGN.md section 4: stable in pitch from ~28-29 deg, in yaw from a few degrees
+    # docs/modelling.md section 3: stable in pitch from ~28-29 deg, in yaw from a few degrees
     assert 25.0 < pitch < 32.0
     assert 0.0 < yaw < 10.0
     assert "AVL" in out

@@ -193,7 +193,7 @@ def test_no_control_surface_gives_zero_control_derivatives():
 
 
 def test_sweep_buys_stability():
-    # DESIGN.md section 4: with the CG fixed, sweep moves the neutral point aft
+    # docs/modelling.md section 3: with the CG fixed, sweep moves the neutral point aft
     unswept = analyze_design(0.47, 0.0, -4.5, 0.7, num_chordwise=6, num_spanwise=16)
     swept = analyze_design(0.47, 45.0, -4.5, 0.7, num_chordwise=6, num_spanwise=16)
     assert unswept["Cm_alpha"] > 0 > swept["Cm_alpha"]

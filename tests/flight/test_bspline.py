@@ -16,7 +16,7 @@ def test_paper_basis_has_13_functions_and_partitions_unity():
     np.testing.assert_allclose(b.matrix(tau).sum(axis=1), 1.0, atol=1e-14)
     # clamped: the end values are the end coefficients
     np.testing.assert_allclose(b.matrix([0.0, 5.0])[[0, 1], [0, 12]], 1.0)
-    # degree 5 on 9 breakpoints also gives 13 (DESIGN.md's other reading)
+    # degree 5 on 9 breakpoints also gives 13 (the other reading, docs/departures.md section 14)
     assert BSplineBasis(5, 9).num_basis == 13
 
 

@@ -59,7 +59,7 @@ def test_optimized_trajectories_are_flyable(solutions, objective, name):
 
 
 def test_reproduces_the_prototype_optimum_with_the_papers_free_ends():
-    """DESIGN.md section 7: the prototype's effectiveness optimum, kL = 0.49, free ends."""
+    """docs/modelling.md section 7: the research prototype's effectiveness optimum, kL = 0.49, free ends."""
     fast = get_optimizer(objective="effectiveness", level_ends=False).solve(PROTO)
     assert fast.success, fast.message
     assert fast.flight_time == pytest.approx(11.8, rel=0.01)
@@ -141,7 +141,7 @@ def test_energy_integral_matches_the_sampled_thrust(solutions):
 
 
 def test_paper_coefficients_need_far_more_speed():
-    """DESIGN.md section 5: kL = 6.14e-2 lifts only 3.1 N at 22 m/s and 6 deg.
+    """docs/departures.md section 3: kL = 6.14e-2 lifts only 3.1 N at 22 m/s and 6 deg.
 
     Measured: the solve does not fail (the prototype's did). Level flight at
     alpha <= 15 deg needs about 40 m/s on lift alone (38.6 with the thrust's

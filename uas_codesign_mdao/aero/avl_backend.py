@@ -2,7 +2,7 @@
 
 This is the paper's own tool; the backend exists so users can check the built-in
 vortex lattice against it. The AVL model is the one that reproduces
-``../shared/reference/avl_named_designs.json`` (to 1e-8 on every design):
+``tests/aero/data/avl_named_designs.json`` (to 1e-8 on every design):
 
 * one surface with ``YDUPLICATE 0``, sections at the root (y = 0), the body edge,
   the elevon's inboard edge (when 0 < f_C < 1) and the tip;

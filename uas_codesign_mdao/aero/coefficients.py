@@ -1,6 +1,6 @@
 """Coefficients of the flat flight model (paper eq. 6) from the aerodynamic analysis.
 
-Pure numpy. With q = rho S / 2 (``../shared/DESIGN.md`` section 5):
+Pure numpy. With q = rho S / 2 (``docs/modelling.md`` section 4):
 
 * ``kL = q CL_alpha`` and ``kD = q 2 CL CL_alpha / (pi e AR)`` [kg/m] (the paper's
   approximations of dCL/dv and dCD/dv);

@@ -1,7 +1,7 @@
 """The paper's four named designs (section IV.B default and Table I designs 1-3), and its CG.
 
 Values as printed in the paper; J1, J2 are the paper's published objectives (its
-units "kNt" and "t" cannot be reconciled with the model, DESIGN.md section 7).
+units "kNt" and "t" cannot be reconciled with the model, docs/departures.md section 13).
 """
 
 #: The CG rule: the centre of gravity 0.13 m aft of the root leading edge for every

@@ -1,6 +1,6 @@
 """Planform and vortex lattice of the tailless blended-wing-body UAS.
 
-Pure numpy, no OpenMDAO. Conventions (``../shared/DESIGN.md`` section 2, measured
+Pure numpy, no OpenMDAO. Conventions (``docs/modelling.md`` section 1, measured
 against AVL): one mirrored flat-plate lifting surface in AVL geometry axes (x aft,
 y right, z up). The centre body ``|y| <= body_width/2`` has the root chord with
 its leading edge at x = 0; the outer wing runs from the body edge to the tip with

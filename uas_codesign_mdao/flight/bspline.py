@@ -2,7 +2,7 @@
 
 Pure numpy/SciPy (and CasADi for symbolic evaluation at free times). The default is
 the paper's: 13 basis functions per flat output, degree 6 on 8 equidistant
-breakpoints over the normalized time tau in [0, 5] (``../shared/DESIGN.md`` section 7
+breakpoints over the normalized time tau in [0, 5] (``docs/departures.md`` section 14
 explains the reading of "order 6, 8 knots, 13 functions"). Physical time is
 ``t = T_f tau / tau_end``, so a k-th derivative in t is ``(tau_end / T_f)^k`` times
 the derivative in tau.

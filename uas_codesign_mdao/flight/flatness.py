@@ -1,6 +1,6 @@
 """The flat map of the tailless UAS: flat outputs s = [p; psi] -> states and inputs.
 
-Pure CasADi/numpy (``../shared/DESIGN.md`` section 6). From the jet of the flat
+Pure CasADi/numpy (``docs/modelling.md`` section 6). From the jet of the flat
 outputs (velocity to snap of p, and psi with two derivatives):
 
 * ``f_w = m (p'' + g e_z)``, ``f_psi = Rz(-psi) f_w``; roll

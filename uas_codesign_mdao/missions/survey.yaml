@@ -24,11 +24,13 @@ limits:
   bank_max: 75.0
   deflection_max: 25.0
   yaw_torque_max: 0.1
-# optional terrain ridges (Gaussian cross-section along a segment), e.g.
+# optional terrain ridges (Gaussian cross-section along a segment; docs/missions.md
+# says what a ridge needs to be flyable), e.g. (flown with num_points=201: at the
+# default 101 grid points the path dips below the clearance between points)
 # terrain:
-#   clearance: 2.0
+#   clearance: 1.0
 #   ridges:
-#     - {start: [-50.0, 50.0], end: [50.0, 50.0], height: 10.0, width: 5.0}
+#     - {start: [-50.0, 50.0], end: [50.0, 50.0], height: 3.0, width: 10.0}
 vehicle:
   mass: 2.5          # kg (paper, section IV.B)
   # principal inertias [kg m^2], the paper's (section IV.B); `inertia: plate` instead
