@@ -39,8 +39,9 @@ def _aero(prob, coefficient_model, calibration, lattice):
     return prob.model.add_subsystem("aero", AeroGroup(**options), promotes=["*"])
 
 
-def _design_variables(model):
-    for name, units in DESIGN_UNITS.items():
+def _design_variables(model, names=tuple(DESIGN_UNITS)):
+    for name in names:
+        units = DESIGN_UNITS[name]
         lower, upper = DESIGN_BOUNDS[name]
         model.add_design_var(name, lower=lower, upper=upper, units=units)
 
@@ -177,7 +178,10 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
     cruise angle of attack (6 deg) over the same design variables and bounds, subject
     to the same stability constraints, with SLSQP (analytic / complex-step partials).
     ``CD0`` (profile and body drag) is an assumption: the lattice gives induced drag
-    only. The trajectories of the resulting design are then optimized with
+    only. The elevon fraction is not a design variable of this step: at zero
+    deflection it changes neither L/D nor the stability derivatives, so it stays at the
+    default design's 0.7 (a static airframe study has no way to size the elevon). The
+    trajectories of the resulting design are then optimized with
     :func:`trajectories_of` (the second step).
 
     Returns
@@ -189,7 +193,8 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
     _aero(prob, coefficient_model, calibration, lattice)
     prob.model.add_subsystem("cruise", om.ExecComp("LD = CL / (CD0 + CDi)", CD0=cd0),
                              promotes=["*"])
-    _design_variables(prob.model)
+    # control_fraction has no effect on L/D or stability (no deflection at cruise)
+    _design_variables(prob.model, ("taper", "sweep_le", "twist_tip"))
     prob.model.add_objective("LD", scaler=-1.0)
     _stability(prob.model)
     prob.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=1e-8,
