@@ -52,17 +52,53 @@ def test_recorded_cases_carry_success_and_message(tmp_path):
         return compat.values_of(driver, "objective"), None
 
     results = []
-    for x_cm in (150.0, -50.0, 5000.0):
+    for x_cm in (150.0, -50.0):
         prob.set_val("x", x_cm, units="cm")
         results.append(compat.run_recorded_case(driver, "test_case", read))
     ok, msg, values = results[0]
     assert ok and msg == "" and values["y"] == pytest.approx([1.5 ** 2 * 1e4])
     assert not results[1][0]
     assert results[1][1].startswith("AnalysisError: ") and "negative x" in results[1][1]
-    assert not results[2][0] and "ZeroDivisionError" in results[2][1] and "boom" in results[2][1]
+    # not a failed design: recorded as a failed case (with its traceback), then raised
+    prob.set_val("x", 5000.0, units="cm")
+    with pytest.raises(ZeroDivisionError, match="boom"):
+        compat.run_recorded_case(driver, "test_case", read)
     assert driver.iter_count == 3
+    # a class named as a failure is one
+    ok, msg, _ = compat.run_recorded_case(driver, "test_case", read,
+                                          failures=(om.AnalysisError, ZeroDivisionError))
+    assert not ok and msg.startswith("ZeroDivisionError: ") and msg.endswith("boom")
     prob.cleanup()
     cases = om.CaseReader(str(tmp_path / "c.sql")).get_cases("driver")
-    assert [c.success for c in cases] == [1, 0, 0]
+    assert [c.success for c in cases] == [1, 0, 0, 0]
     assert cases[1].msg == results[1][1]
+    assert "Traceback" in cases[2].msg and 'raise ZeroDivisionError("boom")' in cases[2].msg
     np.testing.assert_allclose(cases[0].get_design_vars(scaled=False)["x"], [150.0])
+
+
+def test_a_worker_reports_an_error_that_is_not_a_failed_design(tmp_path):
+    prob, driver = _problem(tmp_path)
+
+    def read():
+        return compat.values_of(driver, "objective"), None
+
+    prob.set_val("x", 5000.0, units="cm")
+    ok, msg, result, outputs, inputs, error = compat.evaluate_model(driver, read)
+    assert not ok and result is None and outputs.size and inputs.size
+    exc, text = error
+    assert isinstance(exc, ZeroDivisionError) and "in compute" in text and "boom" in text
+    prob.set_val("x", -50.0, units="cm")
+    ok, msg, _, _, _, error = compat.evaluate_model(driver, read)
+    assert not ok and msg.startswith("AnalysisError: ") and error is None
+
+
+class _Unpicklable(Exception):
+    def __init__(self, a, b):  # pickling passes only args: cannot be rebuilt
+        super().__init__(f"{a}/{b}")
+
+
+def test_an_exception_that_does_not_pickle_becomes_a_runtime_error_naming_it():
+    exc = compat._picklable(_Unpicklable(1, 2))
+    assert type(exc) is RuntimeError and "_Unpicklable: 1/2" in str(exc)
+    same = KeyError("k")
+    assert compat._picklable(same) is same

@@ -3,11 +3,17 @@
 The driver reads its design variables, objectives and constraints through the
 public ``System.get_design_vars / get_objectives / get_constraints`` (bounds in
 the variables' own units), sets values with ``Problem.set_val`` and reads them with
-``Driver.get_*_values(driver_scaling=False)``. What has no public equivalent is here:
-the weak reference to the problem, running the model as a driver iteration that the
-recorders see, and the success flag and message of a recorded case.
+``Driver.get_*_values`` (model units, and driver-scaled to check its own scaling).
+What has no public equivalent is here: the weak reference to the problem, running the
+model as a driver iteration that the recorders see, and the success flag and message
+of a recorded case.
+
+Which exceptions are a failed design is the caller's ``failures`` (a tuple of
+classes): those are recorded as failed cases; any other exception is recorded as a
+failed case too (with its traceback) and then raised, so that the run stops.
 """
 
+import pickle
 import traceback
 
 import numpy as np
@@ -36,8 +42,12 @@ def responses_meta(driver):
             model.get_constraints(**kwargs))
 
 
-def run_recorded_case(driver, case_name, read):
-    """Run the model once as a recorded driver iteration; never raise AnalysisError.
+def _failure_message(exc):
+    return f"{type(exc).__name__}: {exc}"
+
+
+def run_recorded_case(driver, case_name, read, failures=(AnalysisError,)):
+    """Run the model once as a recorded driver iteration.
 
     Parameters
     ----------
@@ -48,27 +58,38 @@ def run_recorded_case(driver, case_name, read):
         Called after a successful run, before the case is recorded; returns the
         results and a failure message (None when they are usable), so that a case
         with NaN outputs is recorded as failed.
+    failures : tuple of exception classes
+        What the model may raise for a failed design.
 
     Returns
     -------
     (bool, str, object)
-        Success, the message on failure (the AnalysisError's, or the traceback of any
-        other exception from the model), and what ``read`` returned (None on failure).
+        Success, the message on failure (``"<class>: <message>"`` of the exception, or
+        ``read``'s), and what ``read`` returned (None on failure).
+
+    Raises
+    ------
+    Exception
+        Any exception not in ``failures``, after the case is recorded as failed with
+        its traceback.
     """
     meta = create_local_meta(case_name)
-    result = None
+    result, error = None, None
     with RecordingDebugging(case_name, driver.iter_count, driver):
         try:
             driver._run_solve_nonlinear()
             result, problem = read()
             if problem:
                 meta.update(success=0, msg=problem)
-        except AnalysisError as exc:
-            meta.update(success=0, msg=f"AnalysisError: {exc}")
-        except Exception:  # noqa: BLE001 - a failed evaluation must not end the run
+        except failures as exc:
+            meta.update(success=0, msg=_failure_message(exc))
+        except Exception as exc:  # noqa: BLE001 - recorded, then raised below
             meta.update(success=0, msg=traceback.format_exc())
+            error = exc
         driver._case_metadata = meta
     driver.iter_count += 1
+    if error is not None:
+        raise error
     return bool(meta["success"]), meta["msg"], result
 
 
@@ -81,34 +102,50 @@ def recorder_metadata(driver, case_name):
     return meta
 
 
-def values_of(driver, kind):
-    """Objective or constraint values in their own units, flattened per name."""
+def values_of(driver, kind, driver_scaling=False):
+    """Objective or constraint values, flattened per name.
+
+    In their own units (``driver_scaling=False``), or as the driver sees them.
+    """
     get = driver.get_objective_values if kind == "objective" else driver.get_constraint_values
     return {name: np.asarray(value, dtype=float).ravel()
-            for name, value in get(driver_scaling=False).items()}
+            for name, value in get(driver_scaling=driver_scaling).items()}
 
 
-def evaluate_model(driver, read):
+def evaluate_model(driver, read, failures=(AnalysisError,)):
     """Run the model once, unrecorded (in a worker process); never raise.
 
     Returns
     -------
-    (bool, str, object, ndarray, ndarray)
-        Success, message, what ``read`` returned, and copies of the model's output and
-        input vectors (for :func:`record_transferred_case` in the parent process).
+    (bool, str, object, ndarray, ndarray, tuple or None)
+        Success, message, what ``read`` returned, copies of the model's output and
+        input vectors (for :func:`record_transferred_case` in the parent process), and
+        for an exception not in ``failures`` ``(exception, traceback text)`` (the
+        exception itself if it pickles, else a RuntimeError naming it), else None.
     """
     model = problem_of(driver).model
-    ok, msg, result = True, "", None
+    ok, msg, result, error = True, "", None, None
     try:
         driver._run_solve_nonlinear()
         result, problem = read()
         if problem:
             ok, msg = False, problem
-    except AnalysisError as exc:
-        ok, msg = False, f"AnalysisError: {exc}"
-    except Exception:  # noqa: BLE001 - a failed evaluation must not end the run
+    except failures as exc:
+        ok, msg = False, _failure_message(exc)
+    except Exception as exc:  # noqa: BLE001 - sent to the parent, which raises it
         ok, msg = False, traceback.format_exc()
-    return ok, msg, result, model._outputs.asarray().copy(), model._inputs.asarray().copy()
+        error = (_picklable(exc), msg)
+    return (ok, msg, result, model._outputs.asarray().copy(), model._inputs.asarray().copy(),
+            error)
+
+
+def _picklable(exc):
+    """``exc`` if it survives pickling (to the parent process), else a RuntimeError."""
+    try:
+        pickle.loads(pickle.dumps(exc))
+        return exc
+    except Exception:  # noqa: BLE001 - any class that cannot be rebuilt
+        return RuntimeError(f"{type(exc).__module__}.{type(exc).__qualname__}: {exc}")
 
 
 def record_transferred_case(driver, case_name, ok, msg, outputs, inputs):

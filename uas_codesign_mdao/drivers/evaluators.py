@@ -2,10 +2,17 @@
 
 All three take a list of jobs ``(index, x, case_name)`` (``x`` in physical units) and
 yield ``(job, ok, msg, F, G)`` as evaluations finish, every one recorded as a driver
-case. Their ``map(fn, tasks)`` spreads other independent work (the surrogates'
-likelihood fits) over the same processes, so the driver's own work between batches
-runs in parallel too. The driver writes the ledger and keeps the evaluations in index order, so the
-results do not depend on which evaluator ran them, nor on the order they finished in.
+case. A design fails (``ok`` False) on ``om.AnalysisError``, the driver's
+``failure_exceptions`` or non-finite outputs; any other exception from the model is
+raised by ``run`` (in the parent process, from a worker or from any MPI colour, with
+the traceback where it happened as its cause) once the designs evaluated alongside it
+have been yielded, so that their results are kept.
+
+Their ``map(fn, tasks)`` spreads other independent work (the surrogates' likelihood
+fits) over the same processes, so the driver's own work between batches runs in
+parallel too. The driver writes the ledger and keeps the evaluations in index order,
+so the results do not depend on which evaluator ran them, nor on the order they
+finished in.
 
 * :class:`SerialEvaluator`: the model in this process.
 * :class:`PoolEvaluator`: ``workers`` forked processes, each with its own copy of the
@@ -32,6 +39,25 @@ from . import _om_compat as compat
 _WORKER_DRIVER = None  # the driver a forked worker evaluates with
 
 
+class RemoteTraceback(Exception):
+    """The traceback text of an exception raised in another process (its ``__cause__``)."""
+
+    def __init__(self, text):
+        super().__init__(text)
+        self.text = text
+
+    def __str__(self):
+        return "\n" + self.text
+
+
+def _raise_from(job, exc, text=None):
+    """Raise ``exc`` of design ``job``; ``text`` is its traceback in another process."""
+    exc.add_note(f"raised evaluating design {job[0]} ({job[2]}) at {np.asarray(job[1])}")
+    if text is None:
+        raise exc
+    raise exc from RemoteTraceback(text)
+
+
 class SerialEvaluator:
     """Evaluate in this process, one design after the other."""
 
@@ -46,7 +72,12 @@ class SerialEvaluator:
         driver = self.driver
         for job in jobs:
             driver._set_design(job[1])
-            ok, msg, values = compat.run_recorded_case(driver, job[2], driver._read_responses)
+            try:
+                ok, msg, values = compat.run_recorded_case(driver, job[2],
+                                                           driver._read_responses,
+                                                           driver._failures)
+            except Exception as exc:  # noqa: BLE001 - not a failed design: stop the run
+                _raise_from(job, exc)
             yield (job, ok, msg) + driver._responses_or_nan(ok, values)
 
     @staticmethod
@@ -61,7 +92,7 @@ class SerialEvaluator:
 def _work(x):
     driver = _WORKER_DRIVER
     driver._set_design(x)
-    return compat.evaluate_model(driver, driver._read_responses)
+    return compat.evaluate_model(driver, driver._read_responses, driver._failures)
 
 
 def _init_worker():
@@ -95,14 +126,29 @@ class PoolEvaluator:
         return cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
                                       initializer=_init_worker)
 
-    def _finish(self, job, result):
+    def _finish(self, job, result, errors):
+        """Record a worker's case; its error (not a failed design) goes to ``errors``."""
         driver = self.driver
-        ok, msg, values, outputs, inputs = result
+        ok, msg, values, outputs, inputs, error = result
         compat.record_transferred_case(driver, job[2], ok, msg, outputs, inputs)
+        if error is not None:
+            errors.append((job, *error))
+            return None
         return (job, ok, msg) + driver._responses_or_nan(ok, values)
 
     def run(self, jobs):
-        """Evaluate ``jobs`` concurrently; yield ``(job, ok, msg, F, G)`` as each finishes."""
+        """Evaluate ``jobs`` concurrently; yield ``(job, ok, msg, F, G)`` as each finishes.
+
+        An exception that is not a failed design is raised (the lowest design index's,
+        its worker's traceback as its cause) after the other designs finished.
+        """
+        errors = []
+        yield from (r for r in self._run(jobs, errors) if r is not None)
+        if errors:
+            job, exc, text = min(errors, key=lambda e: e[0][0])
+            _raise_from(job, exc, text)
+
+    def _run(self, jobs, errors):
         if self._pool is None:
             self._pool = self._executor(self.parallel)
         futures = {self._pool.submit(_work, job[1]): job for job in jobs}
@@ -113,7 +159,7 @@ class PoolEvaluator:
             except cf.process.BrokenProcessPool:
                 unfinished.append(futures[future])
                 continue
-            yield self._finish(futures[future], result)
+            yield self._finish(futures[future], result, errors)
         if unfinished:
             # a worker died: find which design kills it, one design per fresh pool
             self._pool.shutdown(wait=True, cancel_futures=True)
@@ -127,7 +173,7 @@ class PoolEvaluator:
                         driver = self.driver
                         yield (job, False, msg) + driver._responses_or_nan(False, None)
                         continue
-                yield self._finish(job, result)
+                yield self._finish(job, result, errors)
 
     def map(self, fn, tasks):
         """``[fn(*task) for task in tasks]``, the tasks spread over the workers.
@@ -163,25 +209,49 @@ class MPIEvaluator:
         self.processes = self.comm.size
 
     def run(self, jobs):
-        """Evaluate this colour's share of ``jobs``, gather all; yield in index order."""
+        """Evaluate this colour's share of ``jobs``, gather all; yield in index order.
+
+        An exception that is not a failed design stops that colour's share (every
+        colour still reaches the all-gather, so none waits forever); the finished
+        designs are yielded, then every process raises the lowest index's exception,
+        with the traceback of the process where it happened as its cause.
+        """
+        import traceback
+
         driver = self.driver
-        mine = []
+        mine, error = [], None
         for k, job in enumerate(jobs):
-            if k % self.parallel == driver._color:
-                driver._set_design(job[1])
+            if k % self.parallel != driver._color:
+                continue
+            driver._set_design(job[1])
+            try:
                 ok, msg, values = compat.run_recorded_case(driver, job[2],
-                                                           driver._read_responses)
-                F, G = driver._responses_or_nan(ok, values)
-                mine.append((job[0], ok, msg, F, G))
+                                                           driver._read_responses,
+                                                           driver._failures)
+            except Exception as exc:  # noqa: BLE001 - raised on every process below
+                error = (job[0], compat._picklable(exc), traceback.format_exc(),
+                         self.comm.rank)
+                break
+            F, G = driver._responses_or_nan(ok, values)
+            mine.append((job[0], ok, msg, F, G))
         # every process of a colour holds the same values; its first one reports them
-        report = mine if driver.comm.rank == 0 else []
-        gathered = {}
-        for part in self.comm.allgather(report):
+        # (errors from any process: one rank of a colour may fail alone)
+        report = (mine if driver.comm.rank == 0 else [], error)
+        gathered, errors = {}, []
+        for part, err in self.comm.allgather(report):
             for index, ok, msg, F, G in part:
                 gathered[index] = (ok, msg, F, G)
+            if err is not None:
+                errors.append(err)
         for job in jobs:
+            if job[0] not in gathered:
+                continue  # not evaluated: an error stopped its colour
             ok, msg, F, G = gathered[job[0]]
             yield job, ok, msg, np.asarray(F), np.asarray(G)
+        if errors:
+            index, exc, text, rank = min(errors, key=lambda e: (e[0], e[3]))
+            job = next(j for j in jobs if j[0] == index)
+            _raise_from(job, exc, f"(on MPI rank {rank})\n{text}")
 
     def map(self, fn, tasks):
         """``[fn(*task) for task in tasks]``, task k on process k mod size, all-gathered.

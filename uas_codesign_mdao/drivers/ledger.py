@@ -5,6 +5,15 @@ crashed run's evaluations would be lost to a resume. The ledger is a JSON-lines 
 a header with the problem's signature, then a ``start`` record before and a ``done``
 record after every evaluation, each flushed and fsync'ed. Reading it back gives every
 finished evaluation and the one in flight.
+
+A ``start`` record holds the design on the unit cube of the design variables' bounds;
+a ``done`` record holds the objectives ``F`` and the constraints ``G`` (as ``g <= 0``,
+``g = value - upper`` or ``lower - value``) in model units, the objectives' and
+constraints' own units before driver scaling (JSON ``null`` for NaN), with the
+``success`` flag and message. What the driver optimized follows from them and the
+scalers and adders, which are part of the header's signature: a resume with other
+scaling, or of a ledger written before the driver honoured scaling (its signature has
+no ``scaling``), is refused.
 """
 
 import json

@@ -5,22 +5,44 @@ The outer loop of the co-design method (paper sections II.B and IV.A,
 design variables, two or more objectives and inequality constraints:
 
 1. a maximin Latin hypercube of ``n_initial`` designs (or the user's ``doe_points``);
-2. per infill: universal Kriging (SMT, linear trend, Matern 5/2) of every objective and
-   constraint, and of the success indicator once an evaluation has failed; a genetic
+2. per infill: universal Kriging (SMT; trend ``poly`` and kernel ``corr``, by default
+   linear and Matern 5/2) of every objective and constraint, and of the success
+   indicator once an evaluation has failed; a genetic
    algorithm (pymoo) maximizes log EHVI (exact, any number of objectives) plus the log
    probabilities of feasibility and of success, or those probabilities alone while no
    feasible design is known; the winner is evaluated;
 3. NSGA-II on the surrogate means predicts the front; ``n_validate`` designs spread
    along it are evaluated on the true model.
 
+Scaling is OpenMDAO's: the driver optimizes the driver-scaled responses,
+``(value + adder) * scaler`` (from ``scaler``/``adder`` or ``ref``/``ref0``), so a
+negative objective scaler maximizes that objective. Constraints keep the feasible set
+they declare in model units (``lower <= value <= upper``): the scaled constraint is
+``|scaler| * g`` with ``g = value - upper`` or ``lower - value``; a negative scaler,
+which reverses the order of OpenMDAO's scaled bounds, does not turn the constraint
+around. Everything reported (``pareto``, the fronts, ``evaluations``, ``ref_point``,
+``hv_history``, the ledger) is in model units: the objectives' and constraints' own
+units, as declared to ``add_objective``/``add_constraint``, before driver scaling.
+Design-variable scaling changes nothing here: the driver works on the unit cube of
+the design variables' bounds.
+
 Every evaluation is a recorded driver case (``success`` and ``msg`` honest, the case
 name says ``doe``, ``infill`` or ``validation``) and a pair of records in an
-append-only, fsync'ed ledger; ``restart_from`` continues a crashed run from it.
+append-only, fsync'ed ledger; ``restart_from`` continues a crashed run from it. A
+design fails (is recorded as failed and the run goes on) when the model raises
+``om.AnalysisError`` (OpenMDAO's way to say "no answer here"; a solver that does not
+converge with ``err_on_non_converge``, a trajectory that does not converge), an
+exception of a class in the option ``failure_exceptions``, or gives a non-finite
+objective or constraint. Any other exception (a ``TypeError`` or ``KeyError`` from a
+programming error) stops the run with its traceback; the ledger then holds every
+finished evaluation, the interrupted ones with a start record only, and
+``restart_from`` continues from it once the code is fixed.
 """
 
 import json
 import pathlib
 import time
+import warnings
 
 import numpy as np
 from openmdao.core.driver import Driver
@@ -33,7 +55,7 @@ from .acquisition import log_ehvi, log_probability_of_feasibility
 from .doe import maximin_lhs
 from .ledger import Ledger, LedgerError, LedgerView, write_checkpoint
 from .pareto import box_decomposition, hypervolume, non_dominated
-from .surrogate import KrigingSurrogate, best_fit, fitted
+from .surrogate import CORR, POLY, KrigingSurrogate, best_fit, fitted
 
 PHASES = ("doe", "infill", "validation")
 
@@ -54,22 +76,25 @@ class MultiObjectiveBayesianDriver(Driver):
     ----------
     pareto : dict
         Feasible non-dominated evaluated designs: ``'X'`` (design variable name ->
-        array (n, size), physical units), ``'F'`` (objective name -> array), ``'index'``
-        (evaluation numbers).
+        array (n, size), physical units), ``'F'`` (objective name -> array, model
+        units), ``'index'`` (evaluation numbers).
     predicted_front : dict
-        NSGA-II on the surrogates: ``'X'``, ``'F'`` (predicted means).
+        NSGA-II on the surrogates: ``'X'``, ``'F'`` (predicted means, model units).
     validated_front : dict
         The designs chosen from the predicted front, evaluated: ``'X'``, ``'F'``,
         ``'success'``, ``'feasible'``, ``'index'``.
     ref_point : ndarray
-        Hypervolume reference point used (given, or derived from the DoE).
+        Hypervolume reference point used (given, or derived from the DoE), model units.
     hv_history : list of float
-        Hypervolume of the evaluated feasible front after the DoE and every infill.
+        Hypervolume of the evaluated feasible front after the DoE and every infill, in
+        model units (the product of the objectives' units; the driver-scaled
+        hypervolume divided by the product of ``|scaler|``).
     timing : list of dict
         Per iteration: seconds spent in ``fit``, ``acquisition``, ``evaluation``.
     evaluations : list of dict
-        Every evaluation: ``index``, ``phase``, ``x`` (unit cube), ``F``, ``G``
-        (constraints as g <= 0), ``success``, ``msg``.
+        Every evaluation: ``index``, ``phase``, ``x`` (unit cube), ``F`` (objectives,
+        model units), ``G`` (constraints as g <= 0 in model units, ``g = value -
+        upper`` or ``lower - value``), ``success``, ``msg``.
     """
 
     def __init__(self, **kwargs):
@@ -118,12 +143,17 @@ class MultiObjectiveBayesianDriver(Driver):
                      "processes form colours of this many, each colour evaluates its share "
                      "of every batch; inside a colour the model's ParallelGroups split")
         declare("ref_point", default=None, allow_none=True,
-                desc="Hypervolume reference point (one value per objective entry); None: "
-                     "the DoE's worst value plus 10 % of its range, per objective")
-        declare("poly", default="linear", values=["constant", "linear", "quadratic"],
+                desc="Hypervolume reference point in model units (the objectives' own "
+                     "units, before driver scaling), one value per objective entry, on "
+                     "the worse side of the front (below it for a maximized objective); "
+                     "None: the DoE's worst value plus 10 % of its range, per objective")
+        declare("poly", default="linear", values=list(POLY),
                 desc="Kriging trend (SMT poly)")
-        declare("corr", default="matern52", values=["matern52"],
+        declare("corr", default="matern52", values=list(CORR),
                 desc="Kriging kernel (SMT corr)")
+        declare("failure_exceptions", default=(), types=(tuple, list), recordable=False,
+                desc="Exception classes, besides om.AnalysisError, that mark a design as "
+                     "failed (the run goes on); any other exception stops the run")
         declare("n_start", default=5, types=int, lower=1,
                 desc="Likelihood multistarts of the first full fit of each surrogate")
         declare("refit_every", default=5, types=int, lower=1,
@@ -240,13 +270,17 @@ class MultiObjectiveBayesianDriver(Driver):
         self._lower, self._upper = np.concatenate(lower), np.concatenate(upper)
         self._dv_units = {name: meta["units"] for name, meta in dvs.items()}
         self._obj_slices, start = {}, 0
+        self._scaling = {}  # response name -> (scaler, adder), arrays of its size
         for name, meta in objs.items():
             self._obj_slices[name] = slice(start, start + int(meta["size"]))
             start += int(meta["size"])
+            self._scaling[name] = self._scaler_adder("objective", name, meta)
         if start < 2:
             raise ValueError(f"{self.msginfo}: needs two or more objectives; got "
                              f"{list(objs) or 'none'}")
         self._n_obj = start
+        self._obj_scaler = np.concatenate([self._scaling[n][0] for n in objs])
+        self._obj_adder = np.concatenate([self._scaling[n][1] for n in objs])
         # constraints as rows g <= 0: (name, sign, bound) per side
         self._con_rows = []
         for name, meta in cons.items():
@@ -254,6 +288,7 @@ class MultiObjectiveBayesianDriver(Driver):
                 raise ValueError(f"{self.msginfo}: equality constraint {name!r} is not "
                                  "supported (use two inequalities, or eliminate it)")
             size = int(meta["size"])
+            self._scaling[name] = self._scaler_adder("constraint", name, meta)
             for sign, key in ((1.0, "upper"), (-1.0, "lower")):
                 bound = meta.get(key)
                 if bound is None:
@@ -263,6 +298,15 @@ class MultiObjectiveBayesianDriver(Driver):
                     continue
                 self._con_rows.append((name, sign, bound.copy()))
         self._n_con = sum(b.size for _, _, b in self._con_rows)
+        # the scaled constraint |scaler| g keeps the declared side (a negative scaler
+        # reverses OpenMDAO's scaled bounds, not the constraint)
+        self._con_scale = np.concatenate(
+            [np.abs(self._scaling[n][0]) for n, _, _ in self._con_rows] or [np.zeros(0)])
+        failures = self.options["failure_exceptions"]
+        if not all(isinstance(c, type) and issubclass(c, BaseException) for c in failures):
+            raise ValueError(f"{self.msginfo}: failure_exceptions must hold exception "
+                             f"classes; got {failures!r}")
+        self._failures = (compat.AnalysisError, *failures)
         opts = self.options
         dim = self._lower.size
         n_initial = opts["n_initial"] if opts["n_initial"] is not None else 11 * dim - 5
@@ -270,8 +314,7 @@ class MultiObjectiveBayesianDriver(Driver):
             raise ValueError(f"{self.msginfo}: max_infill (the infill budget) must be >= 1; "
                              f"got {opts['max_infill']} (for a DoE alone use om.DOEDriver)")
         self._doe_unit = self._initial_designs(n_initial)
-        trend = {"constant": 1, "linear": dim + 1, "quadratic": (dim + 1) * (dim + 2) // 2}
-        needed = trend[opts["poly"]] + 1
+        needed = POLY[opts["poly"]](dim) + 1
         if len(self._doe_unit) < needed:
             raise ValueError(f"{self.msginfo}: the {opts['poly']} Kriging trend in {dim} "
                              f"dimensions needs at least {needed} initial designs; got "
@@ -282,7 +325,26 @@ class MultiObjectiveBayesianDriver(Driver):
             if ref.size != self._n_obj or not np.all(np.isfinite(ref)):
                 raise ValueError(f"{self.msginfo}: ref_point needs {self._n_obj} finite values "
                                  f"(one per objective entry); got {opts['ref_point']!r}")
-        self._given_ref = ref
+        self._given_ref = ref  # model units
+
+    def _scaler_adder(self, kind, name, meta):
+        """The driver scaling of a response: ``scaled = (value + adder) * scaler``.
+
+        OpenMDAO's combined ``total_scaler``/``total_adder`` (from scaler/adder or
+        ref/ref0), as arrays of the response's size; the scaler must be finite and
+        non-zero (the driver reports in model units, so it divides by it).
+        """
+        size = int(meta["size"])
+        scaler, adder = meta.get("total_scaler"), meta.get("total_adder")
+        scaler = np.broadcast_to(np.asarray(1.0 if scaler is None else scaler, float),
+                                 (size,)).copy()
+        adder = np.broadcast_to(np.asarray(0.0 if adder is None else adder, float),
+                                (size,)).copy()
+        if not np.all(np.isfinite(scaler) & (scaler != 0.0)) or not np.all(np.isfinite(adder)):
+            raise ValueError(f"{self.msginfo}: {kind} {name!r} needs a finite, non-zero "
+                             f"scaler and a finite adder (ref != ref0); got scaler "
+                             f"{scaler}, adder {adder}")
+        return scaler, adder
 
     def _initial_designs(self, n_initial):
         points = self.options["doe_points"]
@@ -305,6 +367,15 @@ class MultiObjectiveBayesianDriver(Driver):
         if np.any(U < -1e-12) or np.any(U > 1 + 1e-12):
             raise ValueError(f"{self.msginfo}: doe_points lie outside the design variable "
                              "bounds")
+        close = np.argwhere(np.triu(np.max(np.abs(U[:, None] - U[None]), axis=2) <= 1e-9, 1))
+        if close.size:
+            # harmless to the surrogates (SMT's nugget; measured down to exact duplicates)
+            # but likely a mistake, and an evaluation spent twice
+            pairs = ", ".join(f"{i} and {j}" for i, j in close[:5])
+            warnings.warn(f"{self.msginfo}: doe_points rows {pairs}"
+                          f"{' ...' if len(close) > 5 else ''} are the same design (within "
+                          "1e-9 of the bounds' range); each is evaluated", UserWarning,
+                          stacklevel=2)
         return np.clip(U, 0.0, 1.0)
 
     def _signature(self):
@@ -320,6 +391,9 @@ class MultiObjectiveBayesianDriver(Driver):
             "objectives": {n: [s.start, s.stop] for n, s in self._obj_slices.items()},
             "constraints": [[n, sgn, b] for n, sgn, b in self._con_rows],
             "doe": self._doe_unit, "ref_point": self._given_ref,
+            # the ledger holds model units; the scaling decides what was optimized (a
+            # ledger without it predates honoured scaling and is refused)
+            "scaling": {n: [sc, ad] for n, (sc, ad) in self._scaling.items()},
             **{k: opts[k] for k in keys},
             **{f"metadata.{k}": v for k, v in (opts["ledger_metadata"] or {}).items()},
         }
@@ -395,12 +469,20 @@ class MultiObjectiveBayesianDriver(Driver):
                     continue  # in flight at the crash: its start record is there already
                 self._ledger.append({"event": "start", "index": index, "phase": phase,
                                      "iteration": iteration, "x": entries[index - base]["x"]})
-        for (index, _, _), ok, msg, F, G in self._evaluator.run(jobs):
-            if self._is_root:
-                self._ledger.append({"event": "done", "index": index, "phase": phase,
-                                     "F": F, "G": G, "success": ok, "msg": msg})
-            entries[index - base].update(F=np.asarray(F, float), G=np.asarray(G, float),
-                                         success=bool(ok), msg=msg, resumed=False)
+        try:
+            for (index, _, _), ok, msg, F, G in self._evaluator.run(jobs):
+                if self._is_root:
+                    self._ledger.append({"event": "done", "index": index, "phase": phase,
+                                         "F": F, "G": G, "success": ok, "msg": msg})
+                entries[index - base].update(F=np.asarray(F, float), G=np.asarray(G, float),
+                                             success=bool(ok), msg=msg, resumed=False)
+        except Exception as exc:
+            exc.add_note(
+                f"{self.msginfo}: the run stopped: only om.AnalysisError, the "
+                "failure_exceptions option's classes and non-finite outputs are failed "
+                "designs. The ledger holds every finished evaluation; once the error is "
+                f"fixed, restart_from={str(self.ledger_file)!r} continues the run")
+            raise
         for entry in entries:
             self.evaluations.append(entry)
             self._notify(entry)
@@ -416,6 +498,7 @@ class MultiObjectiveBayesianDriver(Driver):
         return len(self._doe_unit) + self.options["max_infill"] + self.options["n_validate"]
 
     def _read_responses(self):
+        """Objectives F and constraints G (g <= 0) in model units, and a failure message."""
         F = np.full(self._n_obj, np.nan)
         G = np.full(self._n_con, np.nan)
         objs = compat.values_of(self, "objective")
@@ -429,34 +512,78 @@ class MultiObjectiveBayesianDriver(Driver):
         problem = None
         if not (np.all(np.isfinite(F)) and np.all(np.isfinite(G))):
             problem = "non-finite objective or constraint values"
+        else:
+            self._check_scaling({**objs, **cons})
         return (F, G), problem
 
+    def _check_scaling(self, values):
+        """The driver's scaling must be OpenMDAO's (``get_*_values(driver_scaling=True)``).
+
+        The driver scales model-unit values itself (so that a resumed ledger, which
+        holds model units, gives the same numbers bitwise); an autoscaler or a future
+        OpenMDAO that scaled otherwise would make it optimize something else silently.
+        """
+        scaled = {**compat.values_of(self, "objective", driver_scaling=True),
+                  **compat.values_of(self, "constraint", driver_scaling=True)}
+        for name, (scaler, adder) in self._scaling.items():
+            ours = (values[name] + adder) * scaler
+            if not np.allclose(ours, scaled[name], rtol=1e-10, atol=1e-300):
+                raise RuntimeError(f"{self.msginfo}: the driver-scaled value of {name!r} is "
+                                   f"{scaled[name]}, not (value + adder) * scaler = {ours} "
+                                   "(an autoscaler? this driver supports only the scaling "
+                                   "declared with add_objective/add_constraint)")
+
+    def _scaled(self, F, G):
+        """Model-unit (F, G) rows to what the driver optimizes (driver-scaled)."""
+        return (F + self._obj_adder) * self._obj_scaler, G * self._con_scale
+
+    def _unscaled_f(self, Fs):
+        """Driver-scaled objectives (rows) back to model units."""
+        return Fs / self._obj_scaler - self._obj_adder
+
+    def _volume_scale(self):
+        """Driver-scaled hypervolume per model-unit hypervolume."""
+        return float(np.prod(np.abs(self._obj_scaler)))
+
     # ---------------------------------------------------------------- helpers
-    def _arrays(self, evaluations=None):
+    def _arrays(self, evaluations=None, scaled=False):
+        """Designs (unit cube), F, G (model units, or driver-scaled) and success flags."""
         ev = self.evaluations if evaluations is None else evaluations
         X = np.array([e["x"] for e in ev]).reshape(len(ev), -1)
-        F = np.array([e["F"] for e in ev]).reshape(len(ev), self._n_obj)
-        G = np.array([e["G"] for e in ev]).reshape(len(ev), self._n_con)
+        F = np.array([e["F"] for e in ev], dtype=float).reshape(len(ev), self._n_obj)
+        G = np.array([e["G"] for e in ev], dtype=float).reshape(len(ev), self._n_con)
         ok = np.array([e["success"] for e in ev], dtype=bool)
+        if scaled:
+            F, G = self._scaled(F, G)
         return X, F, G, ok
 
     def _feasible(self, G, ok):
         return ok & np.all(np.nan_to_num(G, nan=1.0) <= 0.0, axis=1)
 
     def _front(self):
-        X, F, G, ok = self._arrays()
+        """Indices of the feasible evaluations non-dominated in what is optimized."""
+        X, F, G, ok = self._arrays(scaled=True)
         feas = np.flatnonzero(self._feasible(G, ok))
         return feas[non_dominated(F[feas])] if feas.size else feas
 
     def _hv(self):
+        """Hypervolume of the evaluated front, in model units."""
         idx = self._front()
-        _, F, _, _ = self._arrays()
-        return hypervolume(F[idx], self.ref_point) if idx.size else 0.0
+        _, F, _, _ = self._arrays(scaled=True)
+        if not idx.size:
+            return 0.0
+        return hypervolume(F[idx], self._ref_scaled) / self._volume_scale()
 
     def _derive_ref_point(self):
+        """Reference point, driver-scaled: the given one, or the DoE's worst + 10 %.
+
+        Worst and range are per objective over the feasible DoE designs (the successful
+        ones if none is feasible), in what is optimized (a maximized objective's worst
+        is its smallest model value).
+        """
         if self._given_ref is not None:
-            return self._given_ref
-        _, F, G, ok = self._arrays()
+            return (self._given_ref + self._obj_adder) * self._obj_scaler
+        _, F, G, ok = self._arrays(scaled=True)
         good = ok if not np.any(self._feasible(G, ok)) else self._feasible(G, ok)
         if not np.any(good):
             good = ok
@@ -476,7 +603,7 @@ class MultiObjectiveBayesianDriver(Driver):
         this on every rank); posterior-only updates run here. ``data`` (the Kriging
         believer's fantasies) never re-estimates hyperparameters.
         """
-        X, F, G, ok = self._arrays() if data is None else data
+        X, F, G, ok = self._arrays(scaled=True) if data is None else data
         full = data is None and iteration % self.options["refit_every"] == 0
         models = self._models
         every = self.options["multistart_every"]
@@ -528,7 +655,7 @@ class MultiObjectiveBayesianDriver(Driver):
     def _acquisition(self, front_F, use_success):
         n_obj = self._n_obj
         if front_F is not None and len(front_F):
-            lower, upper = box_decomposition(front_F, self.ref_point)
+            lower, upper = box_decomposition(front_F, self._ref_scaled)
         else:
             lower = upper = None
 
@@ -638,7 +765,9 @@ class MultiObjectiveBayesianDriver(Driver):
         opts = self.options
         t0 = time.perf_counter()
         self._evaluate(self._doe_unit, "doe", 0)
-        self.ref_point = self._derive_ref_point()
+        self._ref_scaled = self._derive_ref_point()
+        self.ref_point = (self._given_ref if self._given_ref is not None
+                          else self._unscaled_f(self._ref_scaled))
         self.hv_history.append(self._hv())
         self.timing.append(dict(iteration=0, fit=0.0, acquisition=0.0,
                                 evaluation=time.perf_counter() - t0))
@@ -682,7 +811,7 @@ class MultiObjectiveBayesianDriver(Driver):
         """Maximize the acquisition ``q`` times, Kriging believer between (rank 0)."""
         rng = np.random.default_rng([self.options["seed"], iteration])
         t_acq = time.perf_counter()
-        X, F, G, ok = self._arrays()
+        X, F, G, ok = self._arrays(scaled=True)
         batch, fit_time = [], 0.0
         front = self._front()
         front_F = F[front] if front.size else None
@@ -778,7 +907,8 @@ class MultiObjectiveBayesianDriver(Driver):
         Fp = np.atleast_2d(res.F)
         order = np.argsort(Fp[:, 0])
         U, Fp = U[order], Fp[order]
-        predicted = {"X": self._split_x(self._to_physical(U)), "F": self._split_f(Fp), "unit": U}
+        predicted = {"X": self._split_x(self._to_physical(U)),
+                     "F": self._split_f(self._unscaled_f(Fp)), "unit": U}
         n = min(opts["n_validate"], len(U))
         pick = np.unique(np.round(np.linspace(0, len(U) - 1, n)).astype(int)) if n else []
         return predicted, U[pick]
@@ -792,6 +922,6 @@ class MultiObjectiveBayesianDriver(Driver):
     def _collect(self):
         X, F, _, _ = self._arrays()
         idx = self._front()
-        idx = idx[np.argsort(F[idx, 0])] if idx.size else idx
+        idx = idx[np.argsort(self._arrays(scaled=True)[1][idx, 0])] if idx.size else idx
         self.pareto = {"X": self._split_x(self._to_physical(X[idx])),
                        "F": self._split_f(F[idx]), "index": idx}
