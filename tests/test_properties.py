@@ -25,14 +25,25 @@ def fronts(m, max_points=8):
 
 
 def _hv_2d(F, ref):
-    """Independent 2-D hypervolume: sweep over the sorted non-dominated points."""
+    """Independent 2-D hypervolume: the staircase under the points sorted by the first
+    objective (a running minimum of the second; no non-dominated filter needed)."""
     F = F[np.all(F < ref, axis=1)]
-    if not len(F):
-        return 0.0
-    F = F[non_dominated(F)]
-    F = F[np.argsort(F[:, 0])]
-    edges = np.append(F[1:, 0], ref[0])
-    return float(np.sum((edges - F[:, 0]) * (ref[1] - F[:, 1])))
+    F = F[np.lexsort((F[:, 1], F[:, 0]))]
+    hv, best = 0.0, ref[1]
+    for (a, b), a_next in zip(F, np.append(F[1:, 0], ref[0])):
+        best = min(best, b)
+        hv += (a_next - a) * (ref[1] - best)
+    return hv
+
+
+def _hv_3d(F, ref):
+    """Independent 3-D hypervolume: slabs between the sorted third objectives, each the
+    2-D hypervolume of the points below it."""
+    F = F[np.all(F < ref, axis=1)]
+    z = np.unique(F[:, 2])
+    edges = np.append(z, ref[2])
+    return sum((edges[k + 1] - edges[k]) * _hv_2d(F[F[:, 2] <= z[k], :2], ref[:2])
+               for k in range(len(z)))
 
 
 REF2, REF3 = np.array([1.1, 1.1]), np.array([1.1, 1.1, 1.1])
@@ -42,6 +53,12 @@ REF2, REF3 = np.array([1.1, 1.1]), np.array([1.1, 1.1, 1.1])
 @given(fronts(2))
 def test_hypervolume_2d_equals_the_sweep(F):
     assert hypervolume(F, REF2) == pytest.approx(_hv_2d(F, REF2), rel=1e-12, abs=1e-15)
+
+
+@SETTINGS
+@given(fronts(3))
+def test_hypervolume_3d_equals_the_slab_sweep(F):
+    assert hypervolume(F, REF3) == pytest.approx(_hv_3d(F, REF3), rel=1e-12, abs=1e-15)
 
 
 @SETTINGS

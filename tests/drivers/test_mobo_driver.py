@@ -8,13 +8,28 @@ import openmdao.api as om
 import pytest
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
-from uas_codesign_mdao.drivers.pareto import hypervolume
-from uas_codesign_mdao.drivers.problems import PROBLEMS, build_problem, true_hypervolume
+from uas_codesign_mdao.drivers.problems import (
+    PROBLEMS,
+    build_problem,
+    evaluate,
+    true_hypervolume,
+)
 
 
 def _driver(tmp_path, **options):
     options.setdefault("ledger_file", str(tmp_path / "ledger.jsonl"))
     return MultiObjectiveBayesianDriver(**options)
+
+
+def _sweep_hv(F, ref):
+    """Independent 2-D hypervolume (minimization): the staircase under the sorted points."""
+    F = F[np.all(F < ref, axis=1)]
+    F = F[np.lexsort((F[:, 1], F[:, 0]))]
+    hv, best = 0.0, ref[1]
+    for (a, b), a_next in zip(F, np.append(F[1:, 0], ref[0])):
+        best = min(best, b)
+        hv += (a_next - a) * (ref[1] - best)
+    return hv
 
 
 @pytest.mark.parametrize("name", ["zdt1", "branin_currin"])
@@ -25,10 +40,17 @@ def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name):
     assert prob.run_driver().success
     assert len(driver.evaluations) == comp.evaluations == 11 * dim - 5 + 100
     F = np.column_stack([driver.pareto["F"]["f1"], driver.pareto["F"]["f2"]])
-    ratio = hypervolume(F, ref) / true_hypervolume(name)
+    ratio = _sweep_hv(F, np.array(ref)) / true_hypervolume(name)
     assert ratio >= 0.98, ratio
-    assert driver.hv_history[-1] == pytest.approx(hypervolume(F, ref))
-    assert np.all(np.diff(driver.hv_history) >= -1e-12)  # the evaluated front only grows
+    # the history is the hypervolume of everything evaluated so far, after the DoE and
+    # each infill: recomputed here from the objectives of the designs (the model's
+    # formula at x, not the driver's records) with the independent sweep
+    X = np.array([driver._to_physical(e["x"]) for e in driver.evaluations])
+    F_all = np.array([evaluate(name, x) for x in X])
+    n_doe = 11 * dim - 5
+    expected = [_sweep_hv(F_all[:n_doe + k], np.array(ref)) for k in range(101)]
+    expected.append(expected[-1])  # after the validation phase (no designs here)
+    np.testing.assert_allclose(driver.hv_history, expected, rtol=1e-12, atol=0)
     phases = [e["phase"] for e in driver.evaluations]
     assert phases.count("doe") == 11 * dim - 5 and phases.count("infill") == 100
 
@@ -41,9 +63,16 @@ def test_constrained_srn_reports_only_feasible_designs_and_validates_the_front(t
     assert len(x) >= 3
     assert np.all(x[:, 0] ** 2 + x[:, 1] ** 2 <= 225.0 + 1e-9)
     assert np.all(x[:, 0] - 3 * x[:, 1] + 10.0 <= 1e-9)
-    # derived reference point: the DoE's worst plus 10 % of its range
-    doe = np.array([e["F"] for e in driver.evaluations if e["phase"] == "doe"])
-    assert driver.ref_point.shape == (2,) and np.all(driver.ref_point >= doe.min(axis=0))
+    # derived reference point: the feasible DoE designs' worst plus 10 % of their range,
+    # recomputed from the designs with SRN's own formulas
+    X = np.array([driver._to_physical(e["x"]) for e in driver.evaluations
+                  if e["phase"] == "doe"])
+    feasible = (X[:, 0] ** 2 + X[:, 1] ** 2 <= 225.0) & (X[:, 0] - 3 * X[:, 1] + 10.0 <= 0)
+    assert 0 < feasible.sum() < len(X)
+    F = np.array([evaluate("srn", x) for x in X[feasible]])
+    expected = F.max(axis=0) + 0.1 * (F.max(axis=0) - F.min(axis=0))
+    np.testing.assert_allclose(driver.ref_point, expected, rtol=1e-12)
+    assert driver.hv_history[0] == pytest.approx(_sweep_hv(F, expected), rel=1e-12)
     v = driver.validated_front
     assert len(v["index"]) == 4 and v["X"]["x"].shape == (4, 2)
     assert [driver.evaluations[i]["phase"] for i in v["index"]] == ["validation"] * 4
@@ -214,3 +243,29 @@ def test_restart_from_a_different_problem_is_refused(tmp_path):
     with pytest.raises(RuntimeError, match=r"different problem or settings \(differs in: "
                                            r"max_infill\)"):
         prob.run_driver()
+
+
+def test_duplicate_and_near_duplicate_doe_designs_are_named_and_the_run_completes(tmp_path):
+    rng = np.random.default_rng(8)
+    doe = rng.random((12, 4))
+    doe[5] = doe[2] + 1e-12  # near-duplicate
+    doe[7] = doe[3]  # exact duplicate
+    driver = _driver(tmp_path, doe_points=doe, max_infill=4, batch_size=2, seed=8,
+                     ref_point=(11.0, 11.0), n_validate=2, front_generations=20)
+    with pytest.warns(UserWarning, match=r"doe_points rows 2 and 5, 3 and 7 are the same "
+                                         r"design"):
+        prob, _ = build_problem("zdt1", driver)
+        assert prob.run_driver().success
+    assert len(driver.evaluations) == 12 + 4 + 2 and all(e["success"] for e in driver.evaluations)
+    F = np.array([e["F"] for e in driver.evaluations])
+    np.testing.assert_array_equal(F[7], F[3])
+    np.testing.assert_allclose(F[5], F[2], rtol=1e-10)
+    # the surrogates, fitted to all the data, interpolate at both copies
+    X = np.array([e["x"] for e in driver.evaluations])
+    for j, model in enumerate(driver._models):
+        mean, sd = model.predict(X[[2, 3, 5, 7]])
+        np.testing.assert_allclose(mean, F[[2, 3, 5, 7], j], rtol=1e-6, atol=1e-6)
+    # no design evaluated twice by the infill or the validation
+    gaps = np.linalg.norm(X[12:, None] - X[None], axis=2)
+    gaps[np.arange(6), np.arange(12, 18)] = np.inf
+    assert gaps.min() > 1e-9

@@ -159,3 +159,21 @@ def test_likelihood_starts_run_in_parts_give_the_whole_fit_bitwise(warm):
         assert best.rlf == whole.rlf
     # the parts really are different starts: not every part finds the best
     assert len({tuple(p.theta) for p in pieces}) > 1
+
+
+def test_a_correlation_matrix_that_does_not_factorize_gets_more_nugget_not_an_error():
+    # exact duplicate designs with no nugget: R is singular, its Cholesky fails
+    X, y = _data(12, seed=6)
+    X, y = np.vstack([X, X[:2]]), np.append(y, y[:2])
+    model = KrigingSurrogate(n_start=1)
+    model.theta, model._nugget = np.array([1.0, 2.0, 0.5]), 0.0
+    with pytest.warns(RuntimeWarning, match=r"not positive definite with SMT's nugget 0\.0e\+00"):
+        model.fit(X, y, full=False)
+    assert 0.0 < model.nugget <= 1e-12
+    mean, sd = model.predict(X)
+    np.testing.assert_allclose(mean, y, atol=1e-6 * np.ptp(y))
+    assert np.all(np.isfinite(sd))
+    # SMT's own nugget needs no more (what every fit uses)
+    model._nugget = 100 * np.finfo(float).eps
+    model.fit(X, y, full=False)
+    assert model.nugget == model._nugget
