@@ -35,16 +35,21 @@ setup(
     python_requires=">=3.10",
     packages=find_packages(include=["uas_codesign_mdao", "uas_codesign_mdao.*"]),
     package_data={"uas_codesign_mdao": ["missions/*.yaml"]},
+    # Minimums verified together (Python 3.10 and 3.11, pip wheels only): np.trapezoid needs
+    # numpy 2; smt >= 2.15 splits the likelihood starts (_create_optimizer; before 2.11
+    # it breaks on import with jenn 2) and through pydoe needs numpy >= 2.2.6 and
+    # scipy >= 1.15.3; casadi 3.7.2's IPOPT fails the paper's free-end problem that 3.8.0
+    # solves; matplotlib < 3.8.4 and scipy < 1.13 do not import with numpy 2
     install_requires=[
         # private OpenMDAO API is used (drivers/_om_compat.py): pin the tested minor
         "openmdao>=3.45,<3.46",
-        "numpy>=1.24",
-        "scipy>=1.10",
-        "casadi>=3.6",
-        "smt>=2.4",
+        "numpy>=2.2.6",
+        "scipy>=1.15.3",
+        "casadi>=3.8",
+        "smt>=2.15",
         "pymoo>=0.6.1",
         "pyyaml>=6",
-        "matplotlib>=3.7",
+        "matplotlib>=3.8.4",
         "threadpoolctl>=3",
     ],
     extras_require=EXTRAS,
