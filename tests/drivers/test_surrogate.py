@@ -42,7 +42,9 @@ def test_mean_and_variance_equal_smts_prediction_for_every_trend_and_kernel(poly
     P = np.random.default_rng(1).random((200, 3))
     mean, sd = model.predict(P)
     smt_mean, smt_sd = model.smt_predict(P)
-    np.testing.assert_allclose(mean, smt_mean, rtol=1e-8, atol=1e-8 * np.ptp(y))
+    # to rounding: 1e-7 (one point of 200 differs by 2.9e-8 with scipy 1.15, the declared
+    # minimum; a wrong trend or kernel is off by 4-120 % of the range)
+    np.testing.assert_allclose(mean, smt_mean, rtol=1e-7, atol=1e-8 * np.ptp(y))
     # SMT's variance solves with G^T as if it were upper triangular (G is R of the QR
     # of the trend): with a one-column (constant) trend that is exact, and ours equals
     # SMT's; with more columns SMT's is off (up to 40 % here, quadratic), and SMT's

@@ -258,8 +258,9 @@ def test_efficiency_warm_up_poses_the_same_problem():
     """The effectiveness twin of a warm-up takes every setting but objective and warm-up."""
     import inspect
 
-    settings = dict(num_points=61, margin=0.02, limit_tolerance=5e-3, max_refinements=1,
-                    check_points=501, fallback=False, max_iter=300,
+    # settings other than the defaults, each of which the old twin dropped or kept
+    settings = dict(margin=0.015, limit_tolerance=2e-3, max_refinements=2,
+                    check_points=801, fallback=False, max_iter=300,
                     solver_options={"ipopt.tol": 1e-7})
     opt = TrajectoryOptimizer(objective="efficiency", warmup="effectiveness", **settings)
     every = set(inspect.signature(TrajectoryOptimizer.__init__).parameters)
