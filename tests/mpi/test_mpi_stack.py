@@ -2,6 +2,7 @@
 mpi4py loads (a pip wheel's or the system's, never one launching the other's)."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -25,7 +26,9 @@ def test_the_launcher_starts_ranks_of_the_library_mpi4py_loads():
     proc = subprocess.run([mpi_launcher(), "-n", "2", sys.executable, "-c", RANK], env=ENV,
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    ranks = sorted(json.loads(ln) for ln in proc.stdout.splitlines() if ln.startswith("["))
+    # the ranks' lines can arrive joined (measured: Open MPI 4.1 forwarded both on one
+    # line), so take every JSON array wherever it is
+    ranks = sorted(json.loads(a) for a in re.findall(r"\[[^\[\]]*\]", proc.stdout))
     # a launcher of another MPI starts two singletons (rank 0 of 1 each), not one world
     assert [r[:2] for r in ranks] == [[0, 2], [1, 2]], proc.stdout
     assert {r[2] for r in ranks} == {info["mpi"]}
