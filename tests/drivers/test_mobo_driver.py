@@ -35,7 +35,10 @@ def _sweep_hv(F, ref):
 @pytest.mark.parametrize("name", ["zdt1", "branin_currin"])
 def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name):
     dim, ref, _ = PROBLEMS[name]
-    driver = _driver(tmp_path, max_infill=100, seed=0, ref_point=ref, n_validate=0)
+    # batches of 2 (Kriging believer): half the surrogate fits and acquisitions of
+    # q = 1 at the same 100 infills, the same assertion (README: q = 2 loses <= 0.1 %)
+    driver = _driver(tmp_path, max_infill=100, batch_size=2, seed=0, ref_point=ref,
+                     n_validate=0)
     prob, comp = build_problem(name, driver)
     assert prob.run_driver().success
     assert len(driver.evaluations) == comp.evaluations == 11 * dim - 5 + 100
@@ -43,12 +46,12 @@ def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name):
     ratio = _sweep_hv(F, np.array(ref)) / true_hypervolume(name)
     assert ratio >= 0.98, ratio
     # the history is the hypervolume of everything evaluated so far, after the DoE and
-    # each infill: recomputed here from the objectives of the designs (the model's
-    # formula at x, not the driver's records) with the independent sweep
+    # each batch of two infills: recomputed here from the objectives of the designs (the
+    # model's formula at x, not the driver's records) with the independent sweep
     X = np.array([driver._to_physical(e["x"]) for e in driver.evaluations])
     F_all = np.array([evaluate(name, x) for x in X])
     n_doe = 11 * dim - 5
-    expected = [_sweep_hv(F_all[:n_doe + k], np.array(ref)) for k in range(101)]
+    expected = [_sweep_hv(F_all[:n_doe + k], np.array(ref)) for k in range(0, 101, 2)]
     expected.append(expected[-1])  # after the validation phase (no designs here)
     np.testing.assert_allclose(driver.hv_history, expected, rtol=1e-12, atol=0)
     phases = [e["phase"] for e in driver.evaluations]
