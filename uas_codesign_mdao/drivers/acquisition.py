@@ -9,7 +9,7 @@ objectives of ``G(u_kj) - G(l_kj)``, so
     EHVI = sum_k prod_j [G(u_kj) - G(l_kj)].
 
 For two objectives the boxes are the n + 1 slabs between the sorted front points and
-this is the closed form of ``../shared/DESIGN.md`` section 8. Everything is
+this is the closed form of ``docs/modelling.md`` section 8. Everything is
 vectorized over a population of candidates and computed in log space (``h`` by
 ``erfcx`` and its asymptotic series), so a genetic algorithm still sees a slope where
 EHVI underflows to zero. Constraints enter as the log probability of feasibility.

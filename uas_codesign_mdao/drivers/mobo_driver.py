@@ -1,7 +1,7 @@
 """Multi-objective Bayesian optimization as an OpenMDAO driver.
 
 The outer loop of the co-design method (paper sections II.B and IV.A,
-``../shared/DESIGN.md`` section 8), usable on any problem with bounded continuous
+``docs/modelling.md`` section 8), usable on any problem with bounded continuous
 design variables, two or more objectives and inequality constraints:
 
 1. a maximin Latin hypercube of ``n_initial`` designs (or the user's ``doe_points``);
