@@ -71,7 +71,8 @@ def test_coarse_and_linear_twist_reference_sets(avl_reference):
                 assert coarse[name] == pytest.approx(ref[name], abs=0.02)
             else:
                 assert coarse[name] == pytest.approx(ref[name], rel=kind_tol), name
-    # AVL's loft against the linear law: CL -7.8 % on the default design (docs/modelling.md section 1)
+    # AVL's loft against the linear law: CL -7.8 % on the default design
+    # (docs/modelling.md section 1)
     entry = avl_reference["designs"][0]
     design = reference_design_inputs(entry)
     linear = _analyze(design, num_chordwise=12, num_spanwise=40, twist_law="linear")

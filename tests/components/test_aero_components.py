@@ -236,7 +236,8 @@ def test_vlm_torque_coefficients_from_the_elevon_derivatives():
     # Cl_da < 0 here, so k_n carries Cn_da's own sign: adverse yaw in body axes
     assert ref["Cl_da_body"] < 0
     assert_near_equal(prob.get_val("k_n"), q * 1.0 * ref["Cn_da_body"] / 2, 1e-12)
-    # the paper's approximation overstates roll authority many times over (docs/departures.md section 4)
+    # the paper's approximation overstates roll authority many times over
+    # (docs/departures.md section 4)
     paper = _aero_group(**COARSE)
     paper.run_model()
     assert paper.get_val("k_l")[0] / prob.get_val("k_l")[0] > 5

@@ -59,7 +59,10 @@ def test_optimized_trajectories_are_flyable(solutions, objective, name):
 
 
 def test_reproduces_the_prototype_optimum_with_the_papers_free_ends():
-    """docs/modelling.md section 7: the research prototype's effectiveness optimum, kL = 0.49, free ends."""
+    """The research prototype's effectiveness optimum, kL = 0.49, free ends.
+
+    docs/modelling.md section 7.
+    """
     fast = get_optimizer(objective="effectiveness", level_ends=False).solve(PROTO)
     assert fast.success, fast.message
     assert fast.flight_time == pytest.approx(11.8, rel=0.01)
