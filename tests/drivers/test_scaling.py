@@ -22,7 +22,7 @@ def _sweep_hv(P, ref):
     return hv
 
 
-def _problem(tmp_path, **options):
+def _problem(tmp_path, h1_scaler=-1.0, **options):
     """Maximize h1 = -(x1^2 + x2^2) (scaler -1), minimize f2 = (x1 - 2)^2 + x2^2 (ref/ref0),
     subject to c = x1 >= 0.5 (scaler -2, adder 1) and s = x1 + x2 <= 2.5 (ref -5, ref0 1).
 
@@ -34,7 +34,7 @@ def _problem(tmp_path, **options):
                                                "c = x[0]", "s = x[0] + x[1]"],
                                               x=np.zeros(2)), promotes=["*"])
     prob.model.add_design_var("x", lower=[-1.0, -1.5], upper=[3.0, 1.5])
-    prob.model.add_objective("h1", scaler=-1.0)
+    prob.model.add_objective("h1", scaler=h1_scaler)
     prob.model.add_objective("f2", ref=10.0, ref0=2.0)
     prob.model.add_constraint("c", lower=0.5, scaler=-2.0, adder=1.0)
     prob.model.add_constraint("s", upper=2.5, ref=-5.0, ref0=1.0)
@@ -125,19 +125,9 @@ def test_a_resume_with_other_scaling_is_refused(tmp_path):
     prob = _problem(tmp_path, max_infill=1, seed=4, n_validate=0, front_generations=5)
     prob.run_driver()
     ledger = tmp_path / "ledger.jsonl"
-    other = om.Problem(reports=False)
-    other.model.add_subsystem("c", om.ExecComp(["h1 = -(x[0]**2 + x[1]**2)",
-                                                "f2 = (x[0] - 2)**2 + x[1]**2",
-                                                "c = x[0]", "s = x[0] + x[1]"],
-                                               x=np.zeros(2)), promotes=["*"])
-    other.model.add_design_var("x", lower=[-1.0, -1.5], upper=[3.0, 1.5])
-    other.model.add_objective("h1")  # minimized now
-    other.model.add_objective("f2", ref=10.0, ref0=2.0)
-    other.model.add_constraint("c", lower=0.5, scaler=-2.0, adder=1.0)
-    other.model.add_constraint("s", upper=2.5, ref=-5.0, ref0=1.0)
-    other.driver = MultiObjectiveBayesianDriver(max_infill=1, seed=4, n_validate=0,
-                                                front_generations=5, restart_from=str(ledger))
-    other.setup()
+    # the same problem with h1 minimized now
+    other = _problem(tmp_path, h1_scaler=None, max_infill=1, seed=4, n_validate=0,
+                     front_generations=5, ledger_file=None, restart_from=str(ledger))
     with pytest.raises(LedgerError, match=r"differs in: scaling"):
         other.run_driver()
     # a ledger from before scaling was honoured (no scaling in its signature) is refused
