@@ -366,13 +366,34 @@ def test_a_bad_value_leaves_nothing_behind():
     assert prob.get_val("Cm_de")[0] == pytest.approx(ref["Cm_de"], rel=1e-12)
 
 
-def test_a_finite_difference_step_past_the_tolerance_says_so():
+@pytest.mark.parametrize("level", ["totals", "partials"])
+def test_a_finite_difference_step_past_the_tolerance_says_so_and_restores(level):
+    """The step raises with the reason; the model keeps its design and its outputs, and
+    the next run needs no resetting."""
     prob = _bound_problem(ON_BOUNDS[0])
-    with pytest.raises(ValueError, match=r"taper must lie in \[0\.05, 1\.0\]; got 1\.01 "
-                                         r"\(a finite-difference step past the bound"):
-        prob.check_totals(of=["kD"], wrt=["taper"], method="fd", step=1e-2, out_stream=None)
-    # OpenMDAO left its stepped value in the model; set again, the design runs
-    set_design(prob, ON_BOUNDS[0])
+    before = {name: prob.get_val(name).copy() for name in ("taper", "kD", "Cm_alpha")}
+    message = (r"taper must lie in \[0\.05, 1\.0\]; got 1\.01 "
+               r"\(a finite-difference step past the bound")
+    with pytest.raises(ValueError, match=message):
+        if level == "totals":
+            prob.check_totals(of=["kD"], wrt=["taper"], method="fd", step=1e-2,
+                              out_stream=None)
+        else:
+            prob.check_partials(includes=["*geometry*"], method="fd", step=1e-2,
+                                out_stream=None)
+    for name, value in before.items():
+        assert prob.get_val(name)[0] == value[0], name
+    comp = prob.model._get_subsystem("aero.geometry")
+    assert comp._inputs["taper"][0] == 1.0
     prob.run_model()
     assert prob.get_val("kD")[0] == pytest.approx(
         _bound_problem(ON_BOUNDS[0]).get_val("kD")[0], rel=1e-14)
+    # the model's own derivatives again (not the failed check's finite differences),
+    # and a backward step of the same size is inside the bounds and works
+    fresh = _bound_problem(ON_BOUNDS[0]).compute_totals(of=["kD"], wrt=["taper"])
+    assert prob.compute_totals(of=["kD"], wrt=["taper"])["kD", "taper"][0, 0] == (
+        pytest.approx(fresh["kD", "taper"][0, 0], rel=1e-12))
+    data = prob.check_totals(of=["kD"], wrt=["taper"], method="fd", form="backward",
+                             step=1e-2, out_stream=None)
+    assert data["kD", "taper"]["J_fd"][0, 0] == pytest.approx(
+        fresh["kD", "taper"][0, 0], rel=0.05)

@@ -4,7 +4,7 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from uas_codesign_mdao.drivers import _om_compat as compat
+from uas_codesign_mdao import _om_compat as compat
 from uas_codesign_mdao.drivers.mobo_driver import MultiObjectiveBayesianDriver
 
 
@@ -102,3 +102,74 @@ def test_an_exception_that_does_not_pickle_becomes_a_runtime_error_naming_it():
     assert type(exc) is RuntimeError and "_Unpicklable: 1/2" in str(exc)
     same = KeyError("k")
     assert compat._picklable(same) is same
+
+
+class Picky(om.ExplicitComponent):
+    """y = x^2 for |x| <= 1; raises past it (like a design past its bound), also for a
+    complex step off x = 1."""
+
+    def setup(self):
+        self.add_input("x", 1.0)
+        self.add_output("y", 1.0)
+        self.declare_partials("y", "x", method="cs")
+
+    def compute(self, inputs, outputs):
+        if abs(inputs["x"][0]) > 1.0:
+            raise om.AnalysisError(f"x = {inputs['x'][0]} is past 1")
+        outputs["y"] = inputs["x"] ** 2
+
+
+def _picky_problem(approx):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("ivc", om.IndepVarComp("x", 1.0), promotes=["*"])
+    prob.model.add_subsystem("c", Picky(), promotes=["*"])
+    prob.model.add_subsystem("twice", om.ExecComp("z = 2 * y"), promotes=["*"])
+    prob.model.add_design_var("x")
+    prob.model.add_objective("z")
+    if approx:
+        prob.model.approx_totals(**approx)
+    prob.setup(force_alloc_complex=True)
+    prob.run_model()
+    return prob
+
+
+#: z = 2 x^2 at x = 0.5: forward difference of step 0.1 and the exact derivative
+@pytest.mark.parametrize("method, dz_dx", [("fd", 2 * (2 * 0.5 + 0.1)), ("cs", 2.0)])
+def test_a_failed_total_step_leaves_the_model_as_it_was(method, dz_dx):
+    """OpenMDAO 3.45 leaves the stepped value in the model; restored, the next run and
+    the next (valid) derivative start from the design that was set."""
+    import uas_codesign_mdao.components  # noqa: F401 - installs the restore
+
+    prob = _picky_problem(dict(method=method, step=0.1))
+    with pytest.raises(om.AnalysisError, match="past 1"):
+        prob.compute_totals()
+    assert prob.get_val("x")[0] == 1.0
+    assert prob.get_val("y")[0] == 1.0 and prob.get_val("z")[0] == 2.0
+    prob.run_model()
+    assert prob.get_val("z")[0] == 2.0
+    prob.set_val("x", 0.5)
+    prob.run_model()
+    assert prob.compute_totals()["z", "x"][0, 0] == pytest.approx(dz_dx, rel=1e-9)
+    assert prob.get_val("x")[0] == 0.5 and prob.get_val("z")[0] == 0.5
+
+
+def test_a_failed_partial_step_leaves_the_component_as_it_was():
+    import uas_codesign_mdao.components  # noqa: F401 - installs the restore
+
+    prob = _picky_problem(None)
+    with pytest.raises(om.AnalysisError, match="past 1"):
+        prob.check_partials(method="fd", step=0.1, out_stream=None)
+    comp = prob.model._get_subsystem("c")
+    assert comp._inputs["x"][0] == 1.0 and comp._outputs["y"][0] == 1.0
+
+
+def test_restoring_is_installed_once_and_changes_nothing_on_success():
+    from openmdao.approximation_schemes.finite_difference import FiniteDifference
+
+    compat.restore_after_failed_steps()
+    method = FiniteDifference.compute_approx_col_iter
+    compat.restore_after_failed_steps()
+    assert FiniteDifference.compute_approx_col_iter is method
+    assert method.restores_after_failure
+    prob = _picky_problem(dict(method="fd", step=-1e-3))
+    assert prob.compute_totals()["z", "x"][0, 0] == pytest.approx(2 * (2 - 1e-3), rel=1e-9)

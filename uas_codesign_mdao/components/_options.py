@@ -100,9 +100,9 @@ def design_values(comp, inputs):
     except ValueError as exc:
         if not comp.under_finite_difference:
             raise
-        # OpenMDAO does not restore the model when a step fails: say so
+        # the model is put back by _om_compat.restore_after_failed_steps
         raise ValueError(
             f"{exc} (a finite-difference step past the bound by more than {BOUND_TOLERANCE:g} "
-            "of the range; OpenMDAO leaves the stepped value in the model: set the design "
-            "again before the next run and use a smaller step)") from None
+            "of the range: use a smaller step, or form='backward' at an upper bound; the "
+            "model keeps the design it had before the step)") from None
     return values

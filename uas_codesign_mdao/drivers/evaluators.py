@@ -34,7 +34,7 @@ import multiprocessing
 
 import numpy as np
 
-from . import _om_compat as compat
+from .. import _om_compat as compat
 
 _WORKER_DRIVER = None  # the driver a forked worker evaluates with
 

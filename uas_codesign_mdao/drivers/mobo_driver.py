@@ -49,7 +49,7 @@ from openmdao.core.driver import Driver
 from openmdao.utils.mpi import MPI
 from scipy.special import log_ndtr
 
-from . import _om_compat as compat
+from .. import _om_compat as compat
 from . import evaluators
 from .acquisition import log_ehvi, log_probability_of_feasibility
 from .doe import maximin_lhs

@@ -1,4 +1,4 @@
-"""Every use of OpenMDAO's private driver API, in one place (OpenMDAO 3.45).
+"""Every use of OpenMDAO's private API, in one place (OpenMDAO 3.45).
 
 The driver reads its design variables, objectives and constraints through the
 public ``System.get_design_vars / get_objectives / get_constraints`` (bounds in
@@ -11,14 +11,25 @@ of a recorded case.
 Which exceptions are a failed design is the caller's ``failures`` (a tuple of
 classes): those are recorded as failed cases; any other exception is recorded as a
 failed case too (with its traceback) and then raised, so that the run stops.
+
+One behaviour of OpenMDAO is changed, on its error path only:
+:func:`restore_after_failed_steps` makes a finite-difference or complex step that
+raises put the stepped system's vectors back before the exception leaves OpenMDAO
+(OpenMDAO 3.45 leaves the stepped value in the model, so every later run would start
+from it), and a ``check_totals`` that raises put the model's own derivative settings
+back (3.45 leaves the model approximating its totals with the check's step).
 """
 
+import functools
 import pickle
 import traceback
 
 import numpy as np
+from openmdao.approximation_schemes.complex_step import ComplexStep
+from openmdao.approximation_schemes.finite_difference import FiniteDifference
 from openmdao.core.analysis_error import AnalysisError
 from openmdao.core.driver import RecordingDebugging
+from openmdao.core.problem import Problem
 from openmdao.utils.record_util import create_local_meta
 
 
@@ -167,3 +178,74 @@ def silence_model_recorders(problem):
         for solver in (system.nonlinear_solver, system.linear_solver):
             if solver is not None:
                 solver._rec_mgr._recorders = []
+
+
+def _restoring(col_iter):
+    """Wrap an approximation scheme's column generator to restore on an exception.
+
+    The system's inputs, outputs and residuals are put back as they were before the
+    first step, then the exception propagates.
+    """
+
+    @functools.wraps(col_iter)
+    def compute_approx_col_iter(self, system, *args, **kwargs):
+        saved = [(vector, vector.asarray(copy=True))
+                 for vector in (system._inputs, system._outputs, system._residuals)]
+        try:
+            yield from col_iter(self, system, *args, **kwargs)
+        except Exception:
+            # the scheme's own ``finally`` has already left complex-step mode, so the
+            # vectors are real again and take the real values saved above (not on
+            # GeneratorExit: a generator collected later must not rewind the model)
+            for vector, values in saved:
+                vector.set_val(values)
+            raise
+
+    compute_approx_col_iter.restores_after_failure = True
+    return compute_approx_col_iter
+
+
+#: what ``Problem.check_totals`` changes on the model to approximate its totals (and
+#: puts back only when it returns)
+_APPROX_SETTINGS = ("_owns_approx_jac", "_owns_approx_of", "_owns_approx_wrt",
+                    "_owns_approx_jac_meta", "_jacobian", "_subjacs_info", "_approx_schemes")
+
+
+def _restoring_check(check_totals):
+    """Wrap ``Problem.check_totals`` to restore the model's derivative settings.
+
+    On an exception they are put back; otherwise every later ``compute_totals`` would
+    approximate with the check's step instead of using the model's own derivatives.
+    """
+
+    @functools.wraps(check_totals)
+    def wrapper(self, *args, **kwargs):
+        model = self.model
+        saved = {name: getattr(model, name) for name in _APPROX_SETTINGS}
+        saved["_subjacs_info"] = saved["_subjacs_info"].copy()
+        try:
+            return check_totals(self, *args, **kwargs)
+        except Exception:
+            for name, value in saved.items():
+                setattr(model, name, value)
+            raise
+
+    wrapper.restores_after_failure = True
+    return wrapper
+
+
+def restore_after_failed_steps():
+    """Make OpenMDAO's finite-difference and complex-step schemes undo a failed step.
+
+    A step that raises (a design past its bound, a solver that did not converge) leaves
+    the stepped value in OpenMDAO 3.45's vectors: the next ``run_model`` starts from
+    it. Wrapped here, the scheme restores the system's inputs, outputs and residuals
+    before the exception propagates, and ``Problem.check_totals`` restores the model's
+    derivative settings; nothing changes when they succeed. Idempotent.
+    """
+    for owner, name, wrap in ((FiniteDifference, "compute_approx_col_iter", _restoring),
+                              (ComplexStep, "compute_approx_col_iter", _restoring),
+                              (Problem, "check_totals", _restoring_check)):
+        method = getattr(owner, name)
+        if not getattr(method, "restores_after_failure", False):
+            setattr(owner, name, wrap(method))
