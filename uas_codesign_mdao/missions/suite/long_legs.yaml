@@ -1,0 +1,21 @@
+# Mission suite: long_legs.
+# Long legs: 250-354 m between two targets, 873 m in all (about 40 s of
+# flight at 22 m/s, several times the survey's).
+# Flyable by the paper's four named designs (paper coefficient model, paper vehicle
+# m = 2.5 kg, default limits): from the steady-flight relations of docs/missions.md,
+#   - level flight at alpha_max 15 deg needs at least 13.3-14.2 m/s;
+#   - a level turn at bank_max 75 deg held at alpha_max needs 26.1-28.0 m/s and has a
+#     radius of 18.7-21.4 m (beyond thrust_max: not sustained);
+#   - the tightest sustained turn is 19.9-22.8 m at 20.4-22.0 m/s, so a leg after a
+#     heading change of more than 90 deg wants at least a turn diameter, 40-46 m;
+#   - the steepest sustained climb at thrust_max 25 N is 18-25 deg at 25 m/s and
+#     32-37 deg at 20 m/s (thrust_max > weight 24.5 N: slow climbs are steeper).
+# This mission: legs 250.0-353.6 m, heading changes 67-82 deg, steepest leg 1.5 deg, 1-40 m
+#   band; path at least 873 m, well inside what 200 s of flight allows.
+name: long_legs
+inlet: [0.0, 0.0, 5.0]
+outlet: [0.0, 700.0, 8.0]
+targets:
+  - position: [150.0, 200.0, 10.0]
+  - position: [-100.0, 450.0, 15.0]
+altitude: {min: 1.0, max: 40.0}

@@ -1,0 +1,27 @@
+# Mission suite: ridge_narrow.
+# Terrain: a narrow but resolvable ridge (2.5 m high, 12 m wide,
+# clearance 1 m) across a short mission, between its two targets.
+# Flyable by the paper's four named designs (paper coefficient model, paper vehicle
+# m = 2.5 kg, default limits): from the steady-flight relations of docs/missions.md,
+#   - level flight at alpha_max 15 deg needs at least 13.3-14.2 m/s;
+#   - a level turn at bank_max 75 deg held at alpha_max needs 26.1-28.0 m/s and has a
+#     radius of 18.7-21.4 m (beyond thrust_max: not sustained);
+#   - the tightest sustained turn is 19.9-22.8 m at 20.4-22.0 m/s, so a leg after a
+#     heading change of more than 90 deg wants at least a turn diameter, 40-46 m;
+#   - the steepest sustained climb at thrust_max 25 N is 18-25 deg at 25 m/s and
+#     32-37 deg at 20 m/s (thrust_max > weight 24.5 N: slow climbs are steeper).
+# This mission: legs 51.5-70.7 m, heading changes 74 deg, steepest leg 2.2 deg; the floor
+#   over the crest is 4.5 m (targets at 6 m); grid spacing h about 1.7 m at 101
+#   points (2.2 m if the path is 25 % longer than the straight legs), dip
+#   height h^2 / (4 width^2) = 0.013-0.021 m against 0.039 m accepted (1-40 m band).
+name: ridge_narrow
+inlet: [0.0, 0.0, 4.0]
+outlet: [0.0, 140.0, 4.0]
+targets:
+  - position: [25.0, 45.0, 6.0]
+  - position: [-25.0, 95.0, 6.0]
+altitude: {min: 1.0, max: 40.0}
+terrain:
+  clearance: 1.0
+  ridges:
+    - {start: [-50.0, 70.0], end: [50.0, 70.0], height: 2.5, width: 12.0}
