@@ -1,0 +1,279 @@
+"""The trajectory NLP, built once per optimizer: variables, constraints, objective.
+
+Part of :class:`~uas_codesign_mdao.flight.trajectory.TrajectoryOptimizer` (the
+formulation is summarized there). Here: the CasADi graph of the lifted NLP with the
+coefficients as parameters, its bounds and scaling, and numeric evaluation of the
+spline jet and the flat map on a grid.
+"""
+
+import os
+
+import casadi as ca
+import numpy as np
+
+from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, flat_map, numeric_flat_map
+
+OBJECTIVES = ("efficiency", "effectiveness")
+PAPER_WEIGHTS = (1e-4, 1e-2, 1e-3, 1e-1)
+DERIVATIVES = ("structured", "casadi")
+
+_CASADI_NLPSOL_OPTIONS = {"print_time", "expand", "error_on_fail", "verbose", "record_time"}
+
+
+def _ipopt(name, nlp, opts):
+    """``ca.nlpsol(name, 'ipopt', ...)`` with CasADi's own OpenBLAS on one thread.
+
+    CasADi bundles an OpenBLAS (``libcasadi-tp-openblas``, for MUMPS) that threadpoolctl
+    does not see and that reads ``OPENBLAS_NUM_THREADS`` when the IPOPT plugin loads.
+    Its worker threads only spin on these small factorizations: measured on four
+    co-design designs, 7.7-11 s wall with 3.6 s of system time (375 000 sched_yield
+    calls) against 5.0 s and 0.05 s on one thread, and two such processes in parallel
+    fight over the cores. A value the user set is kept.
+    """
+    if "OPENBLAS_NUM_THREADS" in os.environ:
+        return ca.nlpsol(name, "ipopt", nlp, opts)
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    try:
+        return ca.nlpsol(name, "ipopt", nlp, opts)
+    finally:
+        del os.environ["OPENBLAS_NUM_THREADS"]
+
+
+class _NLP:
+    """Mixin of TrajectoryOptimizer: the NLP build and its numeric evaluations."""
+
+    def _build(self):
+        m = self.mission
+        b = self.basis
+        nb, N = b.num_basis, self.num_points
+        nt = len(m.targets)
+        tau = np.linspace(0.0, b.tau_end, N)
+        mats = b.matrices(tau, 4)
+        self._mats = mats
+
+        C = ca.SX.sym("C", nb, 4)           # spline coefficients
+        Tf = ca.SX.sym("Tf")
+        taus = ca.SX.sym("tau_t", nt)
+        Ysym = ca.SX.sym("Y", JET_SIZE, N)  # lifted jet (tau derivatives)
+        k = ca.SX.sym("k", 5)
+        s = b.tau_end / Tf
+
+        # jet from the coefficients: rows v, a, j, snap of p (3 each), psi, psi', psi''
+        def jet_of(Cmat):
+            rows = []
+            for d in range(1, 5):
+                rows.append(ca.mtimes(mats[d], Cmat[:, 0:3]).T)
+            for d in range(3):
+                rows.append(ca.mtimes(mats[d], Cmat[:, 3]).T)
+            return ca.vertcat(*rows)
+
+        if self.lifted:
+            Y = Ysym
+            lift = Y - jet_of(C)
+        else:
+            Y = jet_of(C)
+            lift = ca.SX.zeros(0, 1)
+        F = flat_map(self.vehicle)
+        out = F.map(N)(Y, s, k)  # (n_out, N)
+
+        lim = m.limits
+        g, lbg, ubg, pads, names = [], [], [], [], []
+        # where each row comes from, for the structured Hessian: (flat-map output,
+        # grid point, 1 / scale) for rows on the map's outputs, else -1 (the "rest")
+        self._row_source = []
+
+        def add(expr, lo, hi, name, scale=1.0, tighten=False, source=None):
+            # rows lo <= expr <= hi, divided by scale; tightened limits move inwards
+            # by the margin times their range at solve time
+            expr = ca.vec(expr) / scale
+            n = expr.numel()
+            g.append(expr)
+            lbg.append(np.full(n, lo / scale, dtype=float))
+            ubg.append(np.full(n, hi / scale, dtype=float))
+            pads.append(np.full(n, (hi - lo) / scale if tighten else 0.0))
+            names.extend([name] * n)
+            if source is None:
+                self._row_source.extend([(-1, -1, 0.0)] * n)
+            else:
+                row, points = source
+                self._row_source.extend((row, i, 1.0 / scale) for i in points)
+
+        def add_out(output, lo, hi, name, scale=1.0, tighten=False, points=None):
+            points = list(range(N)) if points is None else list(points)
+            add(out[INDEX[output], points], lo, hi, name, scale, tighten,
+                source=(INDEX[output], points))
+
+        if self.lifted:
+            add(lift, 0.0, 0.0, "lift")
+        band = dict(tighten=True)
+        add_out("alpha", lim.alpha_min, lim.alpha_max, "alpha", lim.alpha_max, **band)
+        add_out("beta", -lim.beta_max, lim.beta_max, "beta", lim.beta_max, **band)
+        add_out("thrust", lim.thrust_min, lim.thrust_max, "thrust", lim.thrust_max, **band)
+        add_out("phi", -lim.bank_max, lim.bank_max, "bank", lim.bank_max, **band)
+        for name in ("delta1", "delta2"):
+            add_out(name, -lim.deflection_max, lim.deflection_max, "deflection",
+                    lim.deflection_max, **band)
+        if self.yaw_model == "augmented":
+            add_out("yaw_torque", -lim.yaw_torque_max, lim.yaw_torque_max, "yaw_torque",
+                    lim.yaw_torque_max, **band)
+        add_out("vbx", self.min_forward_speed, np.inf, "forward_speed", 10.0)
+        # altitude band and terrain: positions at the grid are linear in C
+        z = ca.mtimes(mats[0], C[:, 2])
+        add(z, m.altitude_min, m.altitude_max, "altitude", 10.0, **band)
+        if m.ridges:
+            x = ca.mtimes(mats[0], C[:, 0])
+            y = ca.mtimes(mats[0], C[:, 1])
+            clear = z - m.terrain(x, y, lib=ca) - (m.altitude_min + m.clearance)
+            add(clear / 10.0, 0.0, np.inf, "terrain")
+        # targets at free ordered times
+        for i, tgt in enumerate(m.targets):
+            p_i = b.symbolic(taus[i], C[:, 0:3]).T - np.array(tgt.position)
+            if tgt.radius > 0:
+                add(ca.sumsqr(p_i) / tgt.radius ** 2, -np.inf, 1.0, "target")
+            else:
+                add(p_i / 10.0, 0.0, 0.0, "target")
+        gap = 0.02 * b.tau_end / max(nt, 1)
+        edges = ca.vertcat(0.0, taus, b.tau_end)
+        add(edges[1:] - edges[:-1], gap, np.inf, "order")
+        if m.equal_end_speeds:
+            v0 = ca.mtimes(mats[1][0:1], C[:, 0:3])
+            v1 = ca.mtimes(mats[1][-1:], C[:, 0:3])
+            add((ca.sumsqr(v0) - ca.sumsqr(v1)) / 1e3, 0.0, 0.0, "end_speeds")
+        if self.level_ends:
+            # enter and leave wings level and not rotating (velocity direction still
+            # free): without it the optimum starts and ends inside one grid interval
+            # in a steep bank it rolls out of, far beyond the yaw-torque limit there
+            for name in ("phi", "wx", "wy", "wz"):
+                add_out(name, 0.0, 0.0, "level_ends", points=[0, N - 1])
+
+        # objective: trapezoid in tau, dt = T_f / tau_end dtau
+        w1, w2, w3, w4 = self.weights
+        dtau = np.diff(tau)
+        trap = np.concatenate([[0.5 * dtau[0]], 0.5 * (dtau[:-1] + dtau[1:]), [0.5 * dtau[-1]]])
+        J = ca.mtimes(self._integrand(Y, s, out[INDEX["thrust"], :]), trap) * (Tf / b.tau_end)
+        if self.objective == "effectiveness":
+            J = J + w4 * Tf
+        energy = ca.mtimes(out[INDEX["thrust"], :], trap) * (Tf / b.tau_end)
+
+        self._names = np.array(names)
+        self._g_lb = np.concatenate(lbg)
+        self._g_ub = np.concatenate(ubg)
+        self._g_pad = np.concatenate(pads)
+        z_vars = ca.vertcat(ca.vec(C), Tf, taus, ca.vec(Ysym) if self.lifted else ca.SX(0, 1))
+        self._n_c = nb * 4
+        self._nt = nt
+        # variable bounds: clamped ends of p fixed to inlet / outlet
+        lbx = np.full(z_vars.numel(), -np.inf)
+        ubx = np.full(z_vars.numel(), np.inf)
+        for j in range(3):
+            lbx[j * nb] = ubx[j * nb] = m.inlet[j]
+            lbx[j * nb + nb - 1] = ubx[j * nb + nb - 1] = m.outlet[j]
+        lbx[self._n_c] = 1.0
+        ubx[self._n_c] = self.max_flight_time
+        lbx[self._n_c + 1:self._n_c + 1 + nt] = 0.0
+        ubx[self._n_c + 1:self._n_c + 1 + nt] = b.tau_end
+        self._lbx, self._ubx = lbx, ubx
+
+        # scaled problem: z = D zhat; objective / J0 (J0 a parameter)
+        D = ca.SX.sym("D", z_vars.numel())
+        zhat = ca.SX.sym("zhat", z_vars.numel())
+        J0 = ca.SX.sym("J0")
+        gscale = ca.SX.sym("gscale", len(names))
+        params = ca.vertcat(k, D, J0, gscale)
+        subs = ca.substitute([J / J0, ca.vertcat(*g) / gscale], [z_vars], [D * zhat])
+        self._n_params = params.numel()
+        nlp = {"x": zhat, "p": params, "f": subs[0], "g": subs[1]}
+        opts = {
+            "ipopt.print_level": 0,
+            "print_time": False,
+            "ipopt.max_iter": self.max_iter,
+            "ipopt.tol": 1e-6,
+            "ipopt.acceptable_tol": 1e-4,
+            "ipopt.acceptable_iter": 10,
+            # measured: monotone converges in half the iterations on effectiveness
+            # and fails on efficiency, where adaptive succeeds
+            "ipopt.mu_strategy": "monotone" if self.objective == "effectiveness" else "adaptive",
+            "ipopt.max_wall_time": self.max_time,
+            "ipopt.sb": "yes",
+        }
+        for key, value in self.solver_options.items():
+            opts[key if ("." in key or key in _CASADI_NLPSOL_OPTIONS) else f"ipopt.{key}"] = value
+        if self.lifted and self.derivatives == "structured":
+            opts["jac_g"], opts["hess_lag"] = self._structured_derivatives(
+                zhat, params, subs[1], trap)
+        self._nlp, self._opts = nlp, opts
+        self._solver = _ipopt("trajectory", nlp, opts)
+        self._warm_solver = None  # built on the first warm start (IPOPT options are fixed)
+        # the same scaled NLP as plain functions, for other solvers (benchmarks)
+        self._nlp_functions = ca.Function("nlp_fg", [zhat, params], [subs[0], subs[1]],
+                                          ["x", "p"], ["f", "g"])
+        self._eval = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
+                                 ["J", "energy", "out"])
+        self._lift_rows = names.count("lift")
+
+    def _integrand(self, jet, s, thrust):
+        """Eq. 7's integrand at grid points (columns of the tau-jet), per unit time."""
+        w1, w2, w3, _ = self.weights
+        snap2 = ca.sum1(jet[9:12, :] ** 2) * s ** 8
+        yawacc2 = jet[14, :] ** 2 * s ** 4
+        value = w1 * snap2 + w2 * yawacc2
+        if self.objective == "efficiency":
+            value = value + w3 * thrust / self.vehicle.kT
+        return value
+
+    def _jet_numeric(self, C, mats):
+        rows = [mats[d] @ C[:, 0:3] for d in range(1, 5)] + [
+            (mats[d] @ C[:, 3])[:, None] for d in range(3)]
+        return np.hstack(rows)  # (n, 15)
+
+    def _evaluate_grid(self, C, Tf, k, tau=None):
+        mats = self._mats if tau is None else self.basis.matrices(tau, 4)
+        jet = self._jet_numeric(C, mats)
+        F = numeric_flat_map(self.vehicle)
+        out = np.array(F.map(jet.shape[0])(jet.T, self.basis.tau_end / Tf, k))
+        return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}
+
+    def _primal(self, guess):
+        C = guess.coefficients
+        Y = self._jet_numeric(C, self._mats).T if self.lifted else np.zeros((0, 0))
+        return np.concatenate([C.ravel(order="F"), [guess.flight_time], guess.tau_targets,
+                               Y.ravel(order="F")])
+
+    def _scales(self, z0):
+        nb = self.basis.num_basis
+        D = np.ones_like(z0)
+        C = z0[:self._n_c].reshape(nb, 4, order="F")
+        for j in range(4):
+            D[j * nb:(j + 1) * nb] = max(np.max(np.abs(C[:, j])), 1.0)
+        D[self._n_c] = max(z0[self._n_c], 1.0)
+        gscale = np.ones(len(self._names))
+        if self.lifted:
+            Y = z0[self._n_c + 1 + self._nt:].reshape(JET_SIZE, -1, order="F")
+            # one scale per derivative order (x, y, z alike: a level guess has z rows
+            # of zeros), floored so that no lifted variable is blown up
+            ys = np.empty(JET_SIZE)
+            for d in range(4):
+                ys[3 * d:3 * d + 3] = max(np.max(np.abs(Y[3 * d:3 * d + 3])), 1.0)
+            ys[12:] = np.maximum(np.max(np.abs(Y[12:]), axis=1), 1.0)
+            D[self._n_c + 1 + self._nt:] = np.tile(ys, self.num_points)
+            gscale[:self._lift_rows] = np.tile(ys, self.num_points)
+        return D, gscale
+
+    def problem_data(self, k, guess, margin=None):
+        """The scaled NLP's data for one solve: x0, p, bounds, and the scales D, J0.
+
+        Returns
+        -------
+        dict
+            ``x0, p, lbx, ubx, lbg, ubg`` (IPOPT's arguments) and the scales ``D``,
+            ``J0``, ``gscale``.
+        """
+        margin = self.margin if margin is None else margin
+        z0 = guess.x if guess.x is not None else self._primal(guess)
+        D, gscale = self._scales(self._primal(guess) if guess.x is None else z0)
+        J0 = float(self._eval(z0, k)[0])
+        J0 = abs(J0) / 10.0 if np.isfinite(J0) and abs(J0) > 0 else 1.0
+        p = np.concatenate([k, D, [J0], gscale])
+        return dict(x0=z0 / D, p=p, lbx=self._lbx / D, ubx=self._ubx / D,
+                    lbg=self._g_lb + margin * self._g_pad, ubg=self._g_ub - margin * self._g_pad,
+                    D=D, J0=J0, gscale=gscale)

@@ -1,0 +1,242 @@
+"""The result of a trajectory optimization and its post-processing.
+
+Sampling the flat trajectory, checking every limit on an independent grid, and the
+forward simulation of its inputs (flyability).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .dynamics import simulate
+from .guesses import Guess
+
+
+class TrajectoryError(RuntimeError):
+    """The trajectory optimization failed (message says why)."""
+
+
+@dataclass
+class TrajectoryResult:
+    """An optimized (or failed) trajectory.
+
+    Attributes
+    ----------
+    success : bool
+    message : str
+        Solver status.
+    iterations : int
+    solve_time : float
+        Wall time of the NLP solve [s].
+    flight_time : float
+        T_f [s] (J_time).
+    J_energy : float
+        Integral of thrust over the flight [N s].
+    J_omega2 : float
+        Integral of rotor speed squared [rad^2/s].
+    objective_value : float
+        The paper's objective (eq. 7, trapezoid on the solver's grid).
+    target_times : ndarray
+        When each target is touched [s].
+    max_yaw_torque : float
+        Largest |r_z| on a fine grid [N m].
+    coefficients : ndarray (num_basis, 4)
+        Spline coefficients of x, y, z, psi (in normalized time tau).
+    """
+
+    success: bool
+    message: str
+    iterations: int
+    solve_time: float
+    flight_time: float
+    J_energy: float
+    J_omega2: float
+    objective_value: float
+    target_times: np.ndarray
+    max_yaw_torque: float
+    coefficients: np.ndarray
+    tau_targets: np.ndarray
+    design_coefficients: np.ndarray
+    objective: str
+    guess_source: str
+    maxima: dict = field(default_factory=dict)
+    limit_overshoot: float = float("nan")
+    margin: float = float("nan")
+    objective_sensitivity: dict = field(default_factory=dict)
+    _optimizer: object = field(default=None, repr=False)
+    _primal: np.ndarray = field(default=None, repr=False)
+    _lam_x: np.ndarray = field(default=None, repr=False)
+    _lam_g: np.ndarray = field(default=None, repr=False)
+
+    def sample(self, t):
+        """States, inputs and aerodynamic angles at times t [s] (SI, angles in rad).
+
+        Returns
+        -------
+        dict
+            ``position`` (n, 3), ``attitude`` (n, 3) as (psi, phi, theta),
+            ``velocity`` (n, 3), ``body_rates`` (n, 3), ``omega``, ``delta1``,
+            ``delta2``, ``yaw_torque``, ``alpha``, ``beta``, ``thrust``, ``speed`` (n,).
+        """
+        return self._optimizer.sample(self.coefficients, self.flight_time,
+                                      self.design_coefficients, t)
+
+    def as_guess(self):
+        """Return this solution as a warm start for a neighbouring problem."""
+        return Guess(self.coefficients.copy(), self.flight_time, self.tau_targets.copy(),
+                     source="warm", x=self._primal, lam_x=self._lam_x, lam_g=self._lam_g)
+
+    def check(self, num_points=1001):
+        """Worst limit violations on a grid independent of the solver's (0 = none).
+
+        Returns
+        -------
+        dict
+            Violation per limit (in the limit's units: rad, N, N m, m), and the
+            target miss distances ``target_miss`` [m].
+        """
+        return self._optimizer.check(self, num_points)
+
+    def simulate(self, num_points=201, with_yaw_torque=True):
+        """Integrate the forward model with this trajectory's inputs (flyability).
+
+        Returns
+        -------
+        dict
+            ``t``, simulated ``states`` (12, n) and the flat map's ``reference`` (12, n),
+            ``position_error`` [m] and ``attitude_error`` [rad] (max over the flight).
+        """
+        return self._optimizer.simulate(self, num_points, with_yaw_torque)
+
+
+def _iterations(stats, max_iter):
+    # IPOPT leaves iter_count unset (garbage) when it stops before iterating, e.g. on
+    # an invalid option
+    count = int(stats.get("iter_count", 0))
+    return count if 0 <= count <= max_iter else 0
+
+
+class _Results:
+    """Mixin of TrajectoryOptimizer: building, sampling, checking and simulating results."""
+
+    def _result(self, z, k, stats, elapsed, source, J0, lam_x, lam_g, lam_p):
+        nb = self.basis.num_basis
+        C = z[:self._n_c].reshape(nb, 4, order="F")
+        Tf = float(z[self._n_c])
+        taus = z[self._n_c + 1:self._n_c + 1 + self._nt]
+        J, _, _ = self._eval(z, k)
+        fine = np.linspace(0.0, self.basis.tau_end, 2001)
+        out = self._evaluate_grid(C, Tf, k, fine)
+        dt = Tf / self.basis.tau_end * (fine[1] - fine[0])
+        energy = float(np.trapezoid(out["thrust"], dx=dt))
+        omega2 = float(np.trapezoid(out["thrust"] / self.vehicle.kT, dx=dt))
+        ok = stats.get("success", False) and all(
+            np.all(np.isfinite(v)) for v in out.values())
+        maxima = {
+            "alpha": float(np.max(out["alpha"])),
+            "beta": float(np.max(np.abs(out["beta"]))),
+            "thrust": float(np.max(out["thrust"])),
+            "bank": float(np.max(np.abs(out["phi"]))),
+            "deflection": float(max(np.max(np.abs(out["delta1"])),
+                                    np.max(np.abs(out["delta2"])))),
+            "yaw_torque": float(np.max(np.abs(out["yaw_torque"]))),
+        }
+        # post-optimality: the optimal objective's sensitivity to the parameters k
+        # (the scaled NLP's lam_p, times the objective scale)
+        sens = dict(zip(("kL", "kD", "k_l", "k_m", "k_n"), (-lam_p[:5] * J0).tolist()))
+        return TrajectoryResult(
+            success=bool(ok), message=str(stats.get("return_status", "unknown")),
+            iterations=_iterations(stats, self.max_iter), solve_time=elapsed,
+            flight_time=Tf, J_energy=energy, J_omega2=omega2, objective_value=float(J),
+            target_times=taus * Tf / self.basis.tau_end,
+            max_yaw_torque=maxima["yaw_torque"], coefficients=C, tau_targets=taus,
+            design_coefficients=k, objective=self.objective, guess_source=source,
+            maxima=maxima, objective_sensitivity=sens, _optimizer=self, _primal=z,
+            _lam_x=lam_x, _lam_g=lam_g)
+
+    def sample(self, C, Tf, k, t):
+        """Flat-map evaluation of a trajectory at times t [s] (see TrajectoryResult)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if np.any(t < -1e-9) or np.any(t > Tf * (1 + 1e-9)):
+            raise ValueError(f"t must lie in [0, flight_time = {Tf:.6g}] s")
+        tau = np.clip(t * self.basis.tau_end / Tf, 0.0, self.basis.tau_end)
+        out = self._evaluate_grid(C, Tf, k, tau)
+        s = self.basis.tau_end / Tf
+        pos = self.basis.matrix(tau) @ C[:, 0:3]
+        vel = self.basis.matrix(tau, 1) @ C[:, 0:3] * s
+        return {
+            "position": pos,
+            "attitude": np.column_stack([out["psi"], out["phi"], out["theta"]]),
+            "velocity": vel,
+            "body_rates": np.column_stack([out["wx"], out["wy"], out["wz"]]),
+            "omega": out["omega"], "delta1": out["delta1"], "delta2": out["delta2"],
+            "yaw_torque": out["yaw_torque"], "alpha": out["alpha"], "beta": out["beta"],
+            "thrust": out["thrust"], "speed": out["speed"],
+        }
+
+    def check(self, result, num_points=1001):
+        """Worst violation of every limit on an independent grid (see TrajectoryResult)."""
+        m, lim = self.mission, self.mission.limits
+        t = np.linspace(0.0, result.flight_time, num_points)
+        smp = result.sample(t)
+
+        def over(values, lo, hi):
+            return float(max(np.max(lo - values, initial=0.0), np.max(values - hi, initial=0.0),
+                             0.0))
+
+        z = smp["position"][:, 2]
+        floor = m.altitude_min + (m.terrain(smp["position"][:, 0], smp["position"][:, 1])
+                                  + m.clearance if m.ridges else 0.0)
+        viol = {
+            "alpha": over(smp["alpha"], lim.alpha_min, lim.alpha_max),
+            "beta": over(smp["beta"], -lim.beta_max, lim.beta_max),
+            "thrust": over(smp["thrust"], lim.thrust_min, lim.thrust_max),
+            "bank": over(smp["attitude"][:, 1], -lim.bank_max, lim.bank_max),
+            "deflection": max(over(smp["delta1"], -lim.deflection_max, lim.deflection_max),
+                              over(smp["delta2"], -lim.deflection_max, lim.deflection_max)),
+            "altitude": max(float(np.max(floor - z, initial=0.0)),
+                            float(np.max(z - m.altitude_max, initial=0.0)), 0.0),
+        }
+        if self.yaw_model == "augmented":
+            viol["yaw_torque"] = over(smp["yaw_torque"], -lim.yaw_torque_max,
+                                      lim.yaw_torque_max)
+        ends = result.sample([0.0, result.flight_time])
+        viol["inlet"] = float(np.linalg.norm(ends["position"][0] - np.array(m.inlet)))
+        viol["outlet"] = float(np.linalg.norm(ends["position"][1] - np.array(m.outlet)))
+        if m.equal_end_speeds:
+            viol["end_speeds"] = float(abs(ends["speed"][0] - ends["speed"][1]))
+        hits = result.sample(result.target_times)["position"] if m.targets else np.zeros((0, 3))
+        miss = [max(0.0, float(np.linalg.norm(p - np.array(tg.position))) - tg.radius)
+                for p, tg in zip(hits, m.targets)]
+        viol["target_miss"] = max(miss, default=0.0)
+        return viol
+
+    def simulate(self, result, num_points=201, with_yaw_torque=True):
+        """Forward simulation of a result's inputs (see TrajectoryResult.simulate)."""
+        Tf = result.flight_time
+
+        def state(t):
+            smp = result.sample(np.clip(np.atleast_1d(t), 0.0, Tf))
+            return np.column_stack([smp["position"], smp["attitude"], smp["velocity"],
+                                    smp["body_rates"]]).T
+
+        def u_of_t(t):
+            smp = result.sample([min(max(t, 0.0), Tf)])
+            return np.array([smp["omega"][0], smp["delta1"][0], smp["delta2"][0]])
+
+        def rz_of_t(t):
+            return result.sample([min(max(t, 0.0), Tf)])["yaw_torque"][0]
+
+        t_eval = np.linspace(0.0, Tf, num_points)
+        reference = state(t_eval)
+        sol = simulate(reference[:, 0], u_of_t, (0.0, Tf), result.design_coefficients,
+                       self.vehicle, rz_of_t if with_yaw_torque else None, t_eval)
+        states = sol.y
+        n = states.shape[1]
+        pos_err = float(np.max(np.linalg.norm(states[:3] - reference[:3, :n], axis=0)))
+        att = states[3:6] - reference[3:6, :n]
+        att_err = float(np.max(np.abs(np.angle(np.exp(1j * att)))))
+        return {"t": sol.t, "states": states, "reference": reference,
+                "position_error": pos_err if sol.success else np.inf,
+                "attitude_error": att_err if sol.success else np.inf,
+                "integrator_success": bool(sol.success)}

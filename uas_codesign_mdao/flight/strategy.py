@@ -1,0 +1,170 @@
+"""How one trajectory is solved: cold and warm starts, fallbacks, margin refinement.
+
+Part of :class:`~uas_codesign_mdao.flight.trajectory.TrajectoryOptimizer`.
+"""
+
+import dataclasses
+import time
+
+import numpy as np
+
+from .dynamics import coefficient_vector
+from .guesses import Guess
+from .nlp import _ipopt
+from .result import TrajectoryResult
+
+
+class _SolveStrategy:
+    """Mixin of TrajectoryOptimizer: the solve strategy around IPOPT."""
+
+    def solve(self, coefficients, initial_guess=None):
+        """Optimize the trajectory for one set of design coefficients.
+
+        Parameters
+        ----------
+        coefficients : mapping or sequence
+            kL, kD [kg/m]; k_l, k_m, k_n [kg].
+        initial_guess : Guess or TrajectoryResult, optional
+            Warm start (default: the checked Fourier guess).
+
+        Returns
+        -------
+        TrajectoryResult
+            ``success`` is False when IPOPT did not converge; nothing is raised.
+        """
+        k = coefficient_vector(coefficients)
+        if isinstance(initial_guess, TrajectoryResult):
+            initial_guess = initial_guess.as_guess()
+        if initial_guess is not None:
+            return self._solve_from(k, initial_guess, 0.0, 0)
+        cached = self.cached_cold_solve(k)
+        if cached is not None:
+            return cached
+        if self.warmup:
+            result = self._warmed_up(k, 0.0, 0, "effectiveness optimum")
+        else:
+            result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
+        if not result.success and self.fallback:
+            result = self._fall_back(k, result)
+        self._cold_cache = (k.tobytes(), result)
+        return result
+
+    def _fall_back(self, k, failed):
+        """Second chances after a failed cold start; the first success, else the failure.
+
+        Measured on designs of the co-design's DoE and infill: an effectiveness solve
+        that wandered for 435 iterations from the Fourier guess converged in 30 from
+        the same guess flown 25 % slower; an efficiency solve that failed in 500
+        converged in 83 from the effectiveness optimum.
+        """
+        elapsed, iterations = failed.solve_time, failed.iterations
+        base = self.initial_guess(k)
+        slower = dataclasses.replace(base, flight_time=1.25 * base.flight_time,
+                                     source=f"{base.source}, 1.25 x flight time, after a "
+                                            "failed cold start")
+        retry = self._solve_from(k, slower, elapsed, iterations)
+        if retry.success:
+            return retry
+        elapsed, iterations = retry.solve_time, retry.iterations
+        if self.objective == "efficiency" and not self.warmup:
+            retry = self._warmed_up(k, elapsed, iterations,
+                                    "effectiveness optimum, after a failed cold start")
+            if retry.success:
+                return retry
+            elapsed, iterations = retry.solve_time, retry.iterations
+        failed.solve_time, failed.iterations = elapsed, iterations
+        failed.message = f"{failed.message} (and from every fallback start)"
+        return failed
+
+    def cached_cold_solve(self, k):
+        """The last cold solve's result if it was for exactly these coefficients.
+
+        A cold solve is deterministic, so asking again (the efficiency warm-up after
+        the effectiveness component of the same design) costs nothing.
+        """
+        cache = getattr(self, "_cold_cache", None)
+        key = coefficient_vector(k).tobytes()
+        return cache[1] if cache is not None and cache[0] == key else None
+
+    def _warmed_up(self, k, elapsed, iterations, source):
+        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
+
+        fast = get_optimizer(self.mission, "effectiveness", **self._shared_options)
+        first = fast.cached_cold_solve(k)
+        if first is None:
+            first = fast.solve(k)
+            # the warm-up is part of this solve's cost
+            elapsed, iterations = elapsed + first.solve_time, iterations + first.iterations
+        guess = (Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
+                 if first.success else self.initial_guess(k))
+        return self._solve_from(k, guess, elapsed, iterations)
+
+    def _solve_from(self, k, guess, elapsed, iterations):
+        source = guess.source
+        margin = self.margin
+        # Limits are imposed on the grid; where the optimum overshoots between grid
+        # points (checked on an independent fine grid), tighten the margin and
+        # re-solve from the solution (a few warm iterations).
+        for attempt in range(self.max_refinements + 1):
+            result = self._solve_once(k, guess, margin)
+            elapsed += result.solve_time
+            iterations += result.iterations
+            if not result.success:
+                break
+            overshoot = self.relative_violation(result.check(self.check_points))
+            result.limit_overshoot = overshoot
+            if overshoot <= self.limit_tolerance:
+                break
+            if attempt == self.max_refinements:
+                result.success = False
+                result.message = (f"limits exceeded between grid points by {overshoot:.2%} of "
+                                  f"their range after {attempt} margin refinements")
+                break
+            margin = min(margin + 1.5 * overshoot, 0.2)
+            guess = result.as_guess()
+        result.solve_time = elapsed
+        result.iterations = iterations
+        result.margin = margin
+        result.guess_source = source
+        return result
+
+    def relative_violation(self, violations):
+        """Largest limit violation as a fraction of its limit's range."""
+        lim, m = self.mission.limits, self.mission
+        ranges = {
+            "alpha": lim.alpha_max - lim.alpha_min, "beta": 2 * lim.beta_max,
+            "thrust": lim.thrust_max - lim.thrust_min, "bank": 2 * lim.bank_max,
+            "deflection": 2 * lim.deflection_max, "yaw_torque": 2 * lim.yaw_torque_max,
+            "altitude": m.altitude_max - m.altitude_min,
+        }
+        return max(violations.get(name, 0.0) / span for name, span in ranges.items())
+
+    def _warm(self):
+        if self._warm_solver is None:
+            opts = dict(self._opts)
+            opts.update({"ipopt.warm_start_init_point": "yes",
+                         "ipopt.warm_start_bound_push": 1e-6,
+                         "ipopt.warm_start_mult_bound_push": 1e-6,
+                         "ipopt.mu_init": 1e-5})
+            self._warm_solver = _ipopt("trajectory_warm", self._nlp, opts)
+        return self._warm_solver
+
+    def _solve_once(self, k, guess, margin):
+        data = self.problem_data(k, guess, margin)
+        D, J0, gscale = data.pop("D"), data.pop("J0"), data.pop("gscale")
+        args = data
+        solver = self._solver
+        if guess.lam_g is not None and guess.lam_x is not None:
+            # multipliers are kept unscaled and mapped into this solve's scaling; a
+            # warm start with them needs IPOPT's warm-start options (its own solver)
+            args.update(lam_x0=guess.lam_x * D / J0, lam_g0=guess.lam_g * gscale / J0)
+            solver = self._warm()
+        t0 = time.perf_counter()
+        sol = solver(**args)
+        elapsed = time.perf_counter() - t0
+        stats = solver.stats()
+        z = np.array(sol["x"]).ravel() * D
+        return self._result(z, k, stats, elapsed, guess.source, J0,
+                            np.array(sol["lam_x"]).ravel() * J0 / D,
+                            np.array(sol["lam_g"]).ravel() * J0 / gscale,
+                            np.array(sol["lam_p"]).ravel())
