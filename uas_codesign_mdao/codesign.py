@@ -51,22 +51,31 @@ def _stability(model):
     model.add_constraint("Cn_beta", lower=STABILITY_MARGIN, units="1/rad")
 
 
+def trajectory_settings(objective, trajectory_options=None):
+    """The co-design's TrajectoryOptimizer options for one objective.
+
+    ``trajectory_options`` (the user's) win over the co-design's own defaults.
+    """
+    options = dict(trajectory_options or {})
+    # a normal solve takes 30-85 iterations (0.3-3 s); a start that wanders is cut
+    # at 200 and the fallback starts take over (TrajectoryOptimizer's fallback).
+    # An iteration cap, not a wall-time one, keeps runs deterministic on any
+    # machine; the time cap is only a safety net
+    options.setdefault("max_iter", 200)
+    options.setdefault("max_time", 60.0)
+    if objective == "efficiency":
+        # measured on the co-design DoE: 68-85 iterations from the effectiveness
+        # optimum on every design, against 42-500 (and failures) from the guess
+        options.setdefault("warmup", "effectiveness")
+    return options
+
+
 def _trajectories(model, mission, trajectory_options):
     par = model.add_subsystem("trajectories", om.ParallelGroup(),
                               promotes_inputs=["kL", "kD", "k_l", "k_m", "k_n"])
     # effectiveness first: the efficiency solve then starts from its optimum (cached)
     for objective in ("effectiveness", "efficiency"):
-        options = dict(trajectory_options or {})
-        # a normal solve takes 30-85 iterations (0.3-3 s); a start that wanders is cut
-        # at 200 and the fallback starts take over (TrajectoryOptimizer's fallback).
-        # An iteration cap, not a wall-time one, keeps runs deterministic on any
-        # machine; the time cap is only a safety net
-        options.setdefault("max_iter", 200)
-        options.setdefault("max_time", 60.0)
-        if objective == "efficiency":
-            # measured on the co-design DoE: 68-85 iterations from the effectiveness
-            # optimum on every design, against 42-500 (and failures) from the guess
-            options.setdefault("warmup", "effectiveness")
+        options = trajectory_settings(objective, trajectory_options)
         par.add_subsystem(objective, TrajectoryComp(
             objective=objective, mission=mission, trajectory_options=options),
             promotes_inputs=["kL", "kD", "k_l", "k_m", "k_n"])
