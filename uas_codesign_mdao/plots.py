@@ -2,8 +2,11 @@
 
 * :func:`pareto_plot`: the evaluated designs (DoE, infill, validation), the predicted
   and validated fronts and the default design (paper Fig. 4);
-* :func:`trajectory_plot`: top and side views of optimized trajectories with the
-  targets (paper Fig. 5);
+* :func:`trajectory_plot`: plan and altitude views of optimized trajectories with the
+  targets (paper Fig. 5) and, given the mission, target radii and altitudes, terrain
+  ridges and the altitude band;
+* :func:`trajectory_history_plot`: time histories of speed, alpha, beta, bank, thrust,
+  r_z and both elevon deflections next to their limits;
 * :func:`planform_plot`: planforms with their elevons;
 * :func:`hypervolume_plot`: hypervolume per iteration.
 """
@@ -13,6 +16,7 @@ import matplotlib
 matplotlib.use("Agg")  # files only; never a window
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from .aero.geometry import planform_outline  # noqa: E402
 
@@ -71,41 +75,216 @@ def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=N
     plt.close(fig)
 
 
-def trajectory_plot(path, trajectories, targets, inlet, outlet, title="trajectories"):
-    """Top (x-y) and side (distance-altitude) views of trajectories.
+def _terrain_extent(points, pad=0.15):
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    span = np.maximum(hi - lo, 10.0)
+    return lo - pad * span, hi + pad * span
+
+
+def trajectory_plot(path, trajectories, targets, inlet, outlet, title="trajectories",
+                    mission=None, num_points=400):
+    """Plan (x-y) and altitude views of trajectories.
 
     Parameters
     ----------
     trajectories : dict of label -> TrajectoryResult
     targets : ndarray (n, 3)
+        Target positions (ignored when ``mission`` is given: its targets are drawn).
     inlet, outlet : sequence of 3 floats
+    mission : Mission, optional
+        Adds what an engineer checks a path against: the terrain ridges (shaded
+        elevation and ridge lines), each target's radius (circle) and altitude, the
+        altitude band and, along each path, the floor it must stay above (ground
+        clearance plus terrain plus terrain clearance).
+    num_points : int
+        Samples per trajectory.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The (closed) figure, for inspection. Lines carry a ``gid``: ``'altitude_min'``,
+        ``'altitude_max'``, ``'terrain_floor'``, ``'path'``; target circles
+        ``'target_radius'``.
     """
-    fig, (top, side) = plt.subplots(1, 2, figsize=(12, 5))
-    for label, result in trajectories.items():
-        t = np.linspace(0.0, result.flight_time, 400)
-        p = result.sample(t)["position"]
-        top.plot(p[:, 0], p[:, 1], lw=1.4, label=label)
-        side.plot(t, p[:, 2], lw=1.4, label=label)
+    fig, (top, side) = plt.subplots(1, 2, figsize=(13, 5.2))
+    if mission is not None:
+        radii = [t.radius for t in mission.targets]
+        targets = [t.position for t in mission.targets]
     targets = np.asarray(targets, dtype=float).reshape(-1, 3)
+    radii = np.zeros(len(targets)) if mission is None else np.asarray(radii, dtype=float)
+    samples = {}
+    for label, result in trajectories.items():
+        t = np.linspace(0.0, result.flight_time, num_points)
+        samples[label] = (t, result.sample(t)["position"])
+    if mission is not None and mission.ridges:
+        pts = np.vstack([targets[:, :2], np.asarray([inlet[:2], outlet[:2]], float)]
+                        + [p[:, :2] for _, p in samples.values()])
+        lo, hi = _terrain_extent(pts)
+        X, Y = np.meshgrid(np.linspace(lo[0], hi[0], 160), np.linspace(lo[1], hi[1], 160))
+        Z = mission.terrain(X, Y)
+        if np.max(Z) > 0:
+            levels = MaxNLocator(8).tick_values(0.0, np.max(Z))
+            shade = top.contourf(X, Y, Z, levels=levels[levels > 0],
+                                 cmap="Greys", alpha=0.45, extend="neither")
+            fig.colorbar(shade, ax=top, label="terrain elevation [m]", shrink=0.8)
+        for i, ridge in enumerate(mission.ridges):
+            (ax_, ay), (bx, by) = ridge.start, ridge.end
+            top.plot([ax_, bx], [ay, by], "--", color="0.3", lw=1.0,
+                     label="ridge crest" if i == 0 else None)
+            top.annotate(f"ridge {ridge.height:g} m, width {ridge.width:g} m",
+                         ((ax_ + bx) / 2, (ay + by) / 2), fontsize=7, color="0.25",
+                         textcoords="offset points", xytext=(4, -10))
+    for label, (t, p) in samples.items():
+        line, = top.plot(p[:, 0], p[:, 1], lw=1.4, label=label, gid="path")
+        side.plot(t, p[:, 2], lw=1.4, color=line.get_color(), label=label, gid="path")
+        if mission is not None and mission.ridges:
+            floor = (mission.altitude_min + mission.clearance
+                     + mission.terrain(p[:, 0], p[:, 1]))
+            side.plot(t, floor, ":", color=line.get_color(), lw=1.2, gid="terrain_floor",
+                      label=f"{label}: floor below path (terrain + clearance)")
+        result = trajectories[label]
+        tt = np.asarray(result.target_times, dtype=float).ravel()
+        if len(tt) == len(targets) and len(tt):
+            side.errorbar(tt, targets[:, 2], yerr=radii, fmt="X", ms=8, color="k",
+                          capsize=3, zorder=5)
     top.scatter(targets[:, 0], targets[:, 1], marker="X", s=90, color="k", zorder=5,
                 label="targets")
-    for i, tgt in enumerate(targets):
-        top.annotate(str(i + 1), tgt[:2], textcoords="offset points", xytext=(6, 4))
+    for i, (tgt, r) in enumerate(zip(targets, radii)):
+        if r > 0:
+            top.add_patch(plt.Circle(tgt[:2], r, fill=False, ls="--", color="k", lw=0.9,
+                                     gid="target_radius"))
+        text = f"{i + 1}: z {tgt[2]:g} m" + (f", r {r:g} m" if r > 0 else "")
+        top.annotate(text, tgt[:2], textcoords="offset points", xytext=(6, 4), fontsize=8)
     top.scatter([inlet[0], outlet[0]], [inlet[1], outlet[1]], marker="^", s=70,
                 color="tab:red", zorder=5, label="inlet / outlet")
+    for name, point in (("inlet", inlet), ("outlet", outlet)):
+        top.annotate(f"{name}: z {point[2]:g} m", point[:2], textcoords="offset points",
+                     xytext=(6, -12), fontsize=8, color="tab:red")
+    if mission is not None:
+        side.axhline(mission.altitude_min, color="tab:red", ls="--", lw=1.0,
+                     gid="altitude_min", label=f"altitude band [{mission.altitude_min:g}, "
+                                               f"{mission.altitude_max:g}] m")
+        side.axhline(mission.altitude_max, color="tab:red", ls="--", lw=1.0,
+                     gid="altitude_max")
+        zs = np.concatenate([targets[:, 2], [inlet[2], outlet[2], mission.altitude_min]]
+                            + [p[:, 2] for _, p in samples.values()])
+        span = max(np.ptp(zs), 5.0)
+        if mission.altitude_max <= zs.max() + span:
+            side.set_ylim(min(0.0, zs.min()), mission.altitude_max + 0.05 * span)
+        else:  # a ceiling far above the flight would flatten the plot: say where it is
+            side.set_ylim(min(0.0, zs.min()), zs.max() + 0.5 * span)
+            side.annotate(f"ceiling {mission.altitude_max:g} m (off scale)", (0.01, 0.97),
+                          xycoords="axes fraction", va="top", fontsize=8, color="tab:red")
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
-    top.set_title(f"{title}: top view")
+    top.set_title(f"{title}: plan view")
     side.set_xlabel("t [s]")
     side.set_ylabel("altitude z [m]")
-    side.set_title(f"{title}: altitude")
+    side.set_title(f"{title}: altitude (targets at their times, bars: radius)")
     for ax in (top, side):
         ax.grid(alpha=0.3)
     top.legend(fontsize=8)
+    side.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+    return fig
+
+
+#: time-history panels: sample() key, label, unit, to-plot factor, limits(Limits) -> values
+_HISTORY_PANELS = (
+    ("speed", "speed |v|", "m/s", 1.0, lambda lim: ()),
+    ("alpha", "angle of attack alpha", "deg", np.degrees(1.0),
+     lambda lim: (lim.alpha_min, lim.alpha_max)),
+    ("beta", "sideslip beta", "deg", np.degrees(1.0),
+     lambda lim: (-lim.beta_max, lim.beta_max)),
+    ("bank", "bank phi", "deg", np.degrees(1.0),
+     lambda lim: (-lim.bank_max, lim.bank_max)),
+    ("thrust", "thrust", "N", 1.0, lambda lim: (lim.thrust_min, lim.thrust_max)),
+    ("yaw_torque", "virtual yaw torque r_z", "N m", 1.0,
+     lambda lim: (-lim.yaw_torque_max, lim.yaw_torque_max)),
+    ("delta1", "elevon 1 deflection", "deg", np.degrees(1.0),
+     lambda lim: (-lim.deflection_max, lim.deflection_max)),
+    ("delta2", "elevon 2 deflection", "deg", np.degrees(1.0),
+     lambda lim: (-lim.deflection_max, lim.deflection_max)),
+)
+
+
+def history_limits(limits):
+    """The limit lines of :func:`trajectory_history_plot`, per panel, in plotted units.
+
+    Parameters
+    ----------
+    limits : Limits
+        ``mission.limits`` (SI, rad).
+
+    Returns
+    -------
+    dict of panel key -> tuple of float
+        (lower, upper) in deg, N or N m; empty for speed (no limit).
+    """
+    return {key: tuple(float(v * factor) for v in bounds(limits))
+            for key, _, _, factor, bounds in _HISTORY_PANELS}
+
+
+def trajectory_history_plot(path, trajectories, limits, title="time histories",
+                            num_points=400):
+    """Time histories of speed, alpha, beta, bank, thrust, r_z and both elevons.
+
+    Each panel carries its limit from ``limits`` as red dashed lines (angles in deg)
+    and dotted vertical lines at the target times.
+
+    Parameters
+    ----------
+    path : str or path
+    trajectories : dict of label -> TrajectoryResult
+    limits : Limits
+        ``mission.limits``.
+    num_points : int
+        Samples per trajectory.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The (closed) figure; ``fig.axes[:8]`` in the order speed, alpha, beta, bank,
+        thrust, r_z, delta1, delta2; limit lines have ``gid='limit'``, target times
+        ``gid='target_time'``.
+    """
+    fig, axes = plt.subplots(4, 2, figsize=(12, 10), sharex=True)
+    axes = axes.ravel()
+    bounds = history_limits(limits)
+    peaks = {}
+    for label, result in trajectories.items():
+        t = np.linspace(0.0, result.flight_time, num_points)
+        smp = result.sample(t)
+        smp = dict(smp, bank=smp["attitude"][:, 1])
+        for ax, (key, _, _, factor, _) in zip(axes, _HISTORY_PANELS):
+            ax.plot(t, smp[key] * factor, lw=1.3, label=label, gid="history")
+            peaks.setdefault(key, []).append(np.max(np.abs(smp[key] * factor)))
+        for ax in axes:
+            for tt in np.asarray(result.target_times, dtype=float).ravel():
+                ax.axvline(tt, color="0.6", ls=":", lw=0.8, gid="target_time")
+    for ax, (key, name, unit, _, _) in zip(axes, _HISTORY_PANELS):
+        for i, value in enumerate(bounds[key]):
+            ax.axhline(value, color="tab:red", ls="--", lw=1.0, gid="limit",
+                       label="limit" if i == 0 else None)
+        ax.set_ylabel(f"[{unit}]")
+        # the peak in the title: a curve far inside its limits reads as flat at zero
+        peak = " / ".join(f"{v:.3g}" for v in peaks.get(key, []))
+        ax.set_title(f"{name}: peak |.| {peak} {unit}" + ("" if bounds[key] else
+                                                          " (no limit)"), fontsize=9)
+        ax.grid(alpha=0.3)
+    for ax in axes[-2:]:
+        ax.set_xlabel("t [s] (dotted: target times)")
+    axes[0].legend(fontsize=8)
+    axes[1].legend(fontsize=8)
+    fig.suptitle(title)
+    # fixed margins: tight_layout of eight panels costs more than the drawing
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.06, top=0.93, hspace=0.3, wspace=0.18)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return fig
 
 
 def planform_plot(path, designs):
