@@ -8,7 +8,7 @@ report      rebuild summary, Table I and figures of a run from its records
 designs     analyse the paper's four named designs and print a table (optionally
             side by side with real AVL)
 aero        analyse one design: aerodynamics, stability and flat-model coefficients
-trajectory  optimize one design's two trajectories and plot them
+trajectory  optimize one design's trajectories, write them (CSV, JSON) and plot them
 sequential  the paper's Fig. 1 baseline: airframe for maximum L/D, then trajectories
 xdsm        write the XDSM diagrams of both architectures
 """
@@ -231,34 +231,142 @@ def cmd_report(args):
     return 0
 
 
+#: ``trajectory`` solver flags: TrajectoryOptimizer option -> (type, lower, upper, what)
+_TRAJECTORY_FLAGS = {
+    "num_points": (int, 11, 2001, "grid points of the limits and the objective"),
+    "degree": (int, 4, 8, "B-spline degree (snap continuous; the range the basis is "
+                          "tested on)"),
+    "num_breakpoints": (int, 2, 50, "B-spline breakpoints"),
+    "max_iter": (int, 1, 100000, "IPOPT iterations per solve"),
+    "max_time": (float, 1e-3, 3600.0, "wall-time cap of one solve [s]"),
+}
+
+
+def _optimizer_defaults():
+    import inspect
+
+    from .flight import TrajectoryOptimizer
+
+    params = inspect.signature(TrajectoryOptimizer.__init__).parameters
+    return {name: p.default for name, p in params.items() if name not in ("self",)}
+
+
+def _check_trajectory_args(args):
+    """Every ``trajectory`` flag checked before any work: one line naming flag and range."""
+    for name, (low, high) in DESIGN_BOUNDS.items():
+        value = getattr(args, name)
+        if not (np.isfinite(value) and low <= value <= high):
+            raise ValueError(f"--{name.replace('_', '-')} must lie in [{low}, {high}]; "
+                             f"got {value:g}")
+    for name, (kind, low, high, _) in _TRAJECTORY_FLAGS.items():
+        value = getattr(args, name)
+        if value is None:
+            continue
+        if not (np.isfinite(value) and low <= value <= high):
+            raise ValueError(f"--{name.replace('_', '-')} must be "
+                             f"{'an integer' if kind is int else 'a number'} in "
+                             f"[{low:g}, {high:g}]; got {value:g}")
+    if not 2 <= args.num_samples <= 100001:
+        raise ValueError(f"--num-samples must be an integer in [2, 100001]; "
+                         f"got {args.num_samples}")
+
+
+def _trajectory_settings(objective, args):
+    """TrajectoryOptimizer options of one objective: the co-design's, where no flag is set."""
+    from .codesign import trajectory_settings
+
+    flags = {name: getattr(args, name) for name in _TRAJECTORY_FLAGS
+             if getattr(args, name) is not None}
+    return trajectory_settings(objective, flags)
+
+
+def _flat_coefficients(design, coefficient_model, calibration):
+    """kL, kD, k_l, k_m, k_n and the stability derivatives from the co-design's aero chain."""
+    import openmdao.api as om
+    from openmdao.utils.mpi import MPI
+
+    from .codesign import set_design
+    from .components import AeroGroup
+
+    prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
+    prob.model.add_subsystem("aero", AeroGroup(coefficient_model=coefficient_model,
+                                               calibration=calibration), promotes=["*"])
+    prob.setup()
+    set_design(prob, design)
+    prob.run_model()
+    units = {"kL": "kg/m", "kD": "kg/m", "k_l": "kg", "k_m": "kg", "k_n": "kg"}
+    k = {name: float(prob.get_val(name, units=u)[0]) for name, u in units.items()}
+    stability = {name: float(prob.get_val(name, units="1/rad")[0])
+                 for name in ("Cm_alpha", "Cn_beta")}
+    return k, stability
+
+
 def cmd_trajectory(args):
-    """Optimize one design's efficiency and effectiveness trajectories and plot them."""
+    """Optimize one design's trajectories, write them as CSV and JSON, and plot them.
+
+    The co-design's own trajectory settings unless a flag says otherwise. Per objective,
+    in --out: trajectory_OBJECTIVE.csv and .json (the trajectory sampled uniformly: time,
+    position, attitude, velocity, body rates, speed, alpha, beta, thrust, rotor speed,
+    elevon deflections, yaw torque r_z; the JSON adds the solver's verdict, objective
+    values, coefficients, target times, mission and settings), trajectory_OBJECTIVE.png
+    (plan and altitude views with targets, radii, terrain and the altitude band) and
+    trajectory_OBJECTIVE_history.png (time histories next to their limits). Exit status 1
+    when a solve failed (its files are still written, marked success false).
+    """
     import pathlib
 
     from . import plots
-    from .codesign import evaluate_design
-    from .flight.mission import load_mission
+    from .flight import get_optimizer, load_mission
+    from .trajectory_io import write_trajectory
 
-    design = {k: getattr(args, k) for k in DESIGN_BOUNDS}
-    res = evaluate_design(design, mission=args.mission, coefficient_model=args.coefficient_model,
-                          calibration=args.calibration)
-    if not res["success"]:
-        print(f"uas-codesign trajectory: {res['message']}", file=sys.stderr)
-        return 1
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    _check_trajectory_args(args)
     mission = load_mission(args.mission)
-    for objective in ("efficiency", "effectiveness"):
-        r = res[f"{objective}_result"]
-        print(f"{objective:>13}: T_f {r.flight_time:.3f} s, energy {r.J_energy:.2f} N s, "
-              f"{r.iterations} iterations, {r.solve_time:.2f} s; max bank "
-              f"{np.degrees(r.maxima['bank']):.1f} deg, max alpha "
-              f"{np.degrees(r.maxima['alpha']):.1f} deg")
-        plots.trajectory_plot(out / f"trajectory_{objective}.png", {objective: r},
-                              [t.position for t in mission.targets], mission.inlet,
-                              mission.outlet, title=objective)
-    print(f"plots written to {out}")
-    return 0
+    out = pathlib.Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})"
+                         ) from None
+    design = {name: getattr(args, name) for name in DESIGN_BOUNDS}
+    k, stability = _flat_coefficients(design, args.coefficient_model, args.calibration)
+    if not (stability["Cm_alpha"] < 0 and stability["Cn_beta"] > 0):
+        print(f"uas-codesign trajectory: note: this design is not statically stable "
+              f"(Cm_alpha {stability['Cm_alpha']:+.4f}, Cn_beta {stability['Cn_beta']:+.5f} "
+              "per rad); the co-design counts it infeasible", file=sys.stderr)
+    # effectiveness first: the efficiency warm-up then reuses its cached optimum
+    objectives = (("effectiveness", "efficiency") if args.objective == "both"
+                  else (args.objective,))
+    defaults = _optimizer_defaults()
+    failed = 0
+    for objective in objectives:
+        options = _trajectory_settings(objective, args)
+        result = get_optimizer(mission, objective, **options).solve(k)
+        settings = {name: options.get(name, default) for name, default in defaults.items()
+                    if name not in ("mission", "objective")}
+        settings["num_basis"] = settings["num_breakpoints"] - 1 + settings["degree"]
+        extra = {"design": design, "coefficient_model": args.coefficient_model,
+                 "calibration": args.calibration, "stability": stability}
+        stem = out / f"trajectory_{objective}"
+        write_trajectory(result, stem, mission, args.num_samples, settings, extra)
+        verdict = "" if result.success else f" FAILED ({result.message})"
+        print(f"{objective:>13}:{verdict} T_f {result.flight_time:.3f} s, energy "
+              f"{result.J_energy:.2f} N s, {result.iterations} iterations, "
+              f"{result.solve_time:.2f} s; max bank {np.degrees(result.maxima['bank']):.1f} "
+              f"deg, max alpha {np.degrees(result.maxima['alpha']):.1f} deg")
+        if not result.success:
+            failed += 1
+            print(f"uas-codesign trajectory: {objective} trajectory did not converge "
+                  f"({result.message}, {result.iterations} iterations)", file=sys.stderr)
+        if not args.no_figures:
+            label = objective if result.success else f"{objective} (NOT converged)"
+            plots.trajectory_plot(stem.with_suffix(".png"), {label: result},
+                                  [t.position for t in mission.targets], mission.inlet,
+                                  mission.outlet, title=label, mission=mission)
+            plots.trajectory_history_plot(out / f"trajectory_{objective}_history.png",
+                                          {label: result}, mission.limits, title=label)
+    figures = "" if args.no_figures else ", trajectory_*.png, trajectory_*_history.png"
+    print(f"written to {out}: trajectory_*.csv, trajectory_*.json{figures}")
+    return 1 if failed else 0
 
 
 def cmd_sequential(args):
@@ -300,6 +408,41 @@ def cmd_xdsm(args):
     for path in write_diagrams(args.out, pdf=not args.no_pdf, note=note):
         print(path)
     return 0
+
+
+def _trajectory_args(p):
+    """The ``trajectory`` command's solver and output flags."""
+    from .codesign import trajectory_settings
+
+    defaults = {**_optimizer_defaults(), **trajectory_settings("effectiveness")}
+
+    def bounds(name):
+        kind, low, high, what = _TRAJECTORY_FLAGS[name]
+        return f"{what}, in [{low:g}, {high:g}]"
+
+    p.add_argument("--objective", choices=("both", "efficiency", "effectiveness"),
+                   default="both",
+                   help="which optimum: efficiency (min energy), effectiveness (min time) or "
+                        "both (default)")
+    p.add_argument("--num-points", type=int, default=None,
+                   help=f"{bounds('num_points')} (default {defaults['num_points']})")
+    p.add_argument("--num-breakpoints", type=int, default=None,
+                   help=f"{bounds('num_breakpoints')} (default {defaults['num_breakpoints']});"
+                        " the basis has num_breakpoints - 1 + degree functions per flat "
+                        f"output (default {defaults['num_breakpoints'] - 1 + defaults['degree']})")
+    p.add_argument("--degree", type=int, default=None,
+                   help=f"{bounds('degree')} (default {defaults['degree']})")
+    p.add_argument("--max-iter", type=int, default=None,
+                   help=f"{bounds('max_iter')} (default {defaults['max_iter']}, the "
+                        "co-design's; then the fallback starts take over)")
+    p.add_argument("--max-time", type=float, default=None,
+                   help=f"{bounds('max_time')} (default {defaults['max_time']:g})")
+    p.add_argument("--num-samples", type=int, default=201,
+                   help="rows of the CSV and JSON, uniform in time over the flight, both "
+                        "ends included, in [2, 100001] (default 201)")
+    p.add_argument("--no-figures", action="store_true", help="only the CSV and JSON files")
+    p.add_argument("--out", default=".",
+                   help="folder for the files and figures (default: here)")
 
 
 def build_parser():
@@ -385,11 +528,11 @@ def build_parser():
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.set_defaults(func=cmd_report)
 
-    p = sub.add_parser("trajectory", help="optimize and plot one design's trajectories",
-                       description=cmd_trajectory.__doc__)
+    p = sub.add_parser("trajectory", help="optimize, write (CSV, JSON) and plot one design's "
+                                          "trajectories", description=cmd_trajectory.__doc__)
     _design_args(p)
     model_args(p)
-    p.add_argument("--out", default=".", help="folder for the plots (default: here)")
+    _trajectory_args(p)
     p.set_defaults(func=cmd_trajectory)
 
     p = sub.add_parser("sequential", help="the sequential baseline (paper Fig. 1)",
