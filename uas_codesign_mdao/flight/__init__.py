@@ -14,6 +14,15 @@ from .dynamics import (
 )
 from .flatness import FLAT_OUTPUTS, YAW_MODELS, flat_map
 from .mission import Limits, Mission, MissionError, Ridge, Target, load_mission
+from .precheck import (
+    Envelope,
+    Finding,
+    InfeasibleMissionError,
+    precheck,
+    raise_if_infeasible,
+    steady_envelope,
+    suite_missions,
+)
 from .trajectory import (
     OBJECTIVES,
     PAPER_WEIGHTS,
@@ -25,6 +34,8 @@ from .trajectory import (
 )
 
 __all__ = [
+    "Envelope", "Finding", "InfeasibleMissionError", "precheck", "raise_if_infeasible",
+    "steady_envelope", "suite_missions",
     "BSplineBasis", "COEFFICIENT_NAMES", "FLAT_OUTPUTS", "Guess", "Limits", "Mission",
     "MissionError", "OBJECTIVES", "PAPER_WEIGHTS", "Ridge", "Target", "TrajectoryOptimizer",
     "TrajectoryResult", "Vehicle", "YAW_MODELS", "casadi_dynamics", "coefficient_vector",

@@ -1,19 +1,78 @@
 """Mission suite and feasibility pre-check.
 
-Pure numpy; nothing here imports OpenMDAO.
+Pure numpy/SciPy; nothing here imports OpenMDAO.
 
 :func:`suite_missions` lists the mission suite (``missions/suite/*.yaml`` and the
 packaged survey), missions of different character for benchmarks and tests.
+
+:func:`precheck` names, before any solve, what a mission asks that the aircraft or the
+trajectory optimization cannot do, each as one line with numbers; :func:`raise_if_infeasible`
+turns those findings into one :class:`InfeasibleMissionError`. Findings come in two
+severities:
+
+``'impossible'`` (always reported)
+    certain: no trajectory of the flight model meets the request, or the trajectory
+    NLP's own constraints contradict it. A waypoint outside the altitude band or under
+    the terrain and its clearance (a :class:`Mission` built without validation); the
+    inlet or outlet inside the grid's altitude margin (they are grid points 0 and
+    N - 1 and their positions are fixed); a path too long, or a climb too high, for
+    ``max_flight_time`` (energy bound below).
+``'hard'`` (reported with ``hard=True``)
+    beyond the aircraft's *steady* flight envelope or the solver's resolution, so the
+    solve is likely to fail, but not impossible: the aircraft may loop, spiral or
+    trade speed for height, which the mission does not forbid. A turn whose arc at
+    the tightest level turn is longer than the leg after it (the issue's "22 m after
+    a 170 deg reversal"); a leg steeper than the steepest steady climb; thrust_max
+    below the least thrust of level flight; a ridge too narrow for the grid; a target
+    inside the grid's altitude margin.
+
+Relations (the model of :mod:`.dynamics`: body force ``(T - kD V v_bx, 0, -kL V v_bz)``,
+``alpha = atan2(-v_bz, v_bx)``, ``beta = asin(v_by / V)``, weight ``W = m g``), with
+beta = 0, along and normal to the velocity in the symmetry plane::
+
+    F_t = T cos(a) - V^2 (kD cos(a)^2 + kL sin(a)^2)
+    F_n = T sin(a) + (kL - kD) V^2 sin(a) cos(a)
+
+* steady level flight (``F_t = 0``, ``F_n = W``): ``kL V^2 tan(a) = W`` and
+  ``T = V^2 (kD cos(a) + kL sin(a)^2 / cos(a))``; slowest at alpha_max,
+  ``V_min = sqrt(W / (kL tan(alpha_max)))``;
+* level turn at bank ``phi``: load factor ``n = 1 / cos(phi)``, ``kL V^2 tan(a) = n W``,
+  radius ``R = V^2 / (g tan(phi))``. At bank_max and alpha_max (the tightest steady
+  level turn those two limits allow, thrust_max aside): ``V_b = V_min / sqrt(cos(bank_max))``,
+  ``R_b = V_b^2 / (g tan(bank_max))``. Sustained: alpha also limited by
+  ``T(V, a) <= thrust_max``, the radius minimized over V;
+* steady climb at flight-path angle ``gamma``: ``F_t = W sin(gamma)``,
+  ``F_n = W cos(gamma)``; the steepest over ``thrust_min <= T <= thrust_max``,
+  ``0 <= a <= alpha_max`` and ``V >= V_min``;
+* energy: ``d/dt (m V^2 / 2 + m g z) = T v_bx - kD V v_bx^2 - kL V v_bz^2
+  <= T_max V - c V^3`` with ``c = min(kD, kL) cos(beta)^2``. With equal end speeds,
+  over the flight time ``T_f`` and the path length ``S`` (Hoelder:
+  ``int V^3 dt >= S^3 / T_f^2``): ``m g (z_out - z_in) <= T_max S - c S^3 / T_f^2``.
+  ``S`` is at least the straight legs through the waypoints (shortened by the target
+  radii) and ``T_f <= max_flight_time``. To stay certain, the bound takes thrust 1 %
+  above thrust_max and ``|beta|`` up to twice beta_max (the limits are imposed on the
+  grid and checked within a tolerance between grid points).
 """
 
 import importlib.resources
+import math
 import pathlib
+from dataclasses import dataclass
 
-__all__ = ["SUITE_SURVEY", "suite_missions"]
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .dynamics import coefficient_vector
+from .mission import MissionError, load_mission
+
+__all__ = ["SEVERITIES", "SUITE_SURVEY", "Envelope", "Finding", "InfeasibleMissionError",
+           "precheck", "raise_if_infeasible", "steady_envelope", "suite_missions"]
 
 #: Name under which :func:`suite_missions` lists the packaged survey (``missions/survey.yaml``,
 #: the one file, not a copy: the suite cannot drift from the default mission).
 SUITE_SURVEY = "survey"
+#: Finding severities, see the module docstring.
+SEVERITIES = ("impossible", "hard")
 
 
 def suite_missions():
@@ -33,3 +92,507 @@ def suite_missions():
                            f"survey; rename it")
     paths[SUITE_SURVEY] = root / "survey.yaml"
     return {name: str(paths[name]) for name in sorted(paths)}
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One thing a mission asks that cannot (or can hardly) be flown.
+
+    Attributes
+    ----------
+    kind : str
+        ``'floor'``, ``'ceiling'``, ``'terrain'``, ``'end_margin'``, ``'flight_time'``
+        (impossible); ``'turn'``, ``'climb'``, ``'level_thrust'``, ``'ridge_grid'``,
+        ``'ridge_check'``, ``'target_margin'`` (hard).
+    severity : {'impossible', 'hard'}
+    where : str
+        The mission field it is about (``'targets[2]'``, ``'outlet'``,
+        ``'terrain.ridges[0]'``, ``'limits.thrust_max'``, ``'mission'``).
+    value : float
+        What the mission asks (an altitude, leg or path length, angle, width, thrust).
+    bound : float
+        The limit it breaks, in the same unit.
+    unit : str
+    message : str
+        One line with the numbers.
+    """
+
+    kind: str
+    severity: str
+    where: str
+    value: float
+    bound: float
+    unit: str
+    message: str
+
+    def __str__(self):
+        return self.message
+
+
+class InfeasibleMissionError(MissionError):
+    """A mission the pre-check refuses; ``findings`` holds the reasons."""
+
+    def __init__(self, findings, name="mission"):
+        self.findings = tuple(findings)
+        super().__init__(f"mission {name!r} cannot be flown: "
+                         + "; ".join(f.message for f in self.findings))
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Steady-flight bounds of one aircraft on one mission's vehicle and limits.
+
+    Speeds in m/s, lengths in m, angles in rad, thrust in N; ``nan`` where no such
+    steady flight exists (e.g. thrust_max below the least level-flight thrust).
+
+    Attributes
+    ----------
+    v_level_min : float
+        Slowest level flight, at alpha_max.
+    thrust_level_min, v_thrust_min : float
+        Least thrust of steady level flight, and its speed.
+    v_level_max : float
+        Fastest steady level flight (thrust_max).
+    v_bank, r_bank : float
+        Level turn at bank_max held at alpha_max: speed and radius (the tightest steady
+        level turn the alpha and bank limits allow, whatever thrust it takes: beyond
+        thrust_max it does not last).
+    r_sustained, v_sustained, bank_sustained : float
+        Tightest steady level turn within the alpha, bank and thrust limits.
+    climb_max, v_climb : float
+        Steepest steady climb at or above ``v_level_min``, and its speed.
+    """
+
+    v_level_min: float
+    thrust_level_min: float
+    v_thrust_min: float
+    v_level_max: float
+    v_bank: float
+    r_bank: float
+    r_sustained: float
+    v_sustained: float
+    bank_sustained: float
+    climb_max: float
+    v_climb: float
+
+
+def _level_thrust(V, kL, kD, W):
+    a = np.arctan(W / (kL * V ** 2))
+    return V ** 2 * (kD * np.cos(a) + kL * np.sin(a) ** 2 / np.cos(a))
+
+
+def _thrust_alpha(V, kL, kD, T):
+    # alpha at which the steady thrust V^2 (kD cos a + kL sin^2 a / cos a) equals T:
+    # (kD - kL) cos^2 a - (T / V^2) cos a + kL = 0; nan where kD V^2 > T (no steady flight)
+    q = T / V ** 2
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c = (np.sqrt(q * q + 4.0 * (kL - kD) * kL) - q) / (2.0 * (kL - kD))
+    return np.where((kD * V ** 2 <= T) & (c > 0) & (c <= 1.0), np.arccos(np.clip(c, -1, 1)),
+                    np.nan)
+
+
+def _steady_climb(V, a, kL, kD, W, thrust_min, thrust_max):
+    # flight-path angle of steady flight at (V, a): the thrust T with F_t^2 + F_n^2 = W^2
+    # (a quadratic), gamma = atan2(F_t, F_n); the steeper root within the thrust limits
+    u = V ** 2
+    A = kD * np.cos(a) ** 2 + kL * np.sin(a) ** 2
+    B = (kL - kD) * np.sin(a) * np.cos(a)
+    p = u * (B * np.sin(a) - A * np.cos(a))
+    disc = p * p - u * u * (A * A + B * B) + W * W
+    best = np.full(np.broadcast(V, a).shape, -np.inf)
+    for sign in (1.0, -1.0):
+        with np.errstate(invalid="ignore"):
+            T = -p + sign * np.sqrt(disc)
+        ok = (disc >= 0) & (T >= thrust_min) & (T <= thrust_max)
+        gam = np.arctan2(T * np.cos(a) - u * A, T * np.sin(a) + u * B)
+        best = np.where(ok & (gam > best), gam, best)
+    return best
+
+
+def _full_thrust_climb(a, kL, kD, W, thrust, v_min):
+    # steady climb at T = thrust and alpha a: F_t^2 + F_n^2 = W^2 is a quadratic in
+    # u = V^2; the steepest root with V >= v_min, and its speed (-inf, nan if none)
+    a = np.asarray(a, dtype=float)
+    A = kD * np.cos(a) ** 2 + kL * np.sin(a) ** 2
+    B = (kL - kD) * np.sin(a) * np.cos(a)
+    qa, qb, qc = A * A + B * B, 2.0 * thrust * (B * np.sin(a) - A * np.cos(a)), thrust ** 2 - W ** 2
+    disc = qb * qb - 4.0 * qa * qc
+    best, speed = np.full(a.shape, -np.inf), np.full(a.shape, np.nan)
+    for sign in (1.0, -1.0):
+        with np.errstate(invalid="ignore"):
+            u = (-qb + sign * np.sqrt(disc)) / (2.0 * qa)
+        ok = (disc >= 0) & (u >= v_min ** 2)
+        gam = np.arctan2(thrust * np.cos(a) - u * A, thrust * np.sin(a) + u * B)
+        better = ok & (gam > best)
+        best = np.where(better, gam, best)
+        speed = np.where(better, np.sqrt(np.where(ok, u, 0.0)), speed)
+    return best, speed
+
+
+def steady_envelope(coefficients, mission=None):
+    """Steady-flight bounds of an aircraft (the relations of the module docstring).
+
+    Parameters
+    ----------
+    coefficients : mapping or sequence
+        kL, kD, k_l, k_m, k_n (only kL and kD matter).
+    mission : Mission, path, dict or None
+        Its vehicle and limits (default: the packaged survey's).
+
+    Returns
+    -------
+    Envelope
+    """
+    m = load_mission(mission)
+    kL, kD = (float(v) for v in coefficient_vector(coefficients)[:2])
+    lim, veh = m.limits, m.vehicle
+    W, g = veh.mass * veh.g, veh.g
+    nan = float("nan")
+    if lim.alpha_max <= 0 or kL <= kD:
+        return Envelope(*([nan] * 11))
+    v_min = math.sqrt(W / (kL * math.tan(lim.alpha_max)))
+    v_hi = 2.0 * math.sqrt(max(lim.thrust_max, W) / kD)
+
+    res = minimize_scalar(lambda V: _level_thrust(V, kL, kD, W), bounds=(v_min, v_hi),
+                          method="bounded", options=dict(xatol=1e-6))
+    t_level, v_tmin = float(res.fun), float(res.x)
+    if _level_thrust(v_min, kL, kD, W) < t_level:
+        t_level, v_tmin = float(_level_thrust(v_min, kL, kD, W)), v_min
+    v_max = nan
+    if t_level <= lim.thrust_max:
+        grid = np.linspace(v_tmin, v_hi, 4001)
+        ok = grid[_level_thrust(grid, kL, kD, W) <= lim.thrust_max]
+        v_max = float(ok[-1])
+
+    v_bank = v_min / math.sqrt(math.cos(lim.bank_max))
+    r_bank = v_bank ** 2 / (g * math.tan(lim.bank_max))
+
+    def sustained(V):
+        V = np.asarray(V, dtype=float)
+        a = np.fmin(lim.alpha_max, _thrust_alpha(V, kL, kD, lim.thrust_max))
+        n = np.fmin(1.0 / math.cos(lim.bank_max), kL * V ** 2 * np.tan(a) / W)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r = V ** 2 / (g * np.sqrt(n * n - 1.0))
+        return np.where(n > 1.0 + 1e-12, r, np.inf), n
+
+    grid = np.linspace(v_min, v_hi, 4001)
+    radii, _ = sustained(grid)
+    r_s = v_s = bank_s = nan
+    if np.isfinite(radii).any():
+        i = int(np.argmin(radii))
+        lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+        res = minimize_scalar(lambda V: float(sustained(V)[0]), bounds=(lo, hi),
+                              method="bounded", options=dict(xatol=1e-8))
+        v_s = float(res.x)
+        r_s, n_s = (float(x) for x in sustained(v_s))
+        bank_s = math.acos(1.0 / n_s)
+
+    # steepest steady climb: on the full-thrust curve at V >= v_min, or at v_min itself
+    # with less thrust; on a fine alpha grid, then refined around the best
+    def climb_at(a):
+        full, speed = _full_thrust_climb(a, kL, kD, W, lim.thrust_max, v_min)
+        slow = _steady_climb(v_min, a, kL, kD, W, lim.thrust_min, lim.thrust_max)
+        return np.where(slow > full, slow, full), np.where(slow > full, v_min, speed)
+
+    alphas = np.linspace(0.0, lim.alpha_max, 4001)
+    gam, _ = climb_at(alphas)
+    climb = v_climb = nan
+    j = int(np.argmax(gam))
+    if np.isfinite(gam[j]):
+        lo, hi = alphas[max(j - 1, 0)], alphas[min(j + 1, alphas.size - 1)]
+        res = minimize_scalar(lambda a: -float(climb_at(a)[0]), bounds=(lo, hi),
+                              method="bounded", options=dict(xatol=1e-10))
+        a_best = res.x if -res.fun > gam[j] else alphas[j]
+        climb, v_climb = (float(x) for x in climb_at(a_best))
+    return Envelope(v_min, t_level, v_tmin, v_max, v_bank, r_bank, r_s, v_s, bank_s, climb,
+                    v_climb)
+
+
+def _names(m):
+    return ["inlet"] + [f"targets[{i}]" for i in range(len(m.targets))] + ["outlet"]
+
+
+def _band(m):
+    """Waypoints outside the band or under terrain + clearance (certain)."""
+    out = []
+    radii = [0.0] + [t.radius for t in m.targets] + [0.0]
+    for name, p, r in zip(_names(m), m.waypoints, radii):
+        ball = f" (its {r:g} m radius included)" if r > 0 else ""
+        if p[2] - r > m.altitude_max:
+            out.append(Finding("ceiling", "impossible", name, p[2] - r, m.altitude_max, "m",
+                               f"{name} at altitude {p[2]:g} m{ball} lies above the ceiling "
+                               f"altitude.max {m.altitude_max:g} m"))
+        if p[2] + r < m.altitude_min:
+            out.append(Finding("floor", "impossible", name, p[2] + r, m.altitude_min, "m",
+                               f"{name} at altitude {p[2]:g} m{ball} lies below the floor "
+                               f"altitude.min {m.altitude_min:g} m"))
+        elif m.ridges:
+            # terrain >= 0 everywhere: under a radius the floor is at least min + clearance
+            floor = m.altitude_min + m.clearance + (m.terrain(p[0], p[1]) if r == 0 else 0.0)
+            if p[2] + r < floor:
+                out.append(Finding("terrain", "impossible", name, p[2] + r, floor, "m",
+                                   f"{name} at altitude {p[2]:g} m{ball} lies below the "
+                                   f"terrain floor of {floor:.3g} m there (altitude.min "
+                                   f"{m.altitude_min:g} + terrain.clearance {m.clearance:g}"
+                                   f" + ridges)"))
+    return out
+
+
+def _margin_band(m, margin):
+    pad = margin * (m.altitude_max - m.altitude_min)
+    return m.altitude_min + pad, m.altitude_max - pad, pad
+
+
+def _end_margin(m, margin):
+    """Inlet/outlet outside the grid's tightened band: grid points 0 and N-1 (certain)."""
+    lo, hi, pad = _margin_band(m, margin)
+    out = []
+    for name, p in (("inlet", m.inlet), ("outlet", m.outlet)):
+        for kind, bad, bound, side in (("floor", p[2] < lo, lo, "at least"),
+                                       ("ceiling", p[2] > hi, hi, "at most")):
+            if bad:
+                out.append(Finding(
+                    "end_margin", "impossible", name, p[2], bound, "m",
+                    f"{name} at altitude {p[2]:g} m lies inside the trajectory grid's "
+                    f"altitude margin ({pad:.3g} m: margin {margin:g} of the "
+                    f"{m.altitude_min:g}-{m.altitude_max:g} m band) of the {kind}: it is "
+                    f"a grid point with a fixed position, so it needs {side} "
+                    f"{bound:.3g} m (or a smaller margin)"))
+    return out
+
+
+def _path_length(m):
+    """Least length of a path through the waypoints in order (radii shorten the legs)."""
+    w = m.waypoints
+    radii = np.array([0.0] + [t.radius for t in m.targets] + [0.0])
+    legs = np.linalg.norm(np.diff(w, axis=0), axis=1) - radii[:-1] - radii[1:]
+    return float(np.sum(np.maximum(legs, 0.0)))
+
+
+def _flight_time(m, k, max_flight_time):
+    """Path or climb beyond what thrust_max can fly in max_flight_time (energy; certain)."""
+    if not m.equal_end_speeds:
+        return []  # the entry speed is free: kinetic energy can pay for anything
+    kL, kD = k[0], k[1]
+    lim, veh = m.limits, m.vehicle
+    thrust = 1.01 * lim.thrust_max
+    c = min(kD, kL) * math.cos(min(2.0 * lim.beta_max, math.pi / 2)) ** 2
+    work = veh.mass * veh.g * (m.outlet[2] - m.inlet[2])
+    tf = float(max_flight_time)
+    length = _path_length(m)
+    # largest S with thrust S - c S^3 / tf^2 >= work
+    roots = np.roots([-c / tf ** 2, 0.0, thrust, -work])
+    real = roots[np.abs(roots.imag) < 1e-9 * (1.0 + np.abs(roots))].real
+    real = real[real > 0]
+    v_top = math.sqrt(thrust / c)
+    s_max = float(real.max()) if real.size else 0.0
+    if work > 0 and real.size == 0:
+        s_star = tf * math.sqrt(thrust / (3 * c))
+        dz_max = (2.0 / 3.0) * thrust * s_star / (veh.mass * veh.g)
+        return [Finding("flight_time", "impossible", "outlet", m.outlet[2] - m.inlet[2],
+                        dz_max, "m",
+                        f"the outlet is {m.outlet[2] - m.inlet[2]:.0f} m above the inlet: in "
+                        f"max_flight_time {tf:g} s, at thrust_max {lim.thrust_max:g} N "
+                        f"against the drag, this aircraft climbs at most {dz_max:.0f} m "
+                        f"(equal end speeds)")]
+    if length > s_max:
+        climb = (f" and climbing {m.outlet[2] - m.inlet[2]:.0f} m" if work > 0 else "")
+        return [Finding("flight_time", "impossible", "mission", length, s_max, "m",
+                        f"the path through the waypoints is at least {length:.0f} m long; in "
+                        f"max_flight_time {tf:g} s, at thrust_max {lim.thrust_max:g} N "
+                        f"against the drag (top speed {v_top:.1f} m/s){climb}, this "
+                        f"aircraft flies at most {s_max:.0f} m")]
+    return []
+
+
+def _level(m, env):
+    lim = m.limits
+    if not math.isfinite(env.thrust_level_min) or env.thrust_level_min <= lim.thrust_max:
+        return []
+    return [Finding("level_thrust", "hard", "limits.thrust_max", lim.thrust_max,
+                    env.thrust_level_min, "N",
+                    f"limits.thrust_max {lim.thrust_max:g} N is below the least thrust of "
+                    f"steady level flight, {env.thrust_level_min:.1f} N at "
+                    f"{env.v_thrust_min:.1f} m/s: the aircraft sinks unless it trades speed")]
+
+
+def _turns(m, env):
+    """Turns whose arc at the tightest level turn exceeds the leg after them (hard)."""
+    if not math.isfinite(env.r_bank):
+        return []
+    w, names = m.waypoints, _names(m)
+    radii = [0.0] + [t.radius for t in m.targets] + [0.0]
+    d = np.diff(w[:, :2], axis=0)
+    lengths = np.hypot(d[:, 0], d[:, 1])
+    lim = m.limits
+    out = []
+    for i in range(1, len(w) - 1):
+        if lengths[i - 1] < 1e-9 or lengths[i] < 1e-9:
+            continue  # a vertical leg has no heading
+        turn = abs(math.remainder(math.atan2(d[i, 1], d[i, 0])
+                                  - math.atan2(d[i - 1, 1], d[i - 1, 0]), 2 * math.pi))
+        arc = env.r_bank * turn
+        leg = lengths[i] + radii[i] + radii[i + 1]
+        if leg >= arc:
+            continue
+        word = "reversal" if turn >= math.radians(135) else "turn"
+        steady = (f"steady: {env.r_sustained:.1f} m at {env.v_sustained:.1f} m/s"
+                  if math.isfinite(env.r_sustained) else "no steady turn within thrust_max")
+        out.append(Finding(
+            "turn", "hard", names[i + 1], float(leg), float(arc), "m",
+            f"{names[i + 1]} lies {leg:.0f} m after a {math.degrees(turn):.0f} deg {word} at "
+            f"{names[i]}; at bank {math.degrees(lim.bank_max):.0f} deg and {env.v_bank:.1f} m/s "
+            f"(the speed that holds altitude at alpha_max {math.degrees(lim.alpha_max):g} deg)"
+            f" this aircraft turns on {env.r_bank:.1f} m at the least, so the turn alone "
+            f"needs {arc:.0f} m ({steady}); it may need a loop"))
+    return out
+
+
+def _climbs(m, env):
+    """Legs steeper than the steepest steady climb (hard)."""
+    if not math.isfinite(env.climb_max):
+        return []
+    w, names = m.waypoints, _names(m)
+    radii = [0.0] + [t.radius for t in m.targets] + [0.0]
+    out = []
+    for i in range(len(w) - 1):
+        dz = w[i + 1, 2] - w[i, 2] - radii[i] - radii[i + 1]
+        h = float(np.hypot(*(w[i + 1, :2] - w[i, :2])))
+        gamma = math.atan2(dz, h)
+        if dz <= 0 or gamma <= env.climb_max:
+            continue
+        out.append(Finding(
+            "climb", "hard", names[i + 1], math.degrees(gamma), math.degrees(env.climb_max),
+            "deg",
+            f"the climb from {names[i]} to {names[i + 1]} is {math.degrees(gamma):.0f} deg "
+            f"({dz:.1f} m over {h:.1f} m); at thrust_max {m.limits.thrust_max:g} N this "
+            f"aircraft climbs at most {math.degrees(env.climb_max):.0f} deg in steady flight "
+            f"at or above {env.v_level_min:.1f} m/s (steepest at {env.v_climb:.1f} m/s); it "
+            f"may need to spiral"))
+    return out
+
+
+def _ridges(m, num_points, check_points, margin, limit_tolerance):
+    """Ridges the grid cannot hold the path above, or the check cannot see (hard)."""
+    out = []
+    length = _path_length(m)
+    band = m.altitude_max - m.altitude_min
+    tol = limit_tolerance * band
+    _, _, pad = _margin_band(m, margin)
+    for i, r in enumerate(m.ridges):
+        where = f"terrain.ridges[{i}]"
+        if r.height + m.clearance <= pad:
+            continue  # the grid's altitude margin already holds the path above it
+        h = length / (num_points - 1)
+        dip = r.height * h * h / (4.0 * r.width ** 2)
+        if dip > tol:
+            h_need = 2.0 * r.width * math.sqrt(tol / r.height)
+            need = math.ceil(length / h_need) + 1
+            out.append(Finding(
+                "ridge_grid", "hard", where, r.width, 2.0 * r.width * math.sqrt(tol / r.height),
+                "m",
+                f"{where} is {r.width:g} m wide (width) and {r.height:g} m high: at "
+                f"num_points={num_points} the grid spacing is at least {h:.2f} m, so a path "
+                f"riding its clearance dips {dip:.3f} m below it between grid points "
+                f"(height h^2 / (4 width^2)), beyond the accepted {tol:.3f} m "
+                f"(limit_tolerance {limit_tolerance:g} of the band): raise num_points to at "
+                f"least {need}"))
+        hc = length / (check_points - 1)
+        if r.width < hc:
+            out.append(Finding(
+                "ridge_check", "hard", where, r.width, hc, "m",
+                f"{where} is {r.width:g} m wide (width), narrower than the check grid's "
+                f"spacing of at least {hc:.2f} m (check_points={check_points}): the limit "
+                f"check may not see a path through it; raise check_points to at least "
+                f"{math.ceil(length / r.width) + 1}"))
+    return out
+
+
+def _target_margin(m, margin):
+    """Targets the grid's tightened band cannot reach at a grid point (hard)."""
+    lo, hi, pad = _margin_band(m, margin)
+    out = []
+    for i, t in enumerate(m.targets):
+        z, r = t.position[2], t.radius
+        for kind, bad, bound in (("floor", z + r < lo, lo), ("ceiling", z - r > hi, hi)):
+            if bad:
+                out.append(Finding(
+                    "target_margin", "hard", f"targets[{i}]", z, bound, "m",
+                    f"targets[{i}] at altitude {z:g} m lies inside the trajectory grid's "
+                    f"altitude margin ({pad:.3g} m: margin {margin:g} of the band) of the "
+                    f"{kind}: the path can touch it only between grid points; move it to "
+                    f"{bound:.3g} m or beyond"))
+    return out
+
+
+def _check_options(num_points, check_points, margin, limit_tolerance, max_flight_time):
+    for name, value, low in (("num_points", num_points, 11), ("check_points", check_points, 2)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+            raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
+    if not 0.0 <= margin < 0.5:
+        raise ValueError(f"margin must lie in [0, 0.5); got {margin!r}")
+    if not limit_tolerance >= 0:
+        raise ValueError(f"limit_tolerance must be >= 0; got {limit_tolerance!r}")
+    if not max_flight_time > 0:
+        raise ValueError(f"max_flight_time must be positive; got {max_flight_time!r}")
+
+
+def precheck(mission, coefficients, num_points=101, hard=False, margin=0.01,
+             limit_tolerance=1e-3, check_points=1001, max_flight_time=200.0):
+    """Name what a mission asks that this aircraft or the trajectory grid cannot do.
+
+    Parameters
+    ----------
+    mission : Mission, path, dict or None
+        The mission (None: the packaged survey).
+    coefficients : mapping or sequence
+        kL, kD, k_l, k_m, k_n of the aircraft.
+    num_points : int
+        Grid points of the trajectory optimization (its ``num_points``).
+    hard : bool
+        Also report ``'hard'`` findings (beyond the steady envelope or the grid's
+        resolution, likely to fail, not impossible); see the module docstring.
+    margin, limit_tolerance, check_points, max_flight_time
+        The trajectory optimization's options of the same names (its defaults).
+
+    Returns
+    -------
+    list of Finding
+        Impossible findings first, each group in mission order; empty when nothing
+        is impossible (nor hard, with ``hard=True``).
+    """
+    _check_options(num_points, check_points, margin, limit_tolerance, max_flight_time)
+    m = load_mission(mission)
+    k = coefficient_vector(coefficients)
+    found = _band(m) + _end_margin(m, margin) + _flight_time(m, k, max_flight_time)
+    if hard:
+        env = steady_envelope(k, m)
+        found += (_level(m, env) + _turns(m, env) + _climbs(m, env)
+                  + _ridges(m, num_points, check_points, margin, limit_tolerance)
+                  + _target_margin(m, margin))
+    return found
+
+
+def raise_if_infeasible(mission, coefficients, hard=False, **options):
+    """Raise :class:`InfeasibleMissionError` when :func:`precheck` finds anything.
+
+    Parameters
+    ----------
+    mission, coefficients, hard, **options
+        As for :func:`precheck`.
+
+    Returns
+    -------
+    list of Finding
+        Empty (returned only when nothing was found).
+
+    Raises
+    ------
+    InfeasibleMissionError
+        A :class:`MissionError` whose message joins the findings' messages.
+    """
+    m = load_mission(mission)
+    found = precheck(m, coefficients, hard=hard, **options)
+    if found:
+        raise InfeasibleMissionError(found, m.name)
+    return found
