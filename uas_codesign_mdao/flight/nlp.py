@@ -7,6 +7,7 @@ spline jet and the flat map on a grid.
 """
 
 import os
+import time
 
 import casadi as ca
 import numpy as np
@@ -37,6 +38,39 @@ def _ipopt(name, nlp, opts):
         return ca.nlpsol(name, "ipopt", nlp, opts)
     finally:
         del os.environ["OPENBLAS_NUM_THREADS"]
+
+
+class _Deadline(ca.Callback):
+    """IPOPT iteration callback that stops the solve once a wall-clock deadline passed.
+
+    IPOPT then returns ``User_Requested_Stop``. ``deadline`` is a
+    ``time.perf_counter()`` value (infinite: never stop).
+    """
+
+    def __init__(self, nx, ng, npar):
+        ca.Callback.__init__(self)
+        self._sizes = {"x": nx, "lam_x": nx, "g": ng, "lam_g": ng, "lam_p": npar, "f": 1}
+        self.deadline = np.inf
+        self.construct("deadline", {})
+
+    def get_n_in(self):
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self):
+        return 1
+
+    def get_name_in(self, i):
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i):
+        return "stop"
+
+    def get_sparsity_in(self, i):
+        size = self._sizes.get(ca.nlpsol_out(i))
+        return ca.Sparsity(0, 0) if size is None else ca.Sparsity.dense(size)
+
+    def eval(self, arg):
+        return [1 if time.perf_counter() > self.deadline else 0]
 
 
 class _NLP:
@@ -201,6 +235,10 @@ class _NLP:
         if self.lifted and self.derivatives == "structured":
             opts["jac_g"], opts["hess_lag"] = self._structured_derivatives(
                 zhat, params, subs[1], trap)
+        # the time budget of a solve() call (fallbacks included) stops IPOPT mid-solve
+        self._stopper = _Deadline(zhat.numel(), len(names), params.numel())
+        self._deadline = np.inf
+        opts["iteration_callback"] = self._stopper
         self._nlp, self._opts = nlp, opts
         self._solver = _ipopt("trajectory", nlp, opts)
         self._warm_solver = None  # built on the first warm start (IPOPT options are fixed)

@@ -63,6 +63,8 @@ class TrajectoryResult:
     limit_overshoot: float = float("nan")
     margin: float = float("nan")
     objective_sensitivity: dict = field(default_factory=dict)
+    diagnosis: str = ""
+    budget_exhausted: bool = False
     _optimizer: object = field(default=None, repr=False)
     _primal: np.ndarray = field(default=None, repr=False)
     _lam_x: np.ndarray = field(default=None, repr=False)
@@ -97,6 +99,10 @@ class TrajectoryResult:
         """
         return self._optimizer.check(self, num_points)
 
+    def diagnose(self, num_points=1001):
+        """One line naming the worst violated limit or target: where and by how much."""
+        return self._optimizer.diagnose(self, num_points)
+
     def simulate(self, num_points=201, with_yaw_torque=True):
         """Integrate the forward model with this trajectory's inputs (flyability).
 
@@ -114,6 +120,10 @@ def _iterations(stats, max_iter):
     # an invalid option
     count = int(stats.get("iter_count", 0))
     return count if 0 <= count <= max_iter else 0
+
+
+def _xyz(p):
+    return "(" + ", ".join(f"{float(v):.4g}" for v in p) + ")"
 
 
 class _Results:
@@ -174,42 +184,125 @@ class _Results:
             "thrust": out["thrust"], "speed": out["speed"],
         }
 
-    def check(self, result, num_points=1001):
-        """Worst violation of every limit on an independent grid (see TrajectoryResult)."""
+    def limit_profiles(self, result, num_points=1001):
+        """Violation of every path limit at each time of an independent grid.
+
+        One source of truth for :meth:`check` and :meth:`diagnose`.
+
+        Returns
+        -------
+        (ndarray, ndarray, dict)
+            Times [s] (n,), positions (n, 3) [m], and per limit the violation at each
+            time (n,), 0 where the limit holds, in the limit's units (rad, N, N m, m).
+        """
         m, lim = self.mission, self.mission.limits
         t = np.linspace(0.0, result.flight_time, num_points)
         smp = result.sample(t)
 
         def over(values, lo, hi):
-            return float(max(np.max(lo - values, initial=0.0), np.max(values - hi, initial=0.0),
-                             0.0))
+            return np.maximum(np.maximum(lo - values, values - hi), 0.0)
 
         z = smp["position"][:, 2]
         floor = m.altitude_min + (m.terrain(smp["position"][:, 0], smp["position"][:, 1])
                                   + m.clearance if m.ridges else 0.0)
-        viol = {
+        profiles = {
             "alpha": over(smp["alpha"], lim.alpha_min, lim.alpha_max),
             "beta": over(smp["beta"], -lim.beta_max, lim.beta_max),
             "thrust": over(smp["thrust"], lim.thrust_min, lim.thrust_max),
             "bank": over(smp["attitude"][:, 1], -lim.bank_max, lim.bank_max),
-            "deflection": max(over(smp["delta1"], -lim.deflection_max, lim.deflection_max),
-                              over(smp["delta2"], -lim.deflection_max, lim.deflection_max)),
-            "altitude": max(float(np.max(floor - z, initial=0.0)),
-                            float(np.max(z - m.altitude_max, initial=0.0)), 0.0),
+            "deflection": np.maximum(
+                over(smp["delta1"], -lim.deflection_max, lim.deflection_max),
+                over(smp["delta2"], -lim.deflection_max, lim.deflection_max)),
+            "altitude": np.maximum(np.maximum(floor - z, z - m.altitude_max), 0.0),
         }
         if self.yaw_model == "augmented":
-            viol["yaw_torque"] = over(smp["yaw_torque"], -lim.yaw_torque_max,
-                                      lim.yaw_torque_max)
+            profiles["yaw_torque"] = over(smp["yaw_torque"], -lim.yaw_torque_max,
+                                          lim.yaw_torque_max)
+        return t, smp["position"], profiles
+
+    def check(self, result, num_points=1001):
+        """Worst violation of every limit on an independent grid (see TrajectoryResult)."""
+        m = self.mission
+        _, _, profiles = self.limit_profiles(result, num_points)
+        viol = {name: float(np.max(values, initial=0.0)) for name, values in profiles.items()}
         ends = result.sample([0.0, result.flight_time])
         viol["inlet"] = float(np.linalg.norm(ends["position"][0] - np.array(m.inlet)))
         viol["outlet"] = float(np.linalg.norm(ends["position"][1] - np.array(m.outlet)))
         if m.equal_end_speeds:
             viol["end_speeds"] = float(abs(ends["speed"][0] - ends["speed"][1]))
-        hits = result.sample(result.target_times)["position"] if m.targets else np.zeros((0, 3))
-        miss = [max(0.0, float(np.linalg.norm(p - np.array(tg.position))) - tg.radius)
-                for p, tg in zip(hits, m.targets)]
-        viol["target_miss"] = max(miss, default=0.0)
+        viol["target_miss"] = max(self._target_misses(result), default=0.0)
         return viol
+
+    def _target_misses(self, result):
+        """Distance [m] by which each target is missed (beyond its radius)."""
+        m = self.mission
+        if not m.targets:
+            return []
+        hits = result.sample(np.clip(result.target_times, 0.0, result.flight_time))["position"]
+        return [max(0.0, float(np.linalg.norm(p - np.array(tg.position))) - tg.radius)
+                for p, tg in zip(hits, m.targets)]
+
+    def diagnose(self, result, num_points=1001):
+        """One line: the limit (or target) a trajectory violates most, where, by how much.
+
+        Relative to each limit's range (as the margin refinement measures it). Names
+        the time, the position and the leg (between which targets) of the worst point;
+        for a missed target its index and the miss distance.
+        """
+        m, lim = self.mission, self.mission.limits
+        t, pos, profiles = self.limit_profiles(result, num_points)
+        spans = self._limit_spans()
+        worst, value, at = None, 0.0, 0
+        for name, values in profiles.items():
+            i = int(np.argmax(values))
+            if values[i] / spans[name] > value:
+                worst, value, at = name, values[i] / spans[name], i
+        misses = self._target_misses(result)
+        miss_i = int(np.argmax(misses)) if misses else -1
+        missed = ""
+        if misses and misses[miss_i] > 1e-3:
+            missed = (f"target {miss_i + 1} at {_xyz(m.targets[miss_i].position)} m is missed "
+                      f"by {misses[miss_i]:.3g} m (at t = {result.target_times[miss_i]:.3g} s)")
+        if worst is None:
+            return missed or "every limit holds on the last iterate"
+        missed = f"; {missed}" if missed else ""
+        bounds = {
+            "alpha": (lim.alpha_min, lim.alpha_max, "deg"), "beta": (-lim.beta_max,
+                                                                   lim.beta_max, "deg"),
+            "thrust": (lim.thrust_min, lim.thrust_max, "N"),
+            "bank": (-lim.bank_max, lim.bank_max, "deg"),
+            "deflection": (-lim.deflection_max, lim.deflection_max, "deg"),
+            "yaw_torque": (-lim.yaw_torque_max, lim.yaw_torque_max, "N m"),
+            "altitude": (m.altitude_min, m.altitude_max, "m"),
+        }
+        lo, hi, unit = bounds[worst]
+        amount = profiles[worst][at]
+        if unit == "deg":
+            lo, hi, amount = np.degrees(lo), np.degrees(hi), np.degrees(amount)
+        what = ("altitude (floor incl. terrain and clearance, ceiling)" if worst == "altitude"
+                else worst)
+        return (f"{what} exceeds its range [{lo:.4g}, {hi:.4g}] {unit} by {amount:.3g} {unit} "
+                f"({value:.1%} of the range) at t = {t[at]:.3g} s, position {_xyz(pos[at])} m, "
+                f"{self._leg(result, t[at])}{missed}")
+
+    def _leg(self, result, time):
+        """Which leg of the mission a time lies on, in words."""
+        times = np.asarray(result.target_times, dtype=float)
+        n = len(times)
+        leg = int(np.searchsorted(times, time))
+        start = "the inlet" if leg == 0 else f"target {leg}"
+        end = "the outlet" if leg == n else f"target {leg + 1}"
+        return f"between {start} and {end}"
+
+    def _limit_spans(self):
+        """Each path limit's range (the unit of relative violations and margins)."""
+        lim, m = self.mission.limits, self.mission
+        return {
+            "alpha": lim.alpha_max - lim.alpha_min, "beta": 2 * lim.beta_max,
+            "thrust": lim.thrust_max - lim.thrust_min, "bank": 2 * lim.bank_max,
+            "deflection": 2 * lim.deflection_max, "yaw_torque": 2 * lim.yaw_torque_max,
+            "altitude": m.altitude_max - m.altitude_min,
+        }
 
     def simulate(self, result, num_points=201, with_yaw_torque=True):
         """Forward simulation of a result's inputs (see TrajectoryResult.simulate)."""

@@ -17,7 +17,7 @@ from .result import TrajectoryResult
 class _SolveStrategy:
     """Mixin of TrajectoryOptimizer: the solve strategy around IPOPT."""
 
-    def solve(self, coefficients, initial_guess=None):
+    def solve(self, coefficients, initial_guess=None, *, _deadline=None):
         """Optimize the trajectory for one set of design coefficients.
 
         Parameters
@@ -30,11 +30,27 @@ class _SolveStrategy:
         Returns
         -------
         TrajectoryResult
-            ``success`` is False when IPOPT did not converge; nothing is raised.
+            ``success`` is False when IPOPT did not converge or the call's
+            ``time_budget`` was used up; then ``message`` ends with a one-line
+            :meth:`diagnose` of the last iterate. Nothing is raised.
         """
         k = coefficient_vector(coefficients)
         if isinstance(initial_guess, TrajectoryResult):
             initial_guess = initial_guess.as_guess()
+        outer = self._deadline
+        # one budget for the whole call: warm-up, fallbacks and refinements included
+        self._deadline = (_deadline if _deadline is not None
+                          else time.perf_counter() + self.time_budget)
+        try:
+            result = self._solve_budgeted(k, initial_guess)
+        finally:
+            self._deadline = outer
+        if not result.success and not result.diagnosis:
+            result.diagnosis = self.diagnose(result)
+            result.message = f"{result.message}; {result.diagnosis}"
+        return result
+
+    def _solve_budgeted(self, k, initial_guess):
         if initial_guess is not None:
             return self._solve_from(k, initial_guess, 0.0, 0)
         cached = self.cached_cold_solve(k)
@@ -44,10 +60,21 @@ class _SolveStrategy:
             result = self._warmed_up(k, 0.0, 0, "effectiveness optimum")
         else:
             result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
-        if not result.success and self.fallback:
+        if not result.success and self.fallback and not self._out_of_time(result):
             result = self._fall_back(k, result)
         self._cold_cache = (k.tobytes(), result)
         return result
+
+    def _out_of_time(self, result=None):
+        """True once this call's time budget is used up (and says so on ``result``)."""
+        if time.perf_counter() < self._deadline:
+            return False
+        if result is not None and not result.budget_exhausted:
+            result.success = False
+            result.budget_exhausted = True
+            result.message = (f"time budget of {self.time_budget:g} s used up "
+                              f"(time_budget; last status: {result.message})")
+        return True
 
     def _fall_back(self, k, failed):
         """Second chances after a failed cold start; the first success, else the failure.
@@ -63,13 +90,13 @@ class _SolveStrategy:
                                      source=f"{base.source}, 1.25 x flight time, after a "
                                             "failed cold start")
         retry = self._solve_from(k, slower, elapsed, iterations)
-        if retry.success:
+        if retry.success or self._out_of_time(retry):
             return retry
         elapsed, iterations = retry.solve_time, retry.iterations
         if self.objective == "efficiency" and not self.warmup:
             retry = self._warmed_up(k, elapsed, iterations,
                                     "effectiveness optimum, after a failed cold start")
-            if retry.success:
+            if retry.success or self._out_of_time(retry):
                 return retry
             elapsed, iterations = retry.solve_time, retry.iterations
         failed.solve_time, failed.iterations = elapsed, iterations
@@ -92,7 +119,7 @@ class _SolveStrategy:
         fast = get_optimizer(self.mission, "effectiveness", **self._shared_options)
         first = fast.cached_cold_solve(k)
         if first is None:
-            first = fast.solve(k)
+            first = fast.solve(k, _deadline=self._deadline)
             # the warm-up is part of this solve's cost
             elapsed, iterations = elapsed + first.solve_time, iterations + first.iterations
         guess = (Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
@@ -110,15 +137,19 @@ class _SolveStrategy:
             elapsed += result.solve_time
             iterations += result.iterations
             if not result.success:
+                self._out_of_time(result)  # says so when the budget stopped IPOPT
                 break
             overshoot = self.relative_violation(result.check(self.check_points))
             result.limit_overshoot = overshoot
             if overshoot <= self.limit_tolerance:
                 break
-            if attempt == self.max_refinements:
+            if attempt == self.max_refinements or self._out_of_time(result):
                 result.success = False
                 result.message = (f"limits exceeded between grid points by {overshoot:.2%} of "
                                   f"their range after {attempt} margin refinements")
+                if result.budget_exhausted:
+                    result.message += (f" (time budget of {self.time_budget:g} s used up: "
+                                       "time_budget)")
                 break
             margin = min(margin + 1.5 * overshoot, 0.2)
             guess = result.as_guess()
@@ -130,14 +161,8 @@ class _SolveStrategy:
 
     def relative_violation(self, violations):
         """Largest limit violation as a fraction of its limit's range."""
-        lim, m = self.mission.limits, self.mission
-        ranges = {
-            "alpha": lim.alpha_max - lim.alpha_min, "beta": 2 * lim.beta_max,
-            "thrust": lim.thrust_max - lim.thrust_min, "bank": 2 * lim.bank_max,
-            "deflection": 2 * lim.deflection_max, "yaw_torque": 2 * lim.yaw_torque_max,
-            "altitude": m.altitude_max - m.altitude_min,
-        }
-        return max(violations.get(name, 0.0) / span for name, span in ranges.items())
+        return max(violations.get(name, 0.0) / span
+                   for name, span in self._limit_spans().items())
 
     def _warm(self):
         if self._warm_solver is None:
@@ -159,6 +184,7 @@ class _SolveStrategy:
             # warm start with them needs IPOPT's warm-start options (its own solver)
             args.update(lam_x0=guess.lam_x * D / J0, lam_g0=guess.lam_g * gscale / J0)
             solver = self._warm()
+        self._stopper.deadline = self._deadline
         t0 = time.perf_counter()
         sol = solver(**args)
         elapsed = time.perf_counter() - t0

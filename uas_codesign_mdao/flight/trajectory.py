@@ -80,8 +80,12 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
     max_iter : int
         IPOPT iteration limit.
     max_time : float
-        Wall-time limit of one solve [s]: a solve that does not converge fails in
-        bounded time, so a design loop never hangs.
+        Wall-time limit of one IPOPT solve [s].
+    time_budget : float
+        Wall-time limit of one :meth:`solve` call [s], everything included (warm-up,
+        fallback starts, margin refinements): a design that cannot be flown fails in
+        bounded time, so a design loop never hangs. IPOPT is stopped mid-solve when it
+        is used up; the result then says so.
     lifted : bool
         Lift the grid jets into variables (block-sparse Hessian; recommended).
     warmup : {None, 'effectiveness'}
@@ -115,7 +119,8 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
     def __init__(self, mission=None, objective="efficiency", num_points=101, degree=6,
                  num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
-                 max_iter=500, max_time=120.0, lifted=True, limit_tolerance=1e-3, max_refinements=3,
+                 max_iter=500, max_time=120.0, time_budget=60.0, lifted=True,
+                 limit_tolerance=1e-3, max_refinements=3,
                  check_points=1001, level_ends=True, warmup=None, derivatives="structured",
                  fallback=True, solver_options=None):
         if objective not in OBJECTIVES:
@@ -143,6 +148,9 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         if not max_time > 0:
             raise ValueError(f"max_time must be positive [s]; got {max_time!r}")
         self.max_time = float(max_time)
+        if not time_budget > 0:
+            raise ValueError(f"time_budget must be positive [s]; got {time_budget!r}")
+        self.time_budget = float(time_budget)
         self.lifted = bool(lifted)
         self.limit_tolerance = float(limit_tolerance)
         self.max_refinements = int(max_refinements)
@@ -164,7 +172,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
             num_points=num_points, degree=degree, num_breakpoints=num_breakpoints,
             tau_end=tau_end, yaw_model=yaw_model, margin=margin, weights=weights,
             min_forward_speed=min_forward_speed, max_flight_time=max_flight_time,
-            max_iter=max_iter, max_time=max_time, lifted=lifted,
+            max_iter=max_iter, max_time=max_time, time_budget=time_budget, lifted=lifted,
             limit_tolerance=limit_tolerance, max_refinements=max_refinements,
             check_points=check_points, level_ends=level_ends, derivatives=derivatives,
             fallback=fallback, solver_options=dict(solver_options or {}))

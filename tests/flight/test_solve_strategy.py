@@ -1,0 +1,109 @@
+"""The solve strategy: one time budget per call, and a one-line diagnosis of failures."""
+
+import contextlib
+import dataclasses
+
+import numpy as np
+import pytest
+
+from uas_codesign_mdao.flight import get_optimizer
+
+#: the aero chain's default-design coefficients (paper model, 12 x 40 lattice)
+AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
+KV = np.array(list(AERO.values()))
+
+
+@contextlib.contextmanager
+def budget(opt, seconds):
+    """The cached optimizer with another time budget (read at each call), restored after;
+    a new optimizer would cost an NLP build."""
+    saved, opt.time_budget = opt.time_budget, seconds
+    cache, opt._cold_cache = getattr(opt, "_cold_cache", None), None
+    try:
+        yield opt
+    finally:
+        opt.time_budget, opt._cold_cache = saved, cache
+
+
+def test_the_time_budget_stops_ipopt_and_every_fallback():
+    """A budget far below one solve's time: IPOPT is stopped mid-solve, no fallback start
+    runs after it, and the result says which option to raise."""
+    opt = get_optimizer(objective="effectiveness")
+    full = opt.solve(AERO)
+    assert full.success and full.iterations > 15 and opt.fallback
+    with budget(opt, 1e-3):
+        res = opt.solve(AERO)
+    assert not res.success and res.budget_exhausted
+    assert "time budget of 0.001 s used up (time_budget" in res.message
+    # stopped in the first iterations (the callback runs once per iteration) and the
+    # fallback starts were skipped: their iterations would add up
+    assert res.iterations < 5
+    assert opt._deadline == np.inf  # nothing left armed after the call
+    # the next call has its own budget
+    again = opt.solve(AERO, initial_guess=full)
+    assert again.success and again.objective_value == pytest.approx(full.objective_value,
+                                                                     rel=1e-6)
+
+
+def test_the_budget_covers_the_efficiency_warm_up():
+    """The effectiveness warm-up runs on the same clock as the efficiency solve."""
+    opt = get_optimizer(objective="efficiency")
+    saved = opt.warmup
+    with budget(opt, 1e-3):
+        opt.warmup = "effectiveness"
+        try:
+            res = opt.solve(AERO)
+        finally:
+            opt.warmup = saved
+    assert not res.success and res.budget_exhausted
+    assert res.iterations < 10
+
+
+def _guess_result(opt):
+    """The Fourier guess of the default design flown twice as fast, as a (failed) result:
+    limits far exceeded."""
+    guess = opt.initial_guess(KV)
+    guess = dataclasses.replace(guess, flight_time=0.5 * guess.flight_time)
+    z = opt._primal(guess)
+    stats = {"success": False, "return_status": "not solved"}
+    return opt._result(z, KV, stats, 0.0, "guess", 1.0, None, None, np.zeros(opt._n_params))
+
+
+def test_a_failed_trajectory_names_the_worst_limit_where_and_by_how_much():
+    """The diagnosis's numbers are the independent check's."""
+    opt = get_optimizer(objective="effectiveness")
+    res = _guess_result(opt)
+    line = res.diagnose()
+    t, pos, profiles = opt.limit_profiles(res)
+    spans = opt._limit_spans()
+    worst = max(profiles, key=lambda name: profiles[name].max() / spans[name])
+    assert profiles[worst].max() > 0
+    i = int(np.argmax(profiles[worst]))
+    amount = profiles[worst][i]
+    if worst in ("alpha", "beta", "bank", "deflection"):
+        amount = np.degrees(amount)
+    assert line.startswith(f"{worst} exceeds its range"), line
+    assert f"by {amount:.3g} " in line
+    assert f"at t = {t[i]:.3g} s, position ({pos[i][0]:.4g}, " in line
+    leg = int(np.searchsorted(res.target_times, t[i]))
+    start = "the inlet" if leg == 0 else f"target {leg}"
+    assert f"between {start} and " in line
+    assert res.check()[worst] == pytest.approx(profiles[worst].max(), rel=1e-12)
+    assert "\n" not in line
+
+
+def test_a_missed_target_is_named_with_its_distance():
+    opt = get_optimizer(objective="effectiveness")
+    res = _guess_result(opt)
+    # move the second target's touch time away from it
+    res.target_times = res.target_times.copy()
+    res.target_times[1] = 0.5 * (res.target_times[0] + res.target_times[1])
+    miss = opt._target_misses(res)[1]
+    assert miss > 1.0
+    assert f"; target 2 at (-30, 80, 5) m is missed by {miss:.3g} m" in res.diagnose()
+
+
+def test_a_converged_trajectory_has_nothing_to_diagnose():
+    res = get_optimizer(objective="effectiveness").solve(AERO)
+    assert res.success and res.diagnosis == ""
+    assert res.diagnose() == "every limit holds on the last iterate"
