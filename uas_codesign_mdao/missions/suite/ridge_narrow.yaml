@@ -1,6 +1,6 @@
 # Mission suite: ridge_narrow.
 # Terrain: a narrow but resolvable ridge (2.5 m high, 12 m wide,
-# clearance 1 m) across a short mission, between its two targets.
+# clearance 1 m) across the leg from targets[0] to targets[1].
 # Flyable by the paper's four named designs (paper coefficient model, paper vehicle
 # m = 2.5 kg, default limits): from the steady-flight relations of docs/missions.md,
 #   - level flight at alpha_max 15 deg needs at least 13.3-14.2 m/s;
@@ -10,17 +10,19 @@
 #     heading change of more than 90 deg wants at least a turn diameter, 40-46 m;
 #   - the steepest sustained climb at thrust_max 25 N is 18-25 deg at 25 m/s and
 #     32-37 deg at 20 m/s (thrust_max > weight 24.5 N: slow climbs are steeper).
-# This mission: legs 51.5-70.7 m, heading changes 74 deg, steepest leg 2.2 deg; the floor
-#   over the crest is 4.5 m (targets at 6 m); grid spacing h about 1.7 m at 101
-#   points (2.2 m if the path is 25 % longer than the straight legs), dip
-#   height h^2 / (4 width^2) = 0.013-0.021 m against 0.039 m accepted (1-40 m band).
+# This mission: legs 51.5-78.1 m, heading changes 80-101 deg (the 101 deg turn is
+#   followed by 71 m), steepest leg 2.1 deg; the floor over the crest is 4.5 m (targets
+#   at 5-6 m); grid spacing h about 2.55 m at 101 points (3.2 m if the path is 25 %
+#   longer than the straight legs), dip height h^2 / (4 width^2) = 0.028-0.044 m against
+#   0.049 m accepted (1e-3 of the 1-50 m band); path at least 255 m.
 name: ridge_narrow
 inlet: [0.0, 0.0, 4.0]
-outlet: [0.0, 140.0, 4.0]
+outlet: [0.0, 185.0, 4.0]
 targets:
-  - position: [25.0, 45.0, 6.0]
-  - position: [-25.0, 95.0, 6.0]
-altitude: {min: 1.0, max: 40.0}
+  - position: [30.0, 45.0, 6.0]
+  - position: [-30.0, 95.0, 6.0]
+  - position: [25.0, 140.0, 5.0]
+altitude: {min: 1.0, max: 50.0}
 terrain:
   clearance: 1.0
   ridges:
