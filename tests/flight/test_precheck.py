@@ -173,15 +173,17 @@ def test_ridge_narrower_than_the_grid_resolves():
     h = SURVEY_LENGTH / 100
     tol = 1e-3 * 49.0
     assert f"grid spacing is at least {h:.2f} m" in found[0].message
-    assert f"dips {3.0 * h * h / 400.0:.3f} m" in found[0].message       # 0.081 m > 0.049
+    assert f"dips {3.0 * h * h / 400.0:.3g} m" in found[0].message       # 0.081 m > 0.049
     need = math.ceil(SURVEY_LENGTH / (2 * 10.0 * math.sqrt(tol / 3.0))) + 1
     assert found[0].message.endswith(f"raise num_points to at least {need}")
     assert precheck(survey(terrain=ridge), K, num_points=need, hard=True) == []
     assert precheck(survey(terrain=ridge), K, num_points=201, hard=True) == []
     # a ridge too narrow even for the 1001-point limit check
     ridge["ridges"][0]["width"] = 0.2
-    kinds = [f.kind for f in precheck(survey(terrain=ridge), K, hard=True)]
-    assert kinds == ["ridge_grid", "ridge_check"]
+    found = precheck(survey(terrain=ridge), K, hard=True)
+    assert [f.kind for f in found] == ["ridge_grid", "ridge_check"]
+    assert "dips 3 m below it" in found[0].message          # the grid steps over it
+    assert found[1].bound == pytest.approx(SURVEY_LENGTH / 1000)
     # a ridge inside the altitude margin (0.49 m) cannot hold the path down
     low = dict(clearance=0.0, ridges=[dict(start=[-50.0, 50.0], end=[50.0, 50.0],
                                            height=0.4, width=0.2)])

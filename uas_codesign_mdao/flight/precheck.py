@@ -484,7 +484,8 @@ def _ridges(m, num_points, check_points, margin, limit_tolerance):
         if r.height + m.clearance <= pad:
             continue  # the grid's altitude margin already holds the path above it
         h = length / (num_points - 1)
-        dip = r.height * h * h / (4.0 * r.width ** 2)
+        # the crest's curvature times h^2 / 8; a ridge the grid steps over: its height
+        dip = min(r.height * h * h / (4.0 * r.width ** 2), r.height)
         if dip > tol:
             h_need = 2.0 * r.width * math.sqrt(tol / r.height)
             need = math.ceil(length / h_need) + 1
@@ -493,8 +494,9 @@ def _ridges(m, num_points, check_points, margin, limit_tolerance):
                 "m",
                 f"{where} is {r.width:g} m wide (width) and {r.height:g} m high: at "
                 f"num_points={num_points} the grid spacing is at least {h:.2f} m, so a path "
-                f"riding its clearance dips {dip:.3f} m below it between grid points "
-                f"(height h^2 / (4 width^2)), beyond the accepted {tol:.3f} m "
+                f"riding its clearance dips {dip:.3g} m below it between grid points "
+                f"(height h^2 / (4 width^2), at most the height), beyond the accepted "
+                f"{tol:.3f} m "
                 f"(limit_tolerance {limit_tolerance:g} of the band): raise num_points to at "
                 f"least {need}"))
         hc = length / (check_points - 1)
