@@ -33,7 +33,8 @@ MISSION = {
 }
 #: non-default solver flags (a 14-function basis), measured to converge in ~35 iterations
 FLAGS = ["--objective", "effectiveness", "--num-points", "81", "--num-breakpoints", "9",
-         "--degree", "6", "--max-iter", "150", "--max-time", "30", "--num-samples", "151"]
+         "--degree", "6", "--max-iter", "150", "--max-time", "30", "--time-budget", "45",
+         "--num-samples", "151"]
 
 
 @pytest.fixture(scope="module")
@@ -82,6 +83,7 @@ def _no_work(*args, **kwargs):
     (["--max-iter", "0"], "--max-iter must be an integer in [1, 100000]; got 0"),
     (["--max-time", "0"], "--max-time must be a number in [0.001, 3600]; got 0"),
     (["--max-time", "nan"], "--max-time must be a number in [0.001, 3600]; got nan"),
+    (["--time-budget", "-1"], "--time-budget must be a number in [0.001, 36000]; got -1"),
     (["--num-samples", "1"], "--num-samples must be an integer in [2, 100001]; got 1"),
     (["--taper", "0"], "--taper must lie in [0.05, 1.0]; got 0"),
     (["--mission", "no_such_mission.yaml"], "cannot read mission file 'no_such_mission.yaml'"),
@@ -153,6 +155,7 @@ def test_the_run_converged_with_the_flags_asked_for(run):
     assert (s["num_points"], s["num_breakpoints"], s["degree"], s["num_basis"]) == (81, 9, 6,
                                                                                     14)
     assert (s["max_iter"], s["max_time"], s["warmup"]) == (150, 30.0, None)
+    assert s["time_budget"] == 45.0
     assert r.iterations <= 150
     assert "effectiveness: T_f" in run.stdout
     assert not (run.out / "trajectory_efficiency.csv").exists()  # one objective asked for

@@ -238,7 +238,9 @@ _TRAJECTORY_FLAGS = {
                           "tested on)"),
     "num_breakpoints": (int, 2, 50, "B-spline breakpoints"),
     "max_iter": (int, 1, 100000, "IPOPT iterations per solve"),
-    "max_time": (float, 1e-3, 3600.0, "wall-time cap of one solve [s]"),
+    "max_time": (float, 1e-3, 3600.0, "wall-time cap of one IPOPT solve [s]"),
+    "time_budget": (float, 1e-3, 36000.0, "wall-time budget of one trajectory, every "
+                                          "fallback start and refinement included [s]"),
 }
 
 
@@ -437,6 +439,8 @@ def _trajectory_args(p):
                         "co-design's; then the fallback starts take over)")
     p.add_argument("--max-time", type=float, default=None,
                    help=f"{bounds('max_time')} (default {defaults['max_time']:g})")
+    p.add_argument("--time-budget", type=float, default=None,
+                   help=f"{bounds('time_budget')} (default {defaults['time_budget']:g})")
     p.add_argument("--num-samples", type=int, default=201,
                    help="rows of the CSV and JSON, uniform in time over the flight, both "
                         "ends included, in [2, 100001] (default 201)")
