@@ -17,6 +17,8 @@ from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, flat_map, numeric_flat_map
 OBJECTIVES = ("efficiency", "effectiveness")
 PAPER_WEIGHTS = (1e-4, 1e-2, 1e-3, 1e-1)
 DERIVATIVES = ("structured", "casadi")
+#: the altitude band's width beyond which margins stop growing [m] (see altitude_span)
+ALTITUDE_SPAN_MAX = 50.0
 
 _CASADI_NLPSOL_OPTIONS = {"print_time", "expand", "error_on_fail", "verbose", "record_time"}
 
@@ -116,7 +118,7 @@ class _NLP:
         # grid point, 1 / scale) for rows on the map's outputs, else -1 (the "rest")
         self._row_source = []
 
-        def add(expr, lo, hi, name, scale=1.0, tighten=False, source=None):
+        def add(expr, lo, hi, name, scale=1.0, tighten=False, source=None, span=None):
             # rows lo <= expr <= hi, divided by scale; tightened limits move inwards
             # by the margin times their range at solve time
             expr = ca.vec(expr) / scale
@@ -124,7 +126,9 @@ class _NLP:
             g.append(expr)
             lbg.append(np.full(n, lo / scale, dtype=float))
             ubg.append(np.full(n, hi / scale, dtype=float))
-            pads.append(np.full(n, (hi - lo) / scale if tighten else 0.0))
+            # a limit's range, or the span given (one-sided rows, altitude)
+            span = (hi - lo) if span is None else span
+            pads.append(np.full(n, span / scale if tighten else 0.0))
             names.extend([name] * n)
             if source is None:
                 self._row_source.extend([(-1, -1, 0.0)] * n)
@@ -153,12 +157,15 @@ class _NLP:
         add_out("vbx", self.min_forward_speed, np.inf, "forward_speed", 10.0)
         # altitude band and terrain: positions at the grid are linear in C
         z = ca.mtimes(mats[0], C[:, 2])
-        add(z, m.altitude_min, m.altitude_max, "altitude", 10.0, **band)
+        add(z, m.altitude_min, m.altitude_max, "altitude", 10.0, span=self.altitude_span,
+            **band)
         if m.ridges:
             x = ca.mtimes(mats[0], C[:, 0])
             y = ca.mtimes(mats[0], C[:, 1])
             clear = z - m.terrain(x, y, lib=ca) - (m.altitude_min + m.clearance)
-            add(clear / 10.0, 0.0, np.inf, "terrain")
+            # tightened like the floor it raises: the margin refinement then also
+            # removes dips into the clearance between grid points
+            add(clear, 0.0, np.inf, "terrain", 10.0, span=self.altitude_span, **band)
         # targets at free ordered times
         for i, tgt in enumerate(m.targets):
             p_i = b.symbolic(taus[i], C[:, 0:3]).T - np.array(tgt.position)
@@ -248,6 +255,17 @@ class _NLP:
         self._eval = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
                                  ["J", "energy", "out"])
         self._lift_rows = names.count("lift")
+
+    @property
+    def altitude_span(self):
+        """The altitude band's width, at most 50 m [m].
+
+        The unit of the altitude and terrain margins and of their relative violations.
+        Capped so that a tall band does not move the floor by metres (a 1-200 m band
+        with margin 0.01 would raise it by 2 m, over a low target); the paper's
+        1-50 m band is unaffected.
+        """
+        return min(self.mission.altitude_max - self.mission.altitude_min, ALTITUDE_SPAN_MAX)
 
     def _integrand(self, jet, s, thrust):
         """Eq. 7's integrand at grid points (columns of the tau-jet), per unit time."""

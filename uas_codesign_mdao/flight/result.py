@@ -296,12 +296,12 @@ class _Results:
 
     def _limit_spans(self):
         """Each path limit's range (the unit of relative violations and margins)."""
-        lim, m = self.mission.limits, self.mission
+        lim = self.mission.limits
         return {
             "alpha": lim.alpha_max - lim.alpha_min, "beta": 2 * lim.beta_max,
             "thrust": lim.thrust_max - lim.thrust_min, "bank": 2 * lim.bank_max,
             "deflection": 2 * lim.deflection_max, "yaw_torque": 2 * lim.yaw_torque_max,
-            "altitude": m.altitude_max - m.altitude_min,
+            "altitude": self.altitude_span,
         }
 
     def simulate(self, result, num_points=201, with_yaw_torque=True):
