@@ -107,3 +107,48 @@ def test_a_converged_trajectory_has_nothing_to_diagnose():
     res = get_optimizer(objective="effectiveness").solve(AERO)
     assert res.success and res.diagnosis == ""
     assert res.diagnose() == "every limit holds on the last iterate"
+
+
+def test_an_impossible_mission_is_refused_before_any_solve():
+    """The inlet inside the grid's altitude margin: the pre-check's one line, no solve,
+    and in a co-design a failed design (AnalysisError), not a crash."""
+    import openmdao.api as om
+
+    from uas_codesign_mdao.components import TrajectoryComp
+    from uas_codesign_mdao.flight import InfeasibleMissionError, load_mission
+
+    survey = load_mission(None)
+    mission = dict(name="low inlet", inlet=[0.0, 0.0, 1.2], outlet=list(survey.outlet),
+                   targets=[{"position": list(t.position)} for t in survey.targets],
+                   altitude={"min": 1.0, "max": 50.0})
+    opt = get_optimizer(mission, "effectiveness", fallback=False)
+    with pytest.raises(InfeasibleMissionError, match=r"inlet .*1\.2 m.*margin"):
+        opt.solve(AERO)
+    assert not hasattr(opt, "_cold_cache") or opt._cold_cache is None
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("t", TrajectoryComp(objective="effectiveness", mission=mission,
+                                                 trajectory_options=dict(fallback=False)),
+                             promotes=["*"])
+    prob.setup()
+    for name, value in AERO.items():
+        prob.set_val(name, value)
+    with pytest.raises(om.AnalysisError, match="low inlet' cannot be flown"):
+        prob.run_model()
+
+
+def test_a_failure_also_says_what_the_mission_makes_hard():
+    """A 22 m leg after a reversal: hard, not impossible; the failed solve's message ends
+    with the pre-check's numbers."""
+    from uas_codesign_mdao.flight import precheck
+
+    mission = dict(name="reversal", inlet=[0.0, 0.0, 5.0], outlet=[0.0, 100.0, 5.0],
+                   targets=[{"position": [0.0, 60.0, 5.0]}, {"position": [5.0, 38.0, 5.0]}])
+    assert precheck(mission, AERO) == []
+    found = precheck(mission, AERO, hard=True)
+    assert [f.kind for f in found] == ["turn"]
+    opt = get_optimizer(mission, "effectiveness", fallback=False)
+    with budget(opt, 1e-3):
+        res = opt.solve(AERO)
+    assert not res.success
+    assert res.message.endswith("; likely why: " + found[0].message)
+    assert "targets[1] lies 23 m after a 167 deg reversal at targets[0]" in res.message

@@ -16,6 +16,20 @@ import yaml
 
 from .dynamics import INERTIA_MODELS, Vehicle
 
+#: the altitude band's width beyond which margins stop growing [m] (see altitude_span)
+ALTITUDE_SPAN_MAX = 50.0
+
+
+def altitude_span(mission):
+    """The altitude band's width, at most 50 m [m].
+
+    The unit of the trajectory's altitude and terrain margins and of their relative
+    violations. Capped so that a tall band does not move the floor by metres (a
+    1-200 m band with margin 0.01 would raise it by 2 m, over a low target); the
+    paper's 1-50 m band is unaffected.
+    """
+    return min(mission.altitude_max - mission.altitude_min, ALTITUDE_SPAN_MAX)
+
 
 class MissionError(ValueError):
     """A mission file or dict is invalid; the message names the field."""

@@ -13,12 +13,11 @@ import casadi as ca
 import numpy as np
 
 from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, flat_map, numeric_flat_map
+from .mission import altitude_span
 
 OBJECTIVES = ("efficiency", "effectiveness")
 PAPER_WEIGHTS = (1e-4, 1e-2, 1e-3, 1e-1)
 DERIVATIVES = ("structured", "casadi")
-#: the altitude band's width beyond which margins stop growing [m] (see altitude_span)
-ALTITUDE_SPAN_MAX = 50.0
 
 _CASADI_NLPSOL_OPTIONS = {"print_time", "expand", "error_on_fail", "verbose", "record_time"}
 
@@ -258,14 +257,8 @@ class _NLP:
 
     @property
     def altitude_span(self):
-        """The altitude band's width, at most 50 m [m].
-
-        The unit of the altitude and terrain margins and of their relative violations.
-        Capped so that a tall band does not move the floor by metres (a 1-200 m band
-        with margin 0.01 would raise it by 2 m, over a low target); the paper's
-        1-50 m band is unaffected.
-        """
-        return min(self.mission.altitude_max - self.mission.altitude_min, ALTITUDE_SPAN_MAX)
+        """The unit of altitude margins [m] (:func:`~.mission.altitude_span`)."""
+        return altitude_span(self.mission)
 
     def _integrand(self, jet, s, thrust):
         """Eq. 7's integrand at grid points (columns of the tau-jet), per unit time."""

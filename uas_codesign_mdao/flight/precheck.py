@@ -63,7 +63,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from .dynamics import coefficient_vector
-from .mission import MissionError, load_mission
+from .mission import MissionError, altitude_span, load_mission
 
 __all__ = ["SEVERITIES", "SUITE_SURVEY", "Envelope", "Finding", "InfeasibleMissionError",
            "precheck", "raise_if_infeasible", "steady_envelope", "suite_missions"]
@@ -339,7 +339,7 @@ def _band(m):
 
 
 def _margin_band(m, margin):
-    pad = margin * (m.altitude_max - m.altitude_min)
+    pad = margin * altitude_span(m)
     return m.altitude_min + pad, m.altitude_max - pad, pad
 
 
@@ -476,8 +476,7 @@ def _ridges(m, num_points, check_points, margin, limit_tolerance):
     """Ridges the grid cannot hold the path above, or the check cannot see (hard)."""
     out = []
     length = _path_length(m)
-    band = m.altitude_max - m.altitude_min
-    tol = limit_tolerance * band
+    tol = limit_tolerance * altitude_span(m)
     _, _, pad = _margin_band(m, margin)
     for i, r in enumerate(m.ridges):
         where = f"terrain.ridges[{i}]"
@@ -496,9 +495,8 @@ def _ridges(m, num_points, check_points, margin, limit_tolerance):
                 f"num_points={num_points} the grid spacing is at least {h:.2f} m, so a path "
                 f"riding its clearance dips {dip:.3g} m below it between grid points "
                 f"(height h^2 / (4 width^2), at most the height), beyond the accepted "
-                f"{tol:.3f} m "
-                f"(limit_tolerance {limit_tolerance:g} of the band): raise num_points to at "
-                f"least {need}"))
+                f"{tol:.3f} m (limit_tolerance {limit_tolerance:g} of the band width, at "
+                f"most 50 m): raise num_points to at least {need}"))
         hc = length / (check_points - 1)
         if r.width < hc:
             out.append(Finding(
@@ -521,9 +519,9 @@ def _target_margin(m, margin):
                 out.append(Finding(
                     "target_margin", "hard", f"targets[{i}]", z, bound, "m",
                     f"targets[{i}] at altitude {z:g} m lies inside the trajectory grid's "
-                    f"altitude margin ({pad:.3g} m: margin {margin:g} of the band) of the "
-                    f"{kind}: the path can touch it only between grid points; move it to "
-                    f"{bound:.3g} m or beyond"))
+                    f"altitude margin ({pad:.3g} m: margin {margin:g} of the band width, at "
+                    f"most 50 m) of the {kind}: the path can touch it only between grid "
+                    f"points; move it to {bound:.3g} m or beyond"))
     return out
 
 

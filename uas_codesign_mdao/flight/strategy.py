@@ -11,6 +11,7 @@ import numpy as np
 from .dynamics import coefficient_vector
 from .guesses import Guess
 from .nlp import _ipopt
+from .precheck import precheck, raise_if_infeasible
 from .result import TrajectoryResult
 
 
@@ -32,9 +33,18 @@ class _SolveStrategy:
         TrajectoryResult
             ``success`` is False when IPOPT did not converge or the call's
             ``time_budget`` was used up; then ``message`` ends with a one-line
-            :meth:`diagnose` of the last iterate. Nothing is raised.
+            :meth:`diagnose` of the last iterate and of what the pre-check finds hard
+            (:func:`~.precheck.precheck` with ``hard=True``).
+
+        Raises
+        ------
+        InfeasibleMissionError
+            When the pre-check finds the mission impossible for these coefficients
+            (a :class:`~.mission.MissionError`, one line per finding, with numbers).
         """
         k = coefficient_vector(coefficients)
+        # what cannot be flown for certain is refused before any solve (0.2 ms)
+        raise_if_infeasible(self.mission, k, **self._precheck_options())
         if isinstance(initial_guess, TrajectoryResult):
             initial_guess = initial_guess.as_guess()
         outer = self._deadline
@@ -47,8 +57,17 @@ class _SolveStrategy:
             self._deadline = outer
         if not result.success and not result.diagnosis:
             result.diagnosis = self.diagnose(result)
+            # what makes the mission hard for this aircraft, if anything (20 ms)
+            hard = precheck(self.mission, k, hard=True, **self._precheck_options())
+            if hard:
+                result.diagnosis += "; likely why: " + "; ".join(f.message for f in hard)
             result.message = f"{result.message}; {result.diagnosis}"
         return result
+
+    def _precheck_options(self):
+        return dict(num_points=self.num_points, margin=self.margin,
+                    limit_tolerance=self.limit_tolerance, check_points=self.check_points,
+                    max_flight_time=self.max_flight_time)
 
     def _solve_budgeted(self, k, initial_guess):
         if initial_guess is not None:
