@@ -152,3 +152,42 @@ def test_a_failure_also_says_what_the_mission_makes_hard():
     assert not res.success
     assert res.message.endswith("; likely why: " + found[0].message)
     assert "targets[1] lies 23 m after a 167 deg reversal at targets[0]" in res.message
+
+
+def test_a_basis_that_cannot_bend_through_the_targets_grows():
+    """Six targets on a zigzag: the paper's 13 functions miss them by metres already in
+    the guess, so the solve starts on the 25-function basis of basis_fallback, converges
+    and flies; warm starts from that result stay on its basis."""
+    from uas_codesign_mdao.flight import suite_missions
+
+    mission = suite_missions()["six_targets"]
+    opt = get_optimizer(mission, "effectiveness", max_iter=200, max_time=60.0)
+    assert opt.basis.num_basis == 13 and opt.basis_fallback == (20,)
+    assert opt.guess_target_miss(AERO) > 1.0  # measured 2.0 m
+    survey = get_optimizer(objective="effectiveness")
+    assert survey.guess_target_miss(AERO) < 0.1  # the survey keeps the paper's basis
+    res = opt.solve(AERO)
+    assert res.success, res.message
+    assert res.coefficients.shape == (25, 4)
+    assert "on 25 basis functions (the 13-function basis misses the targets" in \
+        res.guess_source
+    viol = res.check()
+    assert res._optimizer.relative_violation(viol) <= 1e-3
+    assert viol["target_miss"] < 1e-6
+    assert res.simulate()["position_error"] < 1e-2
+    # a warm start from it (TrajectoryComp's finite-difference steps) solves on 25
+    nearby = dict(AERO, kL=AERO["kL"] * 1.001)
+    warm = opt.solve(nearby, initial_guess=res)
+    assert warm.success and warm.coefficients.shape == (25, 4)
+    assert warm.flight_time == pytest.approx(res.flight_time, rel=1e-2)
+    with pytest.raises(ValueError, match="initial_guess has 25 basis functions; this "
+                                         "optimizer's basis has 13"):
+        opt.solve(AERO, initial_guess=res.as_guess())
+
+
+def test_basis_fallback_is_validated():
+    from uas_codesign_mdao.flight import TrajectoryOptimizer
+
+    with pytest.raises(ValueError, match=r"basis_fallback must be increasing breakpoint "
+                                         r"counts \(integers >= 2\); got \(20, 14\)"):
+        TrajectoryOptimizer(objective="effectiveness", basis_fallback=(20, 14))

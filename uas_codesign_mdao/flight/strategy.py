@@ -14,6 +14,10 @@ from .nlp import _ipopt
 from .precheck import precheck, raise_if_infeasible
 from .result import TrajectoryResult
 
+#: largest miss [m] of the targets by the guess fitted onto the basis before a larger
+#: basis of ``basis_fallback`` is used from the start (see guess_target_miss)
+BASIS_FIT_TOLERANCE = 0.5
+
 
 class _SolveStrategy:
     """Mixin of TrajectoryOptimizer: the solve strategy around IPOPT."""
@@ -46,7 +50,17 @@ class _SolveStrategy:
         # what cannot be flown for certain is refused before any solve (0.2 ms)
         raise_if_infeasible(self.mission, k, **self._precheck_options())
         if isinstance(initial_guess, TrajectoryResult):
+            owner = initial_guess._optimizer
+            if (owner is not None and owner.basis.num_basis != self.basis.num_basis
+                    and owner.basis.degree == self.basis.degree):
+                # a result on a grown basis: warm starts stay on that basis
+                return self._on_basis(len(owner.basis.breakpoints)).solve(
+                    k, initial_guess, _deadline=_deadline)
             initial_guess = initial_guess.as_guess()
+        if initial_guess is not None and initial_guess.coefficients.shape != (
+                self.basis.num_basis, 4):
+            raise ValueError(f"initial_guess has {initial_guess.coefficients.shape[0]} basis "
+                             f"functions; this optimizer's basis has {self.basis.num_basis}")
         outer = self._deadline
         # one budget for the whole call: warm-up, fallbacks and refinements included
         self._deadline = (_deadline if _deadline is not None
@@ -75,14 +89,70 @@ class _SolveStrategy:
         cached = self.cached_cold_solve(k)
         if cached is not None:
             return cached
+        if self.basis_fallback and self.guess_target_miss(k) > BASIS_FIT_TOLERANCE:
+            # this basis cannot even represent a path through the targets: start on the
+            # first larger one that can (or the largest)
+            for num_breakpoints in self.basis_fallback:
+                grown = self._on_basis(num_breakpoints)
+                if grown.guess_target_miss(k) <= BASIS_FIT_TOLERANCE:
+                    break
+            result = grown.solve(k, _deadline=self._deadline)
+            result.guess_source += (f", on {grown.basis.num_basis} basis functions (the "
+                                    f"{self.basis.num_basis}-function basis misses the "
+                                    f"targets by {self.guess_target_miss(k):.2g} m)")
+            self._cold_cache = (k.tobytes(), result)
+            return result
         if self.warmup:
             result = self._warmed_up(k, 0.0, 0, "effectiveness optimum")
         else:
             result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
         if not result.success and self.fallback and not self._out_of_time(result):
             result = self._fall_back(k, result)
+        if not result.success and not self._out_of_time(result):
+            result = self._grow_basis(k, result)
         self._cold_cache = (k.tobytes(), result)
         return result
+
+    def guess_target_miss(self, coefficients):
+        """How far the Fourier guess, fitted onto this basis, misses the targets [m].
+
+        The path through the targets, least-squares fitted onto the basis: a basis
+        that cannot bend through the targets misses them by metres (six targets on a
+        zigzag: 2.0 m on 13 functions, 0.00 m on 25; the other suite missions at most
+        0.04 m on 13).
+        """
+        guess = self.fourier_guess(coefficient_vector(coefficients))
+        if not self.mission.targets:
+            return 0.0
+        hits = self.basis.matrix(guess.tau_targets) @ guess.coefficients[:, :3]
+        targets = np.array([t.position for t in self.mission.targets])
+        return float(np.max(np.linalg.norm(hits - targets, axis=1)))
+
+    def _on_basis(self, num_breakpoints):
+        """The same problem on another number of breakpoints (cached optimizer)."""
+        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
+
+        if num_breakpoints == len(self.basis.breakpoints):
+            return self
+        return get_optimizer(self.mission, self.objective,
+                             **dict(self._grown_options, num_breakpoints=num_breakpoints))
+
+    def _grow_basis(self, k, failed):
+        """Cold solves on the larger bases of ``basis_fallback``; the first success."""
+        elapsed, iterations = failed.solve_time, failed.iterations
+        for num_breakpoints in self.basis_fallback:
+            grown = self._on_basis(num_breakpoints)
+            retry = grown.solve(k, _deadline=self._deadline)
+            elapsed, iterations = elapsed + retry.solve_time, iterations + retry.iterations
+            if retry.success or self._out_of_time(retry):
+                retry.solve_time, retry.iterations = elapsed, iterations
+                retry.guess_source = (f"{retry.guess_source}, on {grown.basis.num_basis} basis "
+                                      f"functions after {self.basis.num_basis} failed")
+                return retry
+        failed.solve_time, failed.iterations = elapsed, iterations
+        if self.basis_fallback:
+            failed.message += " (and on every larger basis)"
+        return failed
 
     def _out_of_time(self, result=None):
         """True once this call's time budget is used up (and says so on ``result``)."""
@@ -141,9 +211,20 @@ class _SolveStrategy:
             first = fast.solve(k, _deadline=self._deadline)
             # the warm-up is part of this solve's cost
             elapsed, iterations = elapsed + first.solve_time, iterations + first.iterations
-        guess = (Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
-                 if first.success else self.initial_guess(k))
-        return self._solve_from(k, guess, elapsed, iterations)
+        if not first.success:
+            return self._solve_from(k, self.initial_guess(k), elapsed, iterations)
+        guess = Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
+        target = self._on_basis(len(first._optimizer.basis.breakpoints))
+        if target is self:
+            return self._solve_from(k, guess, elapsed, iterations)
+        # the warm-up converged only on a grown basis: so does this solve
+        outer, target._deadline = target._deadline, self._deadline
+        try:
+            result = target._solve_from(k, guess, elapsed, iterations)
+        finally:
+            target._deadline = outer
+        result.guess_source += f", on {target.basis.num_basis} basis functions"
+        return result
 
     def _solve_from(self, k, guess, elapsed, iterations):
         source = guess.source

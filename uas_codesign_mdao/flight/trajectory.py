@@ -107,6 +107,14 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
     fallback : bool
         When a cold solve fails, retry from the Fourier guess flown 25 % slower, and
         for efficiency from the effectiveness optimum (default; see ``_fall_back``).
+    basis_fallback : tuple of int
+        Breakpoint counts of larger bases tried, in order, when every start on this
+        basis failed (default ``(20,)``: 25 functions per flat output). The paper's 13
+        functions fit its survey; a zigzag through six targets needs loops they cannot
+        bend into (measured: 8 to 14 breakpoints fail on every start, 20 converge).
+        Counts not above ``num_breakpoints`` are ignored.
+        A result on a grown basis keeps its own optimizer: warm starts from it solve
+        there. ``()`` keeps the basis fixed.
     derivatives : {'structured', 'casadi'}
         How IPOPT's constraint Jacobian and Lagrangian Hessian are evaluated (lifted
         NLP only): 'structured' (default) assembles them from one compiled grid-point
@@ -122,7 +130,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
                  max_iter=500, max_time=120.0, time_budget=60.0, lifted=True,
                  limit_tolerance=1e-3, max_refinements=3,
                  check_points=1001, level_ends=True, warmup=None, derivatives="structured",
-                 fallback=True, solver_options=None):
+                 fallback=True, basis_fallback=(20,), solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -162,6 +170,13 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
             raise ValueError("warmup='effectiveness' applies to objective='efficiency' only")
         self.warmup = warmup
         self.fallback = bool(fallback)
+        basis_fallback = tuple(basis_fallback)
+        if any(isinstance(n, bool) or not isinstance(n, int) or n < 2
+               for n in basis_fallback) or list(basis_fallback) != sorted(set(basis_fallback)):
+            raise ValueError("basis_fallback must be increasing breakpoint counts (integers "
+                             f">= 2); got {basis_fallback!r}")
+        # only larger bases are a fallback
+        self.basis_fallback = tuple(n for n in basis_fallback if n > num_breakpoints)
         if derivatives not in DERIVATIVES:
             raise ValueError(f"derivatives must be one of {DERIVATIVES}; got {derivatives!r}")
         self.derivatives = derivatives
@@ -175,7 +190,10 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
             max_iter=max_iter, max_time=max_time, time_budget=time_budget, lifted=lifted,
             limit_tolerance=limit_tolerance, max_refinements=max_refinements,
             check_points=check_points, level_ends=level_ends, derivatives=derivatives,
-            fallback=fallback, solver_options=dict(solver_options or {}))
+            fallback=fallback, basis_fallback=basis_fallback,
+            solver_options=dict(solver_options or {}))
+        # a grown basis poses the same problem with every setting but the basis
+        self._grown_options = dict(self._shared_options, warmup=warmup, basis_fallback=())
         self.solver_options = dict(solver_options or {})
         self._build()
 
