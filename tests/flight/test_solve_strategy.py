@@ -191,3 +191,34 @@ def test_basis_fallback_is_validated():
     with pytest.raises(ValueError, match=r"basis_fallback must be increasing breakpoint "
                                          r"counts \(integers >= 2\); got \(20, 14\)"):
         TrajectoryOptimizer(objective="effectiveness", basis_fallback=(20, 14))
+
+
+def test_a_failed_efficiency_warm_up_restarts_from_the_optimum_with_its_multipliers(
+        monkeypatch):
+    """The warm-up start (the effectiveness optimum's primal point) is made to fail; the
+    first fallback is IPOPT's warm start from that optimum with its multipliers, and it
+    finds the warm-up's own optimum."""
+    k = dict(AERO, kL=1.02 * AERO["kL"])  # not a cached cold solve
+    opt = get_optimizer(objective="efficiency", warmup="effectiveness")
+    opt._cold_cache = None
+    honest = opt.solve(k)
+    assert honest.success and honest.guess_source == "effectiveness optimum"
+    opt._cold_cache = None
+    real = opt._warmed_up
+
+    def sabotaged(k_, elapsed, iterations, source):
+        real(k_, elapsed, iterations, source)  # the twin's cold solve stays cached
+        base = opt.initial_guess(k_)
+        bad = dataclasses.replace(base, flight_time=8.0 * base.flight_time,
+                                  coefficients=base.coefficients[::-1].copy())
+        failed = opt._solve_from(k_, bad, elapsed, iterations)
+        failed.success = False
+        return failed
+
+    monkeypatch.setattr(opt, "_warmed_up", sabotaged)
+    res = opt.solve(k)
+    assert res.success, res.message
+    assert res.guess_source == ("effectiveness optimum with its multipliers, after a failed "
+                                "cold start")
+    assert res.objective_value == pytest.approx(honest.objective_value, rel=5e-3)
+    assert res.iterations > honest.iterations  # the failed start's iterations count

@@ -128,6 +128,12 @@ class _SolveStrategy:
         targets = np.array([t.position for t in self.mission.targets])
         return float(np.max(np.linalg.norm(hits - targets, axis=1)))
 
+    def _twin(self):
+        """The effectiveness problem with every other setting of this one (warm-up)."""
+        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
+
+        return get_optimizer(self.mission, "effectiveness", **self._shared_options)
+
     def _on_basis(self, num_breakpoints):
         """The same problem on another number of breakpoints (cached optimizer)."""
         from .trajectory import get_optimizer  # the optimizers' cache (circular import)
@@ -171,9 +177,23 @@ class _SolveStrategy:
         Measured on designs of the co-design's DoE and infill: an effectiveness solve
         that wandered for 435 iterations from the Fourier guess converged in 30 from
         the same guess flown 25 % slower; an efficiency solve that failed in 500
-        converged in 83 from the effectiveness optimum.
+        converged in 83 from the effectiveness optimum. On the mission suite, efficiency
+        solves that failed from the effectiveness optimum's primal point converged in
+        32-34 iterations from it with its multipliers (IPOPT's warm start: a feasible
+        point kept near its active constraints), tried first.
         """
         elapsed, iterations = failed.solve_time, failed.iterations
+        if self.objective == "efficiency" and self.warmup:
+            first = self._twin().cached_cold_solve(k)
+            if first is not None and first.success and first._optimizer.basis.num_basis == \
+                    self.basis.num_basis:
+                guess = dataclasses.replace(
+                    first.as_guess(), source="effectiveness optimum with its multipliers, "
+                                             "after a failed cold start")
+                retry = self._solve_from(k, guess, elapsed, iterations)
+                if retry.success or self._out_of_time(retry):
+                    return retry
+                elapsed, iterations = retry.solve_time, retry.iterations
         base = self.initial_guess(k)
         slower = dataclasses.replace(base, flight_time=1.25 * base.flight_time,
                                      source=f"{base.source}, 1.25 x flight time, after a "
@@ -203,9 +223,7 @@ class _SolveStrategy:
         return cache[1] if cache is not None and cache[0] == key else None
 
     def _warmed_up(self, k, elapsed, iterations, source):
-        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
-
-        fast = get_optimizer(self.mission, "effectiveness", **self._shared_options)
+        fast = self._twin()
         first = fast.cached_cold_solve(k)
         if first is None:
             first = fast.solve(k, _deadline=self._deadline)
