@@ -71,9 +71,12 @@ OBJECTIVES = ("effectiveness", "efficiency")  # the co-design's order (warm-up r
 #: (``codesign.trajectory_settings`` at commit 9ccae38), frozen as the "before" baseline.
 #: Options the solver gains later get their legacy values here (an entry per objective);
 #: a name TrajectoryOptimizer does not know stops the run with an error naming it.
+#: Legacy values of options added since: no basis growth, and no budget over the whole
+#: call (each IPOPT solve was capped by max_time alone).
+_LEGACY = dict(basis_fallback=(), time_budget=3600.0)
 BEFORE = {
-    "effectiveness": dict(max_iter=200, max_time=60.0),
-    "efficiency": dict(max_iter=200, max_time=60.0, warmup="effectiveness"),
+    "effectiveness": dict(max_iter=200, max_time=60.0, **_LEGACY),
+    "efficiency": dict(max_iter=200, max_time=60.0, warmup="effectiveness", **_LEGACY),
 }
 
 #: TrajectoryOptimizer's defaults at commit 9ccae38. An option whose default has
@@ -244,8 +247,10 @@ def timed_solve(k, path, objective, options):
 
 def exact_value(k, path, objective, options, other):
     """This objective's value at the other objective's optimum (zero IPOPT iterations)."""
+    # on the other optimum's basis (a result on a grown basis has 25 functions)
+    basis = {"num_breakpoints": len(other._optimizer.basis.breakpoints)}
     opt = get_optimizer(path, objective, **{**options, "max_iter": 0, "fallback": False,
-                                            "warmup": None})
+                                            "warmup": None, **basis})
     start = Guess(other.coefficients.copy(), other.flight_time, other.tau_targets.copy(),
                   source="other objective's optimum, evaluated")
     res = opt.solve(k, initial_guess=start)
