@@ -108,7 +108,7 @@ class _SolveStrategy:
             result = self._solve_from(k, self.initial_guess(k), 0.0, 0)
         if not result.success and self.fallback and not self._out_of_time(result):
             result = self._fall_back(k, result)
-        if not result.success and not self._out_of_time(result):
+        if not result.success and self.fallback and not self._out_of_time(result):
             result = self._grow_basis(k, result)
         self._cold_cache = (k.tobytes(), result)
         return result

@@ -109,7 +109,8 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         for efficiency from the effectiveness optimum (default; see ``_fall_back``).
     basis_fallback : tuple of int
         Breakpoint counts of larger bases tried, in order, when every start on this
-        basis failed (default ``(20,)``: 25 functions per flat output). The paper's 13
+        basis failed and ``fallback`` is on (default ``(20,)``: 25 functions per
+        flat output). The paper's 13
         functions fit its survey; a zigzag through six targets needs loops they cannot
         bend into (measured: 8 to 14 breakpoints fail on every start, 20 converge).
         Counts not above ``num_breakpoints`` are ignored.
