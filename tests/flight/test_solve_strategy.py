@@ -222,3 +222,43 @@ def test_a_failed_efficiency_warm_up_restarts_from_the_optimum_with_its_multipli
                                 "cold start")
     assert res.objective_value == pytest.approx(honest.objective_value, rel=5e-3)
     assert res.iterations > honest.iterations  # the failed start's iterations count
+
+
+def test_the_margin_is_raised_only_where_a_limit_overshoots():
+    """Margin refinement is local: the rows of the overshooting limit at the grid points
+    next to the overshoot are raised by 1.5 x the overshoot there; every other row keeps
+    the optimizer's margin. Then the refined solve passes the independent check."""
+    opt = get_optimizer(objective="efficiency", warmup="effectiveness", max_refinements=0,
+                        fallback=False)
+    first = opt.solve(AERO)
+    # the survey's efficiency optimum at the default margin overshoots between grid
+    # points (measured: 3.5 % of the sideslip range; four rows are raised), so it is
+    # not accepted as is
+    assert not first.success and "between grid points" in first.message
+    overshoot = first.limit_overshoot
+    assert overshoot > opt.limit_tolerance
+    rows = opt._refined_margin(opt.margin, first)
+    assert rows.shape == opt._names.shape
+    raised = rows > opt.margin + 1e-12
+    assert raised.any()
+    # 1.5 x the overshoot at the worst place, nowhere more
+    assert rows.max() == pytest.approx(opt.margin + 1.5 * overshoot, rel=1e-9)
+    t, _, profiles = opt.limit_profiles(first, opt.check_points)
+    spans = opt._limit_spans()
+    worst = max(profiles, key=lambda name: profiles[name].max() / spans[name])
+    # only rows of limits that overshoot, only at grid points near where they do
+    from uas_codesign_mdao.flight.strategy import _LIMIT_ROWS
+    over_names = {row for name, v in profiles.items()
+                  if (v / spans[name]).max() > opt.limit_tolerance for row in _LIMIT_ROWS[name]}
+    assert set(opt._names[raised]) <= over_names and set(_LIMIT_ROWS[worst]) & set(
+        opt._names[raised])
+    h = first.flight_time / (opt.num_points - 1)
+    t_over = t[profiles[worst] / spans[worst] > opt.limit_tolerance]
+    t_rows = opt._row_point[raised & np.isin(opt._names, _LIMIT_ROWS[worst])] * h
+    assert np.all(np.min(np.abs(t_rows[:, None] - t_over[None, :]), axis=1) <= 1.5 * h + 1e-9)
+    assert raised.sum() < 0.1 * np.isin(opt._names, list(over_names)).sum()
+    # the solve with refinements converges from the same start and passes its check
+    refined = get_optimizer(objective="efficiency", warmup="effectiveness").solve(AERO)
+    assert refined.success, refined.message
+    assert opt.relative_violation(refined.check(opt.check_points)) <= opt.limit_tolerance
+    assert opt.margin < refined.margin <= 0.2

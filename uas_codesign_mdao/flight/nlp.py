@@ -116,8 +116,11 @@ class _NLP:
         # where each row comes from, for the structured Hessian: (flat-map output,
         # grid point, 1 / scale) for rows on the map's outputs, else -1 (the "rest")
         self._row_source = []
+        # the grid point of each row (-1: none), where a local margin refinement acts
+        row_points = []
 
-        def add(expr, lo, hi, name, scale=1.0, tighten=False, source=None, span=None):
+        def add(expr, lo, hi, name, scale=1.0, tighten=False, source=None, span=None,
+                points=None):
             # rows lo <= expr <= hi, divided by scale; tightened limits move inwards
             # by the margin times their range at solve time
             expr = ca.vec(expr) / scale
@@ -129,6 +132,9 @@ class _NLP:
             span = (hi - lo) if span is None else span
             pads.append(np.full(n, span / scale if tighten else 0.0))
             names.extend([name] * n)
+            if source is not None:
+                points = source[1]
+            row_points.extend(points if points is not None else [-1] * n)
             if source is None:
                 self._row_source.extend([(-1, -1, 0.0)] * n)
             else:
@@ -157,14 +163,15 @@ class _NLP:
         # altitude band and terrain: positions at the grid are linear in C
         z = ca.mtimes(mats[0], C[:, 2])
         add(z, m.altitude_min, m.altitude_max, "altitude", 10.0, span=self.altitude_span,
-            **band)
+            points=range(N), **band)
         if m.ridges:
             x = ca.mtimes(mats[0], C[:, 0])
             y = ca.mtimes(mats[0], C[:, 1])
             clear = z - m.terrain(x, y, lib=ca) - (m.altitude_min + m.clearance)
             # tightened like the floor it raises: the margin refinement then also
             # removes dips into the clearance between grid points
-            add(clear, 0.0, np.inf, "terrain", 10.0, span=self.altitude_span, **band)
+            add(clear, 0.0, np.inf, "terrain", 10.0, span=self.altitude_span,
+                points=range(N), **band)
         # targets at free ordered times
         for i, tgt in enumerate(m.targets):
             p_i = b.symbolic(taus[i], C[:, 0:3]).T - np.array(tgt.position)
@@ -199,6 +206,8 @@ class _NLP:
         self._g_lb = np.concatenate(lbg)
         self._g_ub = np.concatenate(ubg)
         self._g_pad = np.concatenate(pads)
+        self._row_point = np.array(row_points, dtype=int)
+        self._tau_grid = tau
         z_vars = ca.vertcat(ca.vec(C), Tf, taus, ca.vec(Ysym) if self.lifted else ca.SX(0, 1))
         self._n_c = nb * 4
         self._nt = nt
@@ -317,7 +326,8 @@ class _NLP:
             ``x0, p, lbx, ubx, lbg, ubg`` (IPOPT's arguments) and the scales ``D``,
             ``J0``, ``gscale``.
         """
-        margin = self.margin if margin is None else margin
+        # a scalar, or one margin per constraint row (after local refinements)
+        margin = self.margin if margin is None else np.asarray(margin, dtype=float)
         z0 = guess.x if guess.x is not None else self._primal(guess)
         D, gscale = self._scales(self._primal(guess) if guess.x is None else z0)
         J0 = float(self._eval(z0, k)[0])

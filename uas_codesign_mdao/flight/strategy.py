@@ -18,6 +18,11 @@ from .result import TrajectoryResult
 #: basis of ``basis_fallback`` is used from the start (see guess_target_miss)
 BASIS_FIT_TOLERANCE = 0.5
 
+#: the NLP's rows (names given in the NLP build) of each limit the check grid measures
+_LIMIT_ROWS = {"alpha": ["alpha"], "beta": ["beta"], "thrust": ["thrust"], "bank": ["bank"],
+               "deflection": ["deflection"], "yaw_torque": ["yaw_torque"],
+               "altitude": ["altitude", "terrain"]}
+
 
 class _SolveStrategy:
     """Mixin of TrajectoryOptimizer: the solve strategy around IPOPT."""
@@ -269,13 +274,43 @@ class _SolveStrategy:
                     result.message += (f" (time budget of {self.time_budget:g} s used up: "
                                        "time_budget)")
                 break
-            margin = min(margin + 1.5 * overshoot, 0.2)
+            margin = self._refined_margin(margin, result)
             guess = result.as_guess()
         result.solve_time = elapsed
         result.iterations = iterations
-        result.margin = margin
+        result.margin = float(np.max(margin))
         result.guess_source = source
         return result
+
+    def _refined_margin(self, margin, result):
+        """Margins per constraint row, raised where ``result`` overshoots a limit.
+
+        Only the rows of an overshooting limit at grid points within 1.5 grid
+        intervals of where it overshoots (on the check grid) are raised, by 1.5 times
+        the overshoot there (a fraction of the limit's range), up to 0.2. Measured on
+        the mission suite: raising every row of every limit by the largest overshoot
+        (the earlier rule) turned a 19 % yaw-torque overshoot in one place of a
+        six-target flight into a 20 % tighter envelope everywhere, which the
+        efficiency solve then found infeasible.
+        """
+        t, _, profiles = self.limit_profiles(result, self.check_points)
+        spans = self._limit_spans()
+        rows = np.array(np.broadcast_to(np.asarray(margin, dtype=float), self._names.shape))
+        tau = self._tau_grid
+        tau_check = t / result.flight_time * self.basis.tau_end
+        near = np.abs(tau[:, None] - tau_check[None, :]) <= 1.5 * (tau[1] - tau[0])
+        for name, values in profiles.items():
+            relative = values / spans[name]
+            over = relative > self.limit_tolerance
+            if not over.any():
+                continue
+            # per grid point: 1.5 x the worst overshoot nearby
+            step = 1.5 * np.max(np.where(near[:, over], relative[over], 0.0), axis=1)
+            idx = np.nonzero(np.isin(self._names, _LIMIT_ROWS[name])
+                             & (self._row_point >= 0))[0]
+            raised = np.minimum(rows[idx] + step[self._row_point[idx]], 0.2)
+            rows[idx] = np.maximum(rows[idx], raised)
+        return rows
 
     def relative_violation(self, violations):
         """Largest limit violation as a fraction of its limit's range."""
