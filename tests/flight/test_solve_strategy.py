@@ -262,3 +262,31 @@ def test_the_margin_is_raised_only_where_a_limit_overshoots():
     assert refined.success, refined.message
     assert opt.relative_violation(refined.check(opt.check_points)) <= opt.limit_tolerance
     assert opt.margin < refined.margin <= 0.2
+
+
+def test_an_efficiency_optimum_worse_than_the_effectiveness_optimum_is_not_returned():
+    """The sanity rule: both optima satisfy the same constraints, so an efficiency
+    optimum whose objective exceeds its value at the effectiveness optimum is a poor
+    local one; the solve is repeated from the effectiveness optimum (with multipliers)."""
+    opt = get_optimizer(objective="efficiency", warmup="effectiveness")
+    good = opt.solve(AERO)
+    assert good.success, good.message
+    first = opt._twin().cached_cold_solve(KV)
+    at_twin = float(opt._eval(first._primal, KV)[0])
+    assert good.objective_value <= at_twin  # the rule holds on the survey
+    # a poor local optimum is injected (no start on the survey converges to one: even
+    # with limits 8 % tighter the optimum is 17 % below its value at the effectiveness
+    # optimum): a converged result that claims an objective above that value
+    poor = dataclasses.replace(good, objective_value=1.05 * at_twin)
+    opt._deadline = float("inf")
+    try:
+        fixed = opt._no_worse_than_twin(KV, poor)
+    finally:
+        opt._deadline = np.inf
+    assert fixed is not poor and fixed.success
+    assert fixed.objective_value <= at_twin
+    assert fixed.objective_value == pytest.approx(good.objective_value, rel=1e-3)
+    assert fixed.guess_source.startswith("effectiveness optimum with its multipliers")
+    assert fixed.iterations > poor.iterations  # the first solve's cost is counted
+    # a result that already satisfies the rule is returned as it is
+    assert opt._no_worse_than_twin(KV, good) is good

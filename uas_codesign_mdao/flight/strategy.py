@@ -115,7 +115,42 @@ class _SolveStrategy:
             result = self._fall_back(k, result)
         if not result.success and self.fallback and not self._out_of_time(result):
             result = self._grow_basis(k, result)
+        if result.success and self.warmup and self.fallback:
+            result = self._no_worse_than_twin(k, result)
         self._cold_cache = (k.tobytes(), result)
+        return result
+
+    def _no_worse_than_twin(self, k, result):
+        """The efficiency optimum, no worse on its own objective than the effectiveness one.
+
+        Both optima satisfy the same constraints, so the effectiveness optimum is a
+        feasible point of this problem: an efficiency "optimum" with a larger objective
+        there is a poor local one (measured on a three-target ridge mission before this
+        rule: 836 N s of energy against 346 N s at the effectiveness optimum). Then the
+        solve is repeated from the effectiveness optimum with its multipliers, and the
+        better of the two converged results returned.
+        """
+        first = self._twin().cached_cold_solve(k)
+        owner = result._optimizer
+        if (first is None or not first.success or owner is None
+                or first._optimizer.basis.num_basis != owner.basis.num_basis
+                or first._primal is None):
+            return result
+        at_twin = float(owner._eval(first._primal, k)[0])
+        if result.objective_value <= at_twin * (1 + 1e-6) or self._out_of_time():
+            return result
+        guess = dataclasses.replace(
+            first.as_guess(), source=f"effectiveness optimum with its multipliers (the first "
+                                     f"optimum, {result.objective_value:.6g}, was worse on "
+                                     f"its own objective than that point, {at_twin:.6g})")
+        outer, owner._deadline = owner._deadline, self._deadline
+        try:
+            retry = owner._solve_from(k, guess, result.solve_time, result.iterations)
+        finally:
+            owner._deadline = outer
+        if retry.success and retry.objective_value < result.objective_value:
+            return retry
+        result.solve_time, result.iterations = retry.solve_time, retry.iterations
         return result
 
     def guess_target_miss(self, coefficients):
