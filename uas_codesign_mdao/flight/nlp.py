@@ -132,14 +132,12 @@ class _NLP:
             span = (hi - lo) if span is None else span
             pads.append(np.full(n, span / scale if tighten else 0.0))
             names.extend([name] * n)
-            if source is not None:
-                points = source[1]
-            row_points.extend(points if points is not None else [-1] * n)
             if source is None:
                 self._row_source.extend([(-1, -1, 0.0)] * n)
             else:
                 row, points = source
                 self._row_source.extend((row, i, 1.0 / scale) for i in points)
+            row_points.extend([-1] * n if points is None else points)
 
         def add_out(output, lo, hi, name, scale=1.0, tighten=False, points=None):
             points = list(range(N)) if points is None else list(points)
