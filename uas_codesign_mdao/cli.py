@@ -31,7 +31,7 @@ from .aero.coefficients import (
 from .aero.geometry import DESIGN_BOUNDS, PlanformOptions, planform_properties
 from .drivers.ledger import LedgerError
 from .flight.mission import MissionError
-from .study import StudyError, StudyWarning
+from .study import BATCH_SIZE, StudyError, StudyWarning, usable_cores
 
 _TABLE_COLUMNS = [
     # key, header, format
@@ -182,24 +182,14 @@ def cmd_run(args):
     """
     from .study import run
 
-    batch = args.batch if args.batch is not None else _parallel_evaluations(args)
     summary = run(args.out, n_initial=args.initial, max_infill=args.infill, seed=args.seed,
                   coefficient_model=args.coefficient_model, calibration=args.calibration,
-                  mission=args.mission, n_validate=args.validate, batch_size=batch,
+                  mission=args.mission, n_validate=args.validate, batch_size=args.batch,
                   progress=not args.quiet, figures=not args.no_figures,
-                  workers=args.workers, procs_per_model=args.procs_per_model)
+                  workers=args.workers, procs_per_model=args.procs_per_model,
+                  warm_start=not args.cold_starts)
     _study_summary(summary, args.out)
     return 0
-
-
-def _parallel_evaluations(args):
-    """Designs evaluated at once: --workers, or the MPI colours under mpirun."""
-    from .drivers.evaluators import world_comm
-
-    comm = world_comm()
-    if comm is None:
-        return args.workers
-    return max(1, comm.size // args.procs_per_model)
 
 
 def _check_parallel_args(args):
@@ -490,9 +480,10 @@ def build_parser():
     def study_args(p):
         p.add_argument("--quiet", action="store_true", help="no progress bar")
         p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
-        p.add_argument("--workers", type=int, default=1,
-                       help="local processes evaluating designs concurrently (default 1; "
-                            "ignored under mpirun)")
+        p.add_argument("--workers", type=int, default=None,
+                       help="local processes evaluating designs concurrently (default: "
+                            f"every usable core, {usable_cores()} here; ignored under "
+                            "mpirun); the results do not depend on it")
         p.add_argument("--procs-per-model", type=int, default=1,
                        help="under mpirun: processes per model; 2 runs the two trajectory "
                             "optimizations of a design on separate ranks (default 1)")
@@ -514,9 +505,12 @@ def build_parser():
                    help="predicted-front designs evaluated at the end (default 5)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--out", default="codesign_run", help="output folder (default codesign_run)")
-    p.add_argument("--batch", type=int, default=None,
-                   help="designs proposed per iteration (Kriging believer); default: as "
-                        "many as are evaluated at once (--workers, or the MPI colours)")
+    p.add_argument("--batch", type=int, default=BATCH_SIZE,
+                   help="designs proposed per infill iteration (Kriging believer beyond "
+                        f"the first; default {BATCH_SIZE}, whatever --workers is)")
+    p.add_argument("--cold-starts", action="store_true",
+                   help="start every design's trajectory optimizations cold (default: "
+                        "from the optima of the nearest design evaluated before it)")
     model_args(p)
     study_args(p)
     p.set_defaults(func=cmd_run)

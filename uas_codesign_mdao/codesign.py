@@ -30,6 +30,12 @@ STABILITY_MARGIN = 1e-3
 #: outputs recorded with every case (scalars only: the mesh stays out of the database)
 RECORDED = ["kL", "kD", "k_l", "k_m", "k_n", "Cm_alpha", "Cn_beta", "static_margin", "CL",
             "CDi", "trajectories.*"]
+#: not recorded: the trajectory solutions carried between designs (the ledger has them)
+NOT_RECORDED = ["*.optimum", "*.initial_guess"]
+#: warm starts across designs (driver option warm_start): each trajectory component's
+#: optimum starts the same component's solve of the designs proposed later
+WARM_START = {f"trajectories.{objective}.initial_guess": f"trajectories.{objective}.optimum"
+              for objective in ("effectiveness", "efficiency")}
 
 
 def _aero(prob, coefficient_model, calibration, lattice):
@@ -134,7 +140,7 @@ def ledger_metadata(mission=None, coefficient_model="paper", calibration=None,
 
 def build_codesign_problem(mission=None, coefficient_model="paper", calibration=None,
                            driver_options=None, recorder=None, trajectory_options=None,
-                           lattice=None):
+                           lattice=None, warm_start=True):
     """The nested multi-objective co-design problem (paper eq. 1, section IV).
 
     Parameters
@@ -155,6 +161,10 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
         TrajectoryOptimizer options for both trajectory components.
     lattice : (int, int), optional
         Chordwise and spanwise panels (default: AeroGroup's).
+    warm_start : bool
+        Start each design's trajectory optimizations from the optimum of the nearest
+        design evaluated before it was proposed (the driver's ``warm_start`` option,
+        ``WARM_START``); False: every design starts cold, as the paper's runs.
 
     Returns
     -------
@@ -172,6 +182,8 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     options["ledger_metadata"] = {
         **ledger_metadata(mission, coefficient_model, calibration, trajectory_options, lattice),
         **(options.get("ledger_metadata") or {})}
+    if warm_start:
+        options.setdefault("warm_start", dict(WARM_START))
     prob.driver = MultiObjectiveBayesianDriver(**options)
     _attach(prob.driver, recorder)
     prob.setup()
@@ -229,6 +241,7 @@ def _attach(driver, recorder):
         recorder = om.SqliteRecorder(str(recorder))
     driver.add_recorder(recorder)
     driver.recording_options["includes"] = list(RECORDED)
+    driver.recording_options["excludes"] = list(NOT_RECORDED)
     driver.recording_options["record_desvars"] = True
     driver.recording_options["record_objectives"] = True
     driver.recording_options["record_constraints"] = True
@@ -253,8 +266,12 @@ def design_of(prob):
 
 
 def evaluate_design(design, mission=None, coefficient_model="paper", calibration=None,
-                    trajectory_options=None, lattice=None):
+                    trajectory_options=None, lattice=None, initial_guess=None):
     """Aero chain and both trajectory optimizations of one design.
+
+    ``initial_guess`` maps 'efficiency' and 'effectiveness' to a trajectory
+    component's ``optimum`` (e.g. this design's, from a study's ledger) to start from;
+    the cold start otherwise.
 
     Returns
     -------
@@ -272,6 +289,8 @@ def evaluate_design(design, mission=None, coefficient_model="paper", calibration
     par = _trajectories(prob.model, mission, trajectory_options)
     prob.setup()
     set_design(prob, design)
+    for objective, state in (initial_guess or {}).items():
+        prob.set_val(f"trajectories.{objective}.initial_guess", state)
     out = dict(design=dict(design), success=True, message="")
     try:
         prob.run_model()

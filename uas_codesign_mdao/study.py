@@ -54,7 +54,7 @@ from .codesign import (
 )
 from .drivers import MultiObjectiveBayesianDriver
 from .drivers.evaluators import root_first, world_comm
-from .drivers.ledger import write_checkpoint
+from .drivers.ledger import decode_value, write_checkpoint
 from .drivers.pareto import hypervolume, non_dominated
 from .flight.mission import load_mission
 
@@ -64,6 +64,9 @@ OBJECTIVES = ("J_energy", "J_time")
 FORMAT = 2
 #: packages whose versions a study records (with Python's)
 PACKAGES = ("uas-codesign-mdao", "openmdao", "numpy", "scipy", "casadi", "smt", "pymoo")
+#: designs proposed per infill iteration (Kriging believer beyond the first): fixed,
+#: so that a study's designs never depend on the machine's core count (workers)
+BATCH_SIZE = 2
 #: seconds a resume waits for a case file another process holds locked
 LOCK_WAIT = 2.0
 #: the case files a study writes (not SQLite's -journal files beside them)
@@ -299,24 +302,39 @@ class _FolderLock:
 
 
 # ------------------------------------------------------------- run, resume
+def usable_cores():
+    """Cores this process may run on (its affinity mask), the default ``workers``."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # no affinity masks (macOS)
+        return os.cpu_count() or 1
+
+
+def _workers(workers):
+    return usable_cores() if workers is None else workers
+
+
 def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
-        calibration=None, mission=None, n_validate=5, batch_size=1, driver_options=None,
-        trajectory_options=None, lattice=None, progress=True, figures=True, workers=1,
-        procs_per_model=1):
+        calibration=None, mission=None, n_validate=5, batch_size=BATCH_SIZE,
+        driver_options=None, trajectory_options=None, lattice=None, progress=True,
+        figures=True, workers=None, procs_per_model=1, warm_start=True):
     """Run a co-design study into folder ``out`` (created; must not hold a study).
 
     ``mission`` is None (the paper's survey), a YAML file or a dict; the folder keeps
-    its content. ``workers`` (local processes) and ``procs_per_model`` (MPI) say how
-    designs are evaluated, not what is computed: they are not settings of the study,
-    and a resume may use others. ``batch_size`` is a setting (it changes the designs
-    proposed). Every setting, the mission and the folder are checked, and the problem
+    its content. ``workers`` (local processes; default: every usable core,
+    :func:`usable_cores`) and ``procs_per_model`` (MPI) say how designs are evaluated,
+    not what is computed: they are not settings of the study, and a resume may use
+    others. ``batch_size`` and ``warm_start`` (each design's trajectories start from
+    the nearest earlier design's optima) are settings: they change the designs
+    proposed. Every setting, the mission and the folder are checked, and the problem
     is built, before the folder is made: a refused run leaves nothing behind.
     """
     out = pathlib.Path(out)
     comm = world_comm()
+    workers = _workers(workers)
     settings = dict(format=FORMAT, n_initial=n_initial, max_infill=max_infill, seed=seed,
                     coefficient_model=coefficient_model, calibration=calibration,
-                    n_validate=n_validate, batch_size=batch_size,
+                    n_validate=n_validate, batch_size=batch_size, warm_start=warm_start,
                     driver_options=dict(driver_options or {}),
                     trajectory_options=dict(trajectory_options or {}),
                     lattice=list(lattice) if lattice else None)
@@ -355,7 +373,7 @@ def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
         lock.release()
 
 
-def resume(out, progress=True, figures=True, workers=1, procs_per_model=1):
+def resume(out, progress=True, figures=True, workers=None, procs_per_model=1):
     """Continue a crashed or interrupted study in folder ``out``.
 
     It runs with the folder's own copy of the mission (``mission.yaml``), never the
@@ -363,6 +381,7 @@ def resume(out, progress=True, figures=True, workers=1, procs_per_model=1):
     """
     out = pathlib.Path(out)
     comm = world_comm()
+    workers = _workers(workers)
     lock = _FolderLock(out)
 
     def read():
@@ -477,6 +496,7 @@ def _resume_part(out):
 
 
 def _model_kwargs(settings, mission):
+    """What builds this study's model (and re-solves its designs for the report)."""
     return dict(mission=mission, coefficient_model=settings["coefficient_model"],
                 calibration=settings["calibration"],
                 trajectory_options=settings["trajectory_options"] or None,
@@ -491,7 +511,10 @@ def _build(out, settings, mission, resume, workers, procs_per_model):
                    batch_size=settings["batch_size"], workers=workers,
                    procs_per_model=procs_per_model)
     options["restart_from" if resume else "ledger_file"] = str(out / "ledger.jsonl")
-    return build_codesign_problem(driver_options=options, **_model_kwargs(settings, mission))
+    # (a study written before warm starts existed has no such setting: it ran cold)
+    return build_codesign_problem(driver_options=options,
+                                  warm_start=bool(settings.get("warm_start", False)),
+                                  **_model_kwargs(settings, mission))
 
 
 def _execute(out, prob, cases, resume, progress, figures):
@@ -681,14 +704,43 @@ def _figures(out, summary, results, default, kwargs):
     plots.planform_plot(out / "planforms.png", designs)
     mission = load_mission(kwargs["mission"])
     solved = {"default": default}
+    optima = _ledger_optima(out, [p["index"] for p in summary["chosen"].values()])
     for name, p in summary["chosen"].items():
-        solved[name] = evaluate_design({k: p[k] for k in DESIGN_NAMES}, **kwargs)
+        # from the optima the run found for this design (a few iterations), if kept
+        solved[name] = evaluate_design({k: p[k] for k in DESIGN_NAMES},
+                                       initial_guess=optima.get(p["index"]), **kwargs)
     for objective in ("efficiency", "effectiveness"):
         trajectories = {name: r[f"{objective}_result"] for name, r in solved.items()
                         if r["success"]}
         plots.trajectory_plot(out / f"trajectories_{objective}.png", trajectories,
                               [t.position for t in mission.targets], mission.inlet,
                               mission.outlet, title=f"{objective} optimum")
+
+
+def _ledger_optima(out, indices):
+    """The trajectory optima the ledger keeps for evaluations ``indices`` (warm starts).
+
+    ``{index: {'efficiency': optimum, 'effectiveness': optimum}}``; a study run with
+    cold starts keeps none.
+    """
+    wanted, found = set(indices), {}
+    try:
+        lines = (out / "ledger.jsonl").read_text().splitlines()
+    except OSError:
+        return found
+    for line in lines:
+        if not wanted or '"done"' not in line[:40]:
+            continue
+        try:
+            rec = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if rec.get("index") in wanted and rec.get("carry"):
+            carry = decode_value(rec["carry"])
+            found[rec["index"]] = {objective: carry[f"trajectories.{objective}.optimum"]
+                                   for objective in ("efficiency", "effectiveness")
+                                   if f"trajectories.{objective}.optimum" in carry}
+    return found
 
 
 class ProgressBar:

@@ -3,6 +3,7 @@
 import numpy as np
 import openmdao.api as om
 
+from ..flight.guesses import Guess
 from ..flight.trajectory import OBJECTIVES, get_optimizer
 
 _OUTPUTS = {
@@ -37,6 +38,16 @@ class TrajectoryComp(om.ExplicitComponent):
     J_energy : N*s, J_time : s, objective_value : -
     max_alpha, max_beta, max_bank, max_deflection : deg; max_thrust : N;
     max_yaw_torque : N*m; iterations, success : -
+
+    Discrete (no derivatives): input ``initial_guess``, output ``optimum``. The
+    optimum is the solution as a plain dict (spline coefficients, flight time, target
+    times, the NLP's primal point and multipliers, the basis size); given as
+    ``initial_guess`` to another design's evaluation it warm-starts that solve (the
+    co-design driver's ``warm_start`` does this across designs). Measured on a paper
+    co-design run: from the nearest evaluated design's optimum, 7-21 IPOPT iterations
+    (effectiveness) and 9-18 (efficiency) against 27-30 and 55-75 after the
+    effectiveness warm-up when cold, optima equal to 4e-5. A warm start that fails
+    falls back to the cold start (with its own fallbacks); ``None`` starts cold.
 
     The NLP is built once per setting (and process) and solved in ``compute``; a
     failed solve raises :class:`openmdao.api.AnalysisError` with the solver's reason,
@@ -76,6 +87,10 @@ class TrajectoryComp(om.ExplicitComponent):
         self.add_input("k_n", val=0.0061, units="kg", desc="yaw torque coefficient")
         for name, (units, desc) in _OUTPUTS.items():
             self.add_output(name, val=0.0, units=units, desc=desc)
+        self.add_discrete_input("initial_guess", val=None,
+                                desc="warm start: another design's 'optimum' (None: cold)")
+        self.add_discrete_output("optimum", val=None,
+                                 desc="the solution as a warm start for other designs")
         self._optimizer = get_optimizer(self.options["mission"], self.options["objective"],
                                         **(self.options["trajectory_options"] or {}))
         self._last = None
@@ -86,17 +101,25 @@ class TrajectoryComp(om.ExplicitComponent):
                               form="central", step=1e-3, step_calc="rel_element",
                               minimum_step=1e-7)
 
-    def compute(self, inputs, outputs):
+    def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
         """Solve the trajectory optimization."""
         k = {name: float(inputs[name][0]) for name in ("kL", "kD", "k_l", "k_m", "k_n")}
         perturbed = self.under_approx and self._base is not None
+        given = None
         if perturbed:
             # a finite-difference step: stay on the unperturbed point's optimum
             guess = self._base
         else:
-            guess = self._last if self.options["warm_start"] else None
+            given = self._given_guess(discrete_inputs["initial_guess"])
+            guess = given or (self._last if self.options["warm_start"] else None)
         try:
             result = self._optimizer.solve(k, initial_guess=guess)
+            if given is not None and not result.success:
+                # the other design's optimum led nowhere: the cold start, fallbacks and all
+                warm = result
+                result = self._optimizer.solve(k)
+                result.guess_source = (f"{result.guess_source} (after a failed warm start "
+                                       f"from another design's optimum: {warm.message})")
         except ValueError as exc:  # bad coefficients: name them
             raise om.AnalysisError(f"{self.msginfo}: {exc}") from None
         outputs["iterations"] = result.iterations
@@ -110,6 +133,7 @@ class TrajectoryComp(om.ExplicitComponent):
         if not perturbed:
             self._base = result
             self.last_result = result
+        discrete_outputs["optimum"] = self._state_of(result)
         outputs["J_energy"] = result.J_energy
         outputs["J_time"] = result.flight_time
         outputs["objective_value"] = result.objective_value
@@ -117,7 +141,40 @@ class TrajectoryComp(om.ExplicitComponent):
             value = result.maxima[key]
             outputs[name] = np.degrees(value) if angle else value
 
-    def compute_partials(self, inputs, partials):
+    def _state_of(self, result):
+        """``result`` as a plain dict (a warm start that pickles and goes in a ledger)."""
+        guess = result.as_guess()
+        return {"num_basis": int(result._optimizer.basis.num_basis),
+                "coefficients": np.asarray(guess.coefficients, float),
+                "flight_time": float(guess.flight_time),
+                "tau_targets": np.asarray(guess.tau_targets, float),
+                "x": None if guess.x is None else np.asarray(guess.x, float),
+                "lam_x": None if guess.lam_x is None else np.asarray(guess.lam_x, float),
+                "lam_g": None if guess.lam_g is None else np.asarray(guess.lam_g, float)}
+
+    def _given_guess(self, state):
+        """A warm start from another design's ``optimum``, or None to start cold.
+
+        Only an optimum on this optimizer's basis with a finite primal point of this
+        NLP's size is used (one found on a grown basis, or for another mission, is not).
+        """
+        if not isinstance(state, dict):
+            return None
+        opt = self._optimizer
+        C = np.asarray(state.get("coefficients"))
+        x = state.get("x")
+        if (state.get("num_basis") != opt.basis.num_basis or C.shape != (opt.basis.num_basis, 4)
+                or x is None or np.asarray(x).shape != opt._lbx.shape
+                or not np.all(np.isfinite(np.asarray(x, float)))):
+            return None
+        return Guess(C.copy(), float(state["flight_time"]),
+                     np.asarray(state["tau_targets"], float).copy(),
+                     source="another design's optimum (warm start)",
+                     x=np.asarray(x, float).copy(),
+                     lam_x=None if state.get("lam_x") is None else np.asarray(state["lam_x"]),
+                     lam_g=None if state.get("lam_g") is None else np.asarray(state["lam_g"]))
+
+    def compute_partials(self, inputs, partials, discrete_inputs=None):
         """Exact sensitivity of the optimal objective (post-optimality, -lambda_p)."""
         base = self._base
         k = np.array([float(inputs[name][0]) for name in ("kL", "kD", "k_l", "k_m", "k_n")])

@@ -1,12 +1,13 @@
 """How the driver evaluates a batch of designs: in process, process pool or MPI colours.
 
-All three take a list of jobs ``(index, x, case_name)`` (``x`` in physical units) and
-yield ``(job, ok, msg, F, G)`` as evaluations finish, every one recorded as a driver
-case. A design fails (``ok`` False) on ``om.AnalysisError``, the driver's
-``failure_exceptions`` or non-finite outputs; any other exception from the model is
-raised by ``run`` (in the parent process, from a worker or from any MPI colour, with
-the traceback where it happened as its cause) once the designs evaluated alongside it
-have been yielded, so that their results are kept.
+All three take a list of jobs ``(index, x, case_name, carry)`` (``x`` in physical
+units, ``carry`` the warm_start inputs' values or None) and yield ``(job, ok, msg, F,
+G, carried)`` as evaluations finish (``carried``: the warm_start outputs, None if
+failed), every one recorded as a driver case. A design fails (``ok`` False) on
+``om.AnalysisError``, the driver's ``failure_exceptions`` or non-finite outputs; any
+other exception from the model is raised by ``run`` (in the parent process, from a
+worker or from any MPI colour, with the traceback where it happened as its cause) once
+the designs evaluated alongside it have been yielded, so that their results are kept.
 
 Their ``map(fn, tasks)`` spreads other independent work (the surrogates' likelihood
 fits) over the same processes, so the driver's own work between batches runs in
@@ -71,7 +72,7 @@ class SerialEvaluator:
         """Evaluate ``jobs``; yield ``(job, ok, msg, F, G)`` as each finishes."""
         driver = self.driver
         for job in jobs:
-            driver._set_design(job[1])
+            driver._set_design(job[1], job[3])
             try:
                 ok, msg, values = compat.run_recorded_case(driver, job[2],
                                                            driver._read_responses,
@@ -89,9 +90,9 @@ class SerialEvaluator:
         """Nothing to release."""
 
 
-def _work(x):
+def _work(x, carry):
     driver = _WORKER_DRIVER
-    driver._set_design(x)
+    driver._set_design(x, carry)
     return compat.evaluate_model(driver, driver._read_responses, driver._failures)
 
 
@@ -151,7 +152,7 @@ class PoolEvaluator:
     def _run(self, jobs, errors):
         if self._pool is None:
             self._pool = self._executor(self.parallel)
-        futures = {self._pool.submit(_work, job[1]): job for job in jobs}
+        futures = {self._pool.submit(_work, job[1], job[3]): job for job in jobs}
         unfinished = []
         for future in cf.as_completed(futures):
             try:
@@ -167,7 +168,7 @@ class PoolEvaluator:
             for job in sorted(unfinished):
                 with self._executor(1) as solo:
                     try:
-                        result = solo.submit(_work, job[1]).result()
+                        result = solo.submit(_work, job[1], job[3]).result()
                     except cf.process.BrokenProcessPool as exc:
                         msg = f"the worker process evaluating this design died ({exc})"
                         driver = self.driver
@@ -223,7 +224,7 @@ class MPIEvaluator:
         for k, job in enumerate(jobs):
             if k % self.parallel != driver._color:
                 continue
-            driver._set_design(job[1])
+            driver._set_design(job[1], job[3])
             try:
                 ok, msg, values = compat.run_recorded_case(driver, job[2],
                                                            driver._read_responses,
@@ -232,22 +233,22 @@ class MPIEvaluator:
                 error = (job[0], compat._picklable(exc), traceback.format_exc(),
                          self.comm.rank)
                 break
-            F, G = driver._responses_or_nan(ok, values)
-            mine.append((job[0], ok, msg, F, G))
+            F, G, carried = driver._responses_or_nan(ok, values)
+            mine.append((job[0], ok, msg, F, G, carried))
         # every process of a colour holds the same values; its first one reports them
         # (errors from any process: one rank of a colour may fail alone)
         report = (mine if driver.comm.rank == 0 else [], error)
         gathered, errors = {}, []
         for part, err in self.comm.allgather(report):
-            for index, ok, msg, F, G in part:
-                gathered[index] = (ok, msg, F, G)
+            for index, ok, msg, F, G, carried in part:
+                gathered[index] = (ok, msg, F, G, carried)
             if err is not None:
                 errors.append(err)
         for job in jobs:
             if job[0] not in gathered:
                 continue  # not evaluated: an error stopped its colour
-            ok, msg, F, G = gathered[job[0]]
-            yield job, ok, msg, np.asarray(F), np.asarray(G)
+            ok, msg, F, G, carried = gathered[job[0]]
+            yield job, ok, msg, np.asarray(F), np.asarray(G), carried
         if errors:
             index, exc, text, rank = min(errors, key=lambda e: (e[0], e[3]))
             job = next(j for j in jobs if j[0] == index)

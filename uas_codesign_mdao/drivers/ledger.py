@@ -16,10 +16,12 @@ scaling, or of a ledger written before the driver honoured scaling (its signatur
 no ``scaling``), is refused.
 """
 
+import base64
 import json
 import os
 import pathlib
 import tempfile
+import zlib
 
 import numpy as np
 
@@ -40,6 +42,46 @@ def _clean(value):
         return value if np.isfinite(value) else None  # JSON has no NaN
     if isinstance(value, (np.integer,)):
         return int(value)
+    return value
+
+
+def encode_value(value):
+    """A model value as JSON, exactly: arrays as zlib-compressed base64 of their bytes.
+
+    For the warm-start values a ``done`` record carries (``carry``): dicts, lists,
+    numbers, strings, None and numpy arrays, nested; :func:`decode_value` returns an
+    equal value, arrays bit for bit (a resume must start from the same point).
+    """
+    if isinstance(value, np.ndarray):
+        data = np.ascontiguousarray(value)
+        return {"__ndarray__": base64.b64encode(zlib.compress(data.tobytes(), 6)).decode(),
+                "dtype": data.dtype.str, "shape": list(data.shape)}
+    if isinstance(value, dict):
+        if "__ndarray__" in value:
+            raise ValueError("a carried dict must not have the key '__ndarray__'")
+        return {str(k): encode_value(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [encode_value(v) for v in value]
+    if isinstance(value, np.generic):
+        return encode_value(value.item())
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    if isinstance(value, float):
+        # JSON has no NaN or inf: as a 0-d array, exactly
+        return value if np.isfinite(value) else encode_value(np.array(value))
+    raise TypeError(f"cannot record a value of type {type(value).__name__} in the ledger")
+
+
+def decode_value(value):
+    """The inverse of :func:`encode_value`."""
+    if isinstance(value, dict):
+        if "__ndarray__" in value:
+            raw = zlib.decompress(base64.b64decode(value["__ndarray__"]))
+            return np.frombuffer(raw, dtype=np.dtype(value["dtype"])).reshape(
+                value["shape"]).copy()
+        return {k: decode_value(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [decode_value(v) for v in value]
     return value
 
 

@@ -48,14 +48,15 @@ import numpy as np
 from openmdao.core.driver import Driver
 from openmdao.utils.mpi import MPI
 from scipy.special import log_ndtr
+from threadpoolctl import threadpool_limits
 
 from .. import _om_compat as compat
 from . import evaluators
 from .acquisition import log_ehvi, log_probability_of_feasibility
 from .doe import maximin_lhs
-from .ledger import Ledger, LedgerError, LedgerView, write_checkpoint
+from .ledger import Ledger, LedgerError, LedgerView, decode_value, encode_value, write_checkpoint
 from .pareto import box_decomposition, hypervolume, non_dominated
-from .surrogate import CORR, POLY, KrigingSurrogate, best_fit, fitted
+from .surrogate import CORR, POLY, KrigingSurrogate, best_fit, fitted, predict_all
 
 PHASES = ("doe", "infill", "validation")
 
@@ -174,6 +175,9 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Acquisition GA generations (paper: 100; see the benchmark)")
         declare("polish", default=True, types=bool,
                 desc="Refine the GA's best design with L-BFGS-B on the acquisition")
+        declare("polish_starts", default=1, types=int, lower=1,
+                desc="Distinct designs of the GA's final population polished (the best "
+                     "polished one is proposed)")
         declare("n_candidates", default=2000, types=int, lower=1,
                 desc="Random candidates whose best seed the GA population")
         declare("front_pop_size", default=100, types=int, lower=4,
@@ -191,6 +195,17 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="JSON-able facts about the model that a resume must match (e.g. a hash "
                      "of the mission); each key enters the ledger's signature as "
                      "'metadata.<key>'")
+        declare("warm_start", default=None, types=dict, allow_none=True,
+                desc="Warm starts across designs: {input: output} of the model. Before a "
+                     "design is evaluated, each input is set to the output's value at the "
+                     "nearest (unit cube of the design variables) successful design finished "
+                     "before this one was proposed, or back to its value at setup when there "
+                     "is none; the values are kept in the ledger, so a resume and any number "
+                     "of workers start every design from the same point")
+        declare("doe_waves", default=4, types=int, lower=1,
+                desc="With warm_start: the DoE is evaluated in this many waves, each as "
+                     "large as all before it (4: the first eighth cold, then an eighth, a "
+                     "quarter, a half); later waves start from the earlier ones")
         declare("verbose", default=False, types=bool, desc="Print one line per iteration")
         declare("callback", default=None, allow_none=True, recordable=False,
                 desc="Called as callback(driver, evaluation) after every evaluation "
@@ -326,6 +341,25 @@ class MultiObjectiveBayesianDriver(Driver):
                 raise ValueError(f"{self.msginfo}: ref_point needs {self._n_obj} finite values "
                                  f"(one per objective entry); got {opts['ref_point']!r}")
         self._given_ref = ref  # model units
+        self._carry_defaults = self._check_warm_start()
+
+    def _check_warm_start(self):
+        """The warm_start inputs' values at setup (what a design without a source gets)."""
+        pairs = self.options["warm_start"] or {}
+        prob = compat.problem_of(self)
+        defaults = {}
+        for inp, out in pairs.items():
+            for name, kind in ((inp, "input"), (out, "output")):
+                if not isinstance(name, str):
+                    raise ValueError(f"{self.msginfo}: warm_start maps input names to output "
+                                     f"names; got {name!r}")
+                try:
+                    compat.model_value(prob, name)
+                except KeyError:
+                    raise ValueError(f"{self.msginfo}: warm_start names {name!r}, which is "
+                                     f"not a variable of the model ({kind} expected)") from None
+            defaults[inp] = compat.model_value(prob, inp)
+        return defaults
 
     def _scaler_adder(self, kind, name, meta):
         """The driver scaling of a response: ``scaled = (value + adder) * scaler``.
@@ -395,6 +429,9 @@ class MultiObjectiveBayesianDriver(Driver):
             # ledger without it predates honoured scaling and is refused)
             "scaling": {n: [sc, ad] for n, (sc, ad) in self._scaling.items()},
             **{k: opts[k] for k in keys},
+            # (only when used: ledgers written before warm starts existed still resume)
+            **({k: opts[k] for k in ("warm_start", "doe_waves")} if opts["warm_start"] else {}),
+            **({"polish_starts": opts["polish_starts"]} if opts["polish_starts"] != 1 else {}),
             **{f"metadata.{k}": v for k, v in (opts["ledger_metadata"] or {}).items()},
         }
 
@@ -426,15 +463,37 @@ class MultiObjectiveBayesianDriver(Driver):
                               f"holds {len(self._ledger.done)} (restore the ledger, or start "
                               "a new run)")
 
-    def _set_design(self, x):
+    def _set_design(self, x, carry=None):
+        """Set the design (physical units) and the warm_start inputs (``carry``)."""
         prob = compat.problem_of(self)
         for name, value in self._design_dict(x).items():
             prob.set_val(name, value, units=self._dv_units[name])
+        for name, value in (self._carry_defaults if carry is None else carry).items():
+            compat.set_model_value(prob, name, value)
 
     def _responses_or_nan(self, ok, values):
+        """(F, G, carried outputs) of a finished design; NaN and None for a failed one."""
         if ok:
             return values
-        return np.full(self._n_obj, np.nan), np.full(self._n_con, np.nan)
+        return np.full(self._n_obj, np.nan), np.full(self._n_con, np.nan), None
+
+    def _warm_source(self, u, before):
+        """Index of the nearest successful design among the first ``before``, or None."""
+        if not self.options["warm_start"]:
+            return None
+        done = [e for e in self.evaluations[:before]
+                if e["success"] and e.get("carry") is not None]
+        if not done:
+            return None
+        dist = np.linalg.norm(np.array([e["x"] for e in done]) - u, axis=1)
+        return done[int(np.argmin(dist))]["index"]  # ties: the earliest
+
+    def _carry_for(self, source):
+        """The warm_start inputs' values from evaluation ``source`` (None: the defaults)."""
+        if source is None:
+            return None
+        outputs = self.evaluations[source]["carry"]
+        return {inp: outputs[out] for inp, out in self.options["warm_start"].items()}
 
     def _evaluate(self, units, phase, iteration):
         """Evaluate designs (unit cube, one per row), or take them from the resumed ledger.
@@ -455,27 +514,41 @@ class MultiObjectiveBayesianDriver(Driver):
                 G = np.array([np.nan if v is None else v for v in rec["G"]], dtype=float)
                 u = np.asarray(self._ledger.started[index]["x"], dtype=float)
                 entries[k] = dict(index=index, phase=rec["phase"], x=u, F=F, G=G,
-                                  success=bool(rec["success"]), msg=rec["msg"], resumed=True)
+                                  success=bool(rec["success"]), msg=rec["msg"], resumed=True,
+                                  warm_from=self._ledger.started[index].get("warm_from"),
+                                  carry=self._resumed_carry(rec))
                 continue
             started = self._ledger.started.get(index)
             if started is not None:
                 # in flight when the previous run stopped: evaluate it again
                 u = np.asarray(started["x"], dtype=float)
-            entries[k] = dict(index=index, phase=phase, x=np.asarray(u, float))
-            jobs.append((index, self._to_physical(u), name))
+            # only designs finished before this batch was proposed: the start does not
+            # depend on how many ran at once, nor on the order they finished in
+            source = self._warm_source(np.asarray(u, float), base)
+            entries[k] = dict(index=index, phase=phase, x=np.asarray(u, float),
+                              warm_from=source)
+            jobs.append((index, self._to_physical(u), name, self._carry_for(source)))
         if self._is_root:
-            for index, _, _ in jobs:
+            for index, *_ in jobs:
                 if index in self._ledger.started:
                     continue  # in flight at the crash: its start record is there already
-                self._ledger.append({"event": "start", "index": index, "phase": phase,
-                                     "iteration": iteration, "x": entries[index - base]["x"]})
+                entry = entries[index - base]
+                record = {"event": "start", "index": index, "phase": phase,
+                          "iteration": iteration, "x": entry["x"]}
+                if self.options["warm_start"]:
+                    record["warm_from"] = entry["warm_from"]
+                self._ledger.append(record)
         try:
-            for (index, _, _), ok, msg, F, G in self._evaluator.run(jobs):
+            for (index, *_), ok, msg, F, G, carry in self._evaluator.run(jobs):
                 if self._is_root:
-                    self._ledger.append({"event": "done", "index": index, "phase": phase,
-                                         "F": F, "G": G, "success": ok, "msg": msg})
+                    record = {"event": "done", "index": index, "phase": phase,
+                              "F": F, "G": G, "success": ok, "msg": msg}
+                    if self.options["warm_start"] and ok:
+                        record["carry"] = encode_value(carry)
+                    self._ledger.append(record)
                 entries[index - base].update(F=np.asarray(F, float), G=np.asarray(G, float),
-                                             success=bool(ok), msg=msg, resumed=False)
+                                             success=bool(ok), msg=msg, resumed=False,
+                                             carry=carry if ok else None)
         except Exception as exc:
             exc.add_note(
                 f"{self.msginfo}: the run stopped: only om.AnalysisError, the "
@@ -487,6 +560,24 @@ class MultiObjectiveBayesianDriver(Driver):
             self.evaluations.append(entry)
             self._notify(entry)
         return entries
+
+    def _resumed_carry(self, rec):
+        """The carried outputs of a finished design read back from the ledger."""
+        if not (self.options["warm_start"] and rec["success"]):
+            return None
+        if "carry" not in rec:
+            raise LedgerError(f"restart_from {str(self.ledger_file)!r}: evaluation "
+                              f"{rec['index']} has no warm-start values (edited ledger?)")
+        return decode_value(rec["carry"])
+
+    def _doe_waves(self):
+        """Slices of the DoE evaluated one after the other (see ``doe_waves``)."""
+        n = len(self._doe_unit)
+        waves = self.options["doe_waves"] if self.options["warm_start"] else 1
+        # each wave as large as all before it: ends n/8, n/4, n/2, n for 4
+        ends = sorted({max(1, int(np.ceil(n / 2 ** (waves - 1 - w)))) for w in range(waves)})
+        starts = [0] + ends[:-1]
+        return [slice(a, b) for a, b in zip(starts, ends)]
 
     def _notify(self, entry):
         if self.options["callback"] is not None and self._is_root:
@@ -514,7 +605,11 @@ class MultiObjectiveBayesianDriver(Driver):
             problem = "non-finite objective or constraint values"
         else:
             self._check_scaling({**objs, **cons})
-        return (F, G), problem
+        # the warm_start outputs of this design, for the designs proposed after it
+        prob = compat.problem_of(self)
+        carry = {out: compat.model_value(prob, out)
+                 for out in (self.options["warm_start"] or {}).values()}
+        return (F, G, carry), problem
 
     def _check_scaling(self, values):
         """The driver's scaling must be OpenMDAO's (``get_*_values(driver_scaling=True)``).
@@ -643,12 +738,13 @@ class MultiObjectiveBayesianDriver(Driver):
         return use_success
 
     def _predict(self, U, use_success):
-        preds = [m.predict(U) for m in self._models]
-        mu = np.column_stack([p[0] for p in preds])
-        sd = np.column_stack([p[1] for p in preds])
+        models = self._models + ([self._success_model] if use_success else [])
+        preds = predict_all(models, U)
+        mu = np.column_stack([p[0] for p in preds[:len(self._models)]])
+        sd = np.column_stack([p[1] for p in preds[:len(self._models)]])
         log_ok = np.zeros(U.shape[0])
         if use_success:
-            m, s = self._success_model.predict(U)
+            m, s = preds[-1]
             log_ok = log_ndtr((m - 0.5) / np.maximum(s, 1e-9))
         return mu, sd, log_ok
 
@@ -694,16 +790,8 @@ class MultiObjectiveBayesianDriver(Driver):
                        verbose=False)
         best = np.clip(np.atleast_2d(res.X)[0], 0.0, 1.0)
         if opts["polish"]:
-            from scipy.optimize import minimize as local
-
-            def neg(u):
-                v = value(np.clip(u, 0.0, 1.0)[None])[0]
-                return -v if np.isfinite(v) else 1e300
-
-            polished = local(neg, best, method="L-BFGS-B", bounds=[(0.0, 1.0)] * dim,
-                             options={"maxiter": 50})
-            if polished.fun < neg(best):
-                best = np.clip(polished.x, 0.0, 1.0)
+            best = self._polish_best(value, res.pop.get("X"), res.pop.get("F")[:, 0],
+                                     opts["polish_starts"])
         # never propose an evaluated design again (a surrogate with zero variance
         # there makes it worthless): fall back to the best distinct candidate
         if exclude.size and np.min(np.linalg.norm(exclude - best, axis=1)) < 1e-9:
@@ -711,6 +799,50 @@ class MultiObjectiveBayesianDriver(Driver):
                 if np.min(np.linalg.norm(exclude - cand[i], axis=1)) >= 1e-9:
                     return cand[i]
         return best
+
+    def _polish_best(self, value, U, neg_values, starts):
+        """Polish the ``starts`` best distinct designs of the GA's population; the best.
+
+        Distinct: farther apart than 0.05 of the unit cube (a GA population crowds
+        around its best, so the next best of another mode is further down the list).
+        """
+        order = np.argsort(neg_values, kind="stable")
+        chosen = []
+        for i in order:
+            if all(np.linalg.norm(U[i] - U[j]) > 0.05 for j in chosen):
+                chosen.append(i)
+            if len(chosen) == starts:
+                break
+        polished = np.array([self._polish(value, np.clip(U[i], 0.0, 1.0)) for i in chosen])
+        scores = np.nan_to_num(value(polished), nan=-np.inf)
+        return polished[int(np.argmax(scores))]
+
+    @staticmethod
+    def _polish(value, u0, step=1e-7):
+        """L-BFGS-B on the acquisition from ``u0``; the better of the two.
+
+        The gradient is a forward difference, its d + 1 points evaluated in one call
+        (the acquisition is vectorized: one call of d + 1 points costs about what one
+        point does), inward at the upper bounds.
+        """
+        from scipy.optimize import minimize as local
+
+        dim = u0.size
+        eye = np.eye(dim)
+
+        def neg_and_grad(u):
+            u = np.clip(u, 0.0, 1.0)
+            h = np.where(u + step <= 1.0, step, -step)
+            v = value(np.vstack([u, u + eye * h]))
+            if not np.isfinite(v[0]):
+                return 1e300, np.zeros(dim)
+            grad = np.where(np.isfinite(v[1:]), (v[1:] - v[0]) / h, 0.0)
+            return -v[0], -grad
+
+        start = neg_and_grad(u0)[0]
+        polished = local(neg_and_grad, u0, jac=True, method="L-BFGS-B",
+                         bounds=[(0.0, 1.0)] * dim, options={"maxiter": 50})
+        return np.clip(polished.x, 0.0, 1.0) if polished.fun < start else u0
 
     # -------------------------------------------------------------------- run
     def run(self):
@@ -757,14 +889,19 @@ class MultiObjectiveBayesianDriver(Driver):
         else:
             self._evaluator = evaluators.SerialEvaluator(self)
         try:
-            return self._run_loop(seed)
+            # one BLAS thread here as in every worker: a two-thread BLAS rounds the
+            # likelihood differently and moves SMT's fitted correlation lengths by 1e-4
+            # (measured), so the designs proposed would depend on the number of workers
+            with threadpool_limits(1):
+                return self._run_loop(seed)
         finally:
             self._evaluator.close()
 
     def _run_loop(self, seed):
         opts = self.options
         t0 = time.perf_counter()
-        self._evaluate(self._doe_unit, "doe", 0)
+        for wave in self._doe_waves():
+            self._evaluate(self._doe_unit[wave], "doe", 0)
         self._ref_scaled = self._derive_ref_point()
         self.ref_point = (self._given_ref if self._given_ref is not None
                           else self._unscaled_f(self._ref_scaled))

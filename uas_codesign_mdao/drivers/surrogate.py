@@ -27,35 +27,45 @@ POLY = {"constant": lambda d: 1, "linear": lambda d: d + 1,
 CORR = ("matern52", "matern32", "squar_exp", "abs_exp")
 
 
-def _matern52(A, B, theta):
-    """SMT's anisotropic Matern 5/2 between the rows of A (p, d) and B (n, d).
+def distances(A, B):
+    """Per-dimension distances ``|a_j - b_j|`` between the rows of A (p, d) and B (n, d).
+
+    A list of d arrays (p, n): what every kernel below is a function of, so that models
+    trained on the same designs share them (:func:`predict_all`).
+    """
+    return [np.abs(A[:, j:j + 1] - B[None, :, j]) for j in range(A.shape[1])]
+
+
+def _matern52(dist, theta):
+    """SMT's anisotropic Matern 5/2 from per-dimension distances (:func:`distances`).
 
     ``prod_j (1 + sqrt5 l_j + 5/3 l_j^2) exp(-sqrt5 sum_j l_j)``, ``l_j = theta_j
     |a_j - b_j|``; one pass per dimension over (p, n) arrays (4x faster than
     broadcasting to (p, n, d)).
     """
-    r = np.ones((A.shape[0], B.shape[0]))
+    r = np.ones_like(dist[0])
     total = np.zeros_like(r)
-    for j in range(A.shape[1]):
-        ll = theta[j] * np.abs(A[:, j:j + 1] - B[None, :, j])
+    for j, d in enumerate(dist):
+        ll = theta[j] * d
         r *= 1.0 + ll * (_SQRT5 + (5.0 / 3.0) * ll)
         total += ll
     return r * np.exp(-_SQRT5 * total)
 
 
-def correlation(corr, A, B, theta):
+def correlation(corr, A, B, theta, dist=None):
     """SMT's kernel ``corr`` between the rows of A (p, d) and B (n, d), per dimension.
 
     With ``l_j = theta_j |a_j - b_j|``: ``matern52`` (above), ``matern32`` ``prod_j (1 +
     sqrt3 l_j) exp(-sqrt3 sum_j l_j)``; ``squar_exp`` ``exp(-sum_j theta_j (a_j -
     b_j)^2)`` and ``abs_exp`` ``exp(-sum_j l_j)`` (SMT's ``PowExp`` with power 2 and 1).
+    ``dist``: :func:`distances` of A and B, if already computed.
     """
+    dist = distances(A, B) if dist is None else dist
     if corr == "matern52":
-        return _matern52(A, B, theta)
-    total = np.zeros((A.shape[0], B.shape[0]))
+        return _matern52(dist, theta)
+    total = np.zeros_like(dist[0])
     r = np.ones_like(total) if corr == "matern32" else None
-    for j in range(A.shape[1]):
-        d = np.abs(A[:, j:j + 1] - B[None, :, j])
+    for j, d in enumerate(dist):
         if corr == "squar_exp":
             total += theta[j] * d * d
         else:
@@ -243,11 +253,11 @@ class KrigingSurrogate:
             return C
 
     # --------------------------------------------------------------- prediction
-    def predict(self, X):
+    def predict(self, X, _dist=None):
         """Posterior mean and standard deviation at X (p, d), in the output's units."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         Xn = (X - self._X_offset) / self._X_scale
-        r = correlation(self.corr, Xn, self._Xn, self.theta)  # (p, n)
+        r = correlation(self.corr, Xn, self._Xn, self.theta, _dist)  # (p, n)
         f = regression(self.poly, Xn)
         mean = f @ self._beta + r @ self._gamma
         rt = self._C_inv @ r.T                                                    # (n, p)
@@ -266,6 +276,25 @@ class KrigingSurrogate:
         var = self._smt.predict_variances(X).ravel()
         return (self._y_mean + self._y_std * mean,
                 np.sqrt(np.maximum(var, 0.0)) * self._y_std)
+
+
+def predict_all(models, X):
+    """``[m.predict(X) for m in models]``, distances shared by models of the same data.
+
+    Models fitted to the same designs normalize them alike, so the per-dimension
+    distances between X and the designs (a third of a prediction's cost) are computed
+    once for all of them (the driver's objectives, constraints and success model).
+    """
+    X = np.atleast_2d(np.asarray(X, dtype=float))
+    shared = {}
+    out = []
+    for m in models:
+        key = (m._Xn.shape, m._X_offset.tobytes(), m._X_scale.tobytes())
+        if key not in shared:
+            shared[key] = (m._Xn, distances((X - m._X_offset) / m._X_scale, m._Xn))
+        Xn, dist = shared[key]
+        out.append(m.predict(X, dist if np.array_equal(Xn, m._Xn) else None))
+    return out
 
 
 def _smt_options(cls, options):

@@ -212,6 +212,9 @@ def get_optimizer(mission=None, objective="efficiency", **options):
         raise TypeError(f"unknown TrajectoryOptimizer options {sorted(unknown)}")
     full = {name: options.get(name, default) for name, default in defaults.items()
             if name not in ("self", "mission", "objective")}
+    # None and {} are the same solver options (an effectiveness twin passes {}): one
+    # optimizer, so that the twin finds the component's cached solve
+    full["solver_options"] = dict(full["solver_options"] or {})
     key = (m, objective, tuple(sorted((k, repr(v)) for k, v in full.items())))
     if key not in _OPTIMIZERS:
         _OPTIMIZERS[key] = TrajectoryOptimizer(m, objective, **options)
