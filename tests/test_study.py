@@ -120,7 +120,7 @@ def test_resume_after_the_mission_file_was_edited_uses_the_stored_copy(finished,
 
 
 def _restart(folder, **model):
-    options = dict(DRIVER, restart_from=str(folder / "ledger.jsonl"))
+    options = dict(DRIVER, batch_size=study.BATCH_SIZE, restart_from=str(folder / "ledger.jsonl"))
     return build_codesign_problem(lattice=model.pop("lattice", (6, 16)), driver_options=options,
                                   **model)
 

@@ -95,7 +95,7 @@ def test_injected_non_convergence_is_recorded_and_the_run_goes_on(tmp_path, monk
     from uas_codesign_mdao.flight.trajectory import get_optimizer
 
     class FaultyTrajectoryComp(TrajectoryComp):
-        def compute(self, inputs, outputs):
+        def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
             k = np.array([inputs[n][0] for n in ("kL", "kD", "k_l", "k_m", "k_n")])
             # a fixed pseudo-random third of the designs (seeded by the design itself)
             draw = np.random.default_rng(np.round(k * 1e9).astype(np.int64)).random()
@@ -106,10 +106,11 @@ def test_injected_non_convergence_is_recorded_and_the_run_goes_on(tmp_path, monk
                 self._optimizer = get_optimizer(self.options["mission"],
                                                 self.options["objective"], **options)
                 try:
-                    return super().compute(inputs, outputs)
+                    return super().compute(inputs, outputs, discrete_inputs,
+                                           discrete_outputs)
                 finally:
                     self._optimizer = saved
-            return super().compute(inputs, outputs)
+            return super().compute(inputs, outputs, discrete_inputs, discrete_outputs)
 
     monkeypatch.setattr(codesign, "TrajectoryComp", FaultyTrajectoryComp)
     summary = study.run(tmp_path / "faulty", **{**SMALL, "max_infill": 4})

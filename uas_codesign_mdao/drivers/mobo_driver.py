@@ -818,12 +818,12 @@ class MultiObjectiveBayesianDriver(Driver):
         return polished[int(np.argmax(scores))]
 
     @staticmethod
-    def _polish(value, u0, step=1e-7):
+    def _polish(value, u0, step=1e-6):
         """L-BFGS-B on the acquisition from ``u0``; the better of the two.
 
-        The gradient is a forward difference, its d + 1 points evaluated in one call
-        (the acquisition is vectorized: one call of d + 1 points costs about what one
-        point does), inward at the upper bounds.
+        The gradient is a central difference (one-sided at the bounds), its 2 d points
+        and the centre evaluated in one call: the acquisition is vectorized, so one
+        call of 2 d + 1 points costs about what one point does.
         """
         from scipy.optimize import minimize as local
 
@@ -832,12 +832,12 @@ class MultiObjectiveBayesianDriver(Driver):
 
         def neg_and_grad(u):
             u = np.clip(u, 0.0, 1.0)
-            h = np.where(u + step <= 1.0, step, -step)
-            v = value(np.vstack([u, u + eye * h]))
+            up, down = np.minimum(u + step, 1.0), np.maximum(u - step, 0.0)
+            v = value(np.vstack([u, u + eye * (up - u), u - eye * (u - down)]))
             if not np.isfinite(v[0]):
                 return 1e300, np.zeros(dim)
-            grad = np.where(np.isfinite(v[1:]), (v[1:] - v[0]) / h, 0.0)
-            return -v[0], -grad
+            grad = (v[1:dim + 1] - v[dim + 1:]) / (up - down)
+            return -v[0], -np.where(np.isfinite(grad), grad, 0.0)
 
         start = neg_and_grad(u0)[0]
         polished = local(neg_and_grad, u0, jac=True, method="L-BFGS-B",
