@@ -1,30 +1,44 @@
-"""Benchmark: the full paper-scale co-design run and where its time goes.
+"""Benchmark: the paper-scale co-design run, where its time goes, old behaviour vs new defaults.
 
 Runs ``uas_codesign_mdao.study.run`` (default: the paper's 39 initial designs, 100
-infills and 5 validations, i.e. 144 designs and 288 trajectory optimizations) and
-prints, from the same run:
+infills and 5 validations, i.e. 144 designs and 288 trajectory optimizations) twice in
+one process, one after the other, report and figures included:
 
-* wall time of the driver run, and of the report (default design and the three
-  chosen designs re-solved for the figures);
-* the split: aero chain (geometry, lattice, coefficients, stability), the two
-  trajectory components, and the driver's own surrogate fits and acquisition;
-* the baseline measured in the same run: the model evaluations alone, and the ratio
-  run / model evaluations (the driver's overhead factor).
+* ``before``: the behaviour before issue 14: one worker, one design per infill
+  iteration, every trajectory optimization started cold
+  (``workers=1, batch_size=1, warm_start=False``);
+* ``after``: ``study.run``'s defaults (every usable core, batches of
+  ``study.BATCH_SIZE``, warm starts across designs).
 
-Target (issue 5): <= 10 minutes on the 2-core development machine.
+For each it prints the wall time and its split: the aero chain and the trajectory
+optimizations (seconds of compute summed over every process that ran them: the
+workers' time is counted too), the surrogate fits, the acquisition, the DoE, infill and
+validation evaluations (wall), and the report (the rest: building the problem, the
+default design and the chosen designs re-solved, the figures); the hypervolume of the
+evaluated front (model units, reference point of each run's own DoE); and the ratio of
+the run's wall time to one cold evaluation of the default design (aero chain and both
+trajectory optimizations, the NLPs already built) measured in the same process.
+
+Target (issue 14): ``after`` at most 2 minutes on the 2-core machine, hypervolume within
+1 % of ``before``.
 
 Run: ``python3 benchmarks/bench_codesign.py [--initial 39] [--infill 100] [--validate 5]
-[--coefficient-model paper]``
+[--seed 0] [--only after]``
 """
 
 import argparse
-import collections
+import multiprocessing
 import tempfile
 import time
 
 from uas_codesign_mdao import components, study
+from uas_codesign_mdao.aero import NAMED_DESIGNS
+from uas_codesign_mdao.codesign import evaluate_design
+from uas_codesign_mdao.flight import trajectory as _trajectory
 
-TIMES = collections.Counter()
+# compute seconds per kind, shared with the forked workers (fork inherits the mapping)
+TIMES = {"aero chain": multiprocessing.Value("d", 0.0),
+         "trajectories": multiprocessing.Value("d", 0.0)}
 
 
 def _timed(cls, label):
@@ -35,9 +49,49 @@ def _timed(cls, label):
         try:
             return compute(self, *args, **kwargs)
         finally:
-            TIMES[label] += time.perf_counter() - t0
+            with TIMES[label].get_lock():
+                TIMES[label].value += time.perf_counter() - t0
 
     cls.compute = wrapper
+
+
+def cold_evaluation():
+    """Seconds of one cold evaluation of the default design (NLPs built beforehand)."""
+    evaluate_design(NAMED_DESIGNS["default"])  # builds the NLPs
+    for opt in _trajectory._OPTIMIZERS.values():
+        opt._cold_cache = None  # a real cold solve, not the cached one
+    t0 = time.perf_counter()
+    result = evaluate_design(NAMED_DESIGNS["default"])
+    elapsed = time.perf_counter() - t0
+    if not result["success"]:
+        raise SystemExit(f"the default design failed: {result['message']}")
+    return elapsed
+
+
+def run(label, args, **settings):
+    for value in TIMES.values():
+        value.value = 0.0
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        summary = study.run(f"{tmp}/run", n_initial=args.initial, max_infill=args.infill,
+                            n_validate=args.validate, seed=args.seed, progress=False,
+                            **settings)
+        total = time.perf_counter() - t0
+        driver = study._load_json(f"{tmp}/run/driver.json")
+    timing = driver["timing"]
+    evaluation = {"doe": timing[0]["evaluation"],
+                  "infill": sum(t["evaluation"] for t in timing[1:-1]),
+                  "validation": timing[-1]["evaluation"]}
+    iterations = len(timing) - 2
+    fit = sum(t["fit"] for t in timing)
+    acquisition = sum(t["acquisition"] for t in timing)
+    return dict(label=label, settings=settings, total=total, driver=summary["wall_time_s"],
+                fit=fit, acquisition=acquisition, evaluation=evaluation,
+                iterations=iterations, overhead=(fit + acquisition) / max(iterations, 1),
+                aero=TIMES["aero chain"].value, trajectories=TIMES["trajectories"].value,
+                hv=summary["hypervolume"], failed=summary["n_failed"],
+                n=summary["n_evaluations"], workers=settings.get("workers") or
+                study.usable_cores())
 
 
 def main():
@@ -45,33 +99,55 @@ def main():
     parser.add_argument("--initial", type=int, default=39)
     parser.add_argument("--infill", type=int, default=100)
     parser.add_argument("--validate", type=int, default=5)
-    parser.add_argument("--coefficient-model", default="paper", choices=("paper", "vlm"))
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--only", choices=("before", "after"), default=None)
     args = parser.parse_args()
     for cls in (components.GeometryComp, components.VortexLatticeComp,
                 components.AeroCoefficientsComp, components.StabilityComp):
         _timed(cls, "aero chain")
     _timed(components.TrajectoryComp, "trajectories")
-    with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        summary = study.run(f"{tmp}/run", n_initial=args.initial, max_infill=args.infill,
-                            n_validate=args.validate,
-                            coefficient_model=args.coefficient_model, progress=False)
-        total = time.perf_counter() - t0
-        driver = study._load_json(f"{tmp}/run/driver.json")
-    fit = sum(t["fit"] for t in driver["timing"])
-    acq = sum(t["acquisition"] for t in driver["timing"])
-    run_wall = summary["wall_time_s"]
-    model = TIMES["aero chain"] + TIMES["trajectories"]
-    print(f"designs evaluated: {summary['n_evaluations']} ({summary['n_failed']} failed, "
-          f"{summary['n_infeasible']} unstable), Pareto designs {len(summary['pareto'])}")
-    print(f"driver run        {run_wall:8.1f} s  ({run_wall / 60:.1f} min; target <= 10 min)")
-    print(f"  aero chain      {TIMES['aero chain']:8.1f} s  (including the report's)")
-    print(f"  trajectories    {TIMES['trajectories']:8.1f} s  (including the report's)")
-    print(f"  surrogate fits  {fit:8.1f} s")
-    print(f"  acquisition     {acq:8.1f} s")
-    print(f"report            {total - run_wall:8.1f} s")
-    print(f"total             {total:8.1f} s; model evaluations {model:.1f} s; "
-          f"run / model evaluations {total / model:.2f}x")
+    cold = cold_evaluation()
+    variants = [("before", dict(workers=1, batch_size=1, warm_start=False)),
+                ("after", {})]
+    rows = [run(label, args, **settings) for label, settings in variants
+            if args.only in (None, label)]
+    n = args.initial + args.infill + args.validate
+    print(f"paper co-design, seed {args.seed}: {args.initial} DoE + {args.infill} infill + "
+          f"{args.validate} validation = {n} designs; {study.usable_cores()} usable cores")
+    print(f"one cold evaluation of the default design: {cold:.2f} s")
+    print(f"{'':34s}" + "".join(f"{r['label']:>12s}" for r in rows))
+    lines = [
+        ("settings", lambda r: ", ".join(f"{k}={v}" for k, v in r["settings"].items())
+         or "defaults"),
+        ("workers", lambda r: f"{r['workers']}"),
+        ("wall time, total [s]", lambda r: f"{r['total']:.1f}"),
+        ("  driver run [s]", lambda r: f"{r['driver']:.1f}"),
+        ("    DoE evaluations (wall) [s]", lambda r: f"{r['evaluation']['doe']:.1f}"),
+        ("    infill evaluations (wall) [s]", lambda r: f"{r['evaluation']['infill']:.1f}"),
+        ("    validations (wall) [s]", lambda r: f"{r['evaluation']['validation']:.1f}"),
+        ("    surrogate fits [s]", lambda r: f"{r['fit']:.1f}"),
+        ("    acquisition [s]", lambda r: f"{r['acquisition']:.1f}"),
+        ("  report, set-up, figures [s]", lambda r: f"{r['total'] - r['driver']:.1f}"),
+        ("aero chain (compute, all procs) [s]", lambda r: f"{r['aero']:.1f}"),
+        ("trajectories (compute, all procs) [s]", lambda r: f"{r['trajectories']:.1f}"),
+        ("infill iterations", lambda r: f"{r['iterations']}"),
+        ("fit + acquisition per iteration [s]", lambda r: f"{r['overhead']:.2f}"),
+        ("failed evaluations", lambda r: f"{r['failed']} of {r['n']}"),
+        ("hypervolume", lambda r: f"{r['hv']:.6g}"),
+        ("total / one cold evaluation", lambda r: f"{r['total'] / cold:.0f}"),
+    ]
+    for name, fmt in lines:
+        cells = [fmt(r) for r in rows]
+        if name == "settings":
+            for r, c in zip(rows, cells):
+                print(f"  {r['label']}: {c}")
+            continue
+        print(f"{name:34s}" + "".join(f"{c:>12s}" for c in cells))
+    if len(rows) == 2:
+        before, after = rows
+        print(f"after / before: wall {after['total'] / before['total']:.3f} "
+              f"({before['total'] / after['total']:.2f}x faster), hypervolume "
+              f"{after['hv'] / before['hv']:.4f}")
 
 
 if __name__ == "__main__":

@@ -132,8 +132,11 @@ def true_hypervolume(name):
     return hypervolume(true_front(name, 20001), ref)
 
 
-def build_problem(name, driver=None, fail_region=None):
-    """An OpenMDAO problem for ``name``: design variable ``x``, objectives ``f1``, ``f2``."""
+def build_problem(name, driver=None, fail_region=None, setup=True):
+    """An OpenMDAO problem for ``name``: design variable ``x``, objectives ``f1``, ``f2``.
+
+    ``setup=False`` leaves it to the caller (to add more to the model first).
+    """
     prob = om.Problem(reports=False)
     comp = prob.model.add_subsystem("p", AnalyticComp(problem=name, fail_region=fail_region),
                                     promotes=["*"])
@@ -147,5 +150,6 @@ def build_problem(name, driver=None, fail_region=None):
         prob.model.add_constraint("g", upper=np.array([225.0, 0.0]))
     if driver is not None:
         prob.driver = driver
-    prob.setup()
+    if setup:
+        prob.setup()
     return prob, comp
