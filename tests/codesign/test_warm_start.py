@@ -183,3 +183,17 @@ def test_the_default_worker_count_follows_the_affinity_mask(monkeypatch):
     with pytest.raises(RuntimeError, match="stop here"):
         study.run("never_made", progress=False, figures=False)
     assert seen["workers"] == 3
+
+
+def test_a_warm_start_naming_no_variable_is_refused_before_any_evaluation(tmp_path):
+    from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
+    from uas_codesign_mdao.drivers.problems import build_problem
+
+    for pairs, bad in (({"nope": "f1"}, "'nope'"), ({"x": "missing.out"}, "'missing.out'")):
+        driver = MultiObjectiveBayesianDriver(n_initial=6, max_infill=1, warm_start=pairs,
+                                              ledger_file=str(tmp_path / "l.jsonl"))
+        prob, _ = build_problem("zdt1", driver=driver)
+        with pytest.raises(ValueError, match=f"warm_start names {bad}, which is not a "
+                                             "variable of the model"):
+            prob.run_driver()
+        assert not (tmp_path / "l.jsonl").exists()

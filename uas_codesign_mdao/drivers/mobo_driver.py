@@ -175,9 +175,6 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Acquisition GA generations (paper: 100; see the benchmark)")
         declare("polish", default=True, types=bool,
                 desc="Refine the GA's best design with L-BFGS-B on the acquisition")
-        declare("polish_starts", default=1, types=int, lower=1,
-                desc="Distinct designs of the GA's final population polished (the best "
-                     "polished one is proposed)")
         declare("n_candidates", default=2000, types=int, lower=1,
                 desc="Random candidates whose best seed the GA population")
         declare("front_pop_size", default=100, types=int, lower=4,
@@ -354,11 +351,12 @@ class MultiObjectiveBayesianDriver(Driver):
                     raise ValueError(f"{self.msginfo}: warm_start maps input names to output "
                                      f"names; got {name!r}")
                 try:
-                    compat.model_value(prob, name)
+                    value = compat.model_value(prob, name)
                 except KeyError:
                     raise ValueError(f"{self.msginfo}: warm_start names {name!r}, which is "
                                      f"not a variable of the model ({kind} expected)") from None
-            defaults[inp] = compat.model_value(prob, inp)
+                if kind == "input":
+                    defaults[inp] = value
         return defaults
 
     def _scaler_adder(self, kind, name, meta):
@@ -431,7 +429,6 @@ class MultiObjectiveBayesianDriver(Driver):
             **{k: opts[k] for k in keys},
             # (only when used: ledgers written before warm starts existed still resume)
             **({k: opts[k] for k in ("warm_start", "doe_waves")} if opts["warm_start"] else {}),
-            **({"polish_starts": opts["polish_starts"]} if opts["polish_starts"] != 1 else {}),
             **{f"metadata.{k}": v for k, v in (opts["ledger_metadata"] or {}).items()},
         }
 
@@ -790,8 +787,7 @@ class MultiObjectiveBayesianDriver(Driver):
                        verbose=False)
         best = np.clip(np.atleast_2d(res.X)[0], 0.0, 1.0)
         if opts["polish"]:
-            best = self._polish_best(value, res.pop.get("X"), res.pop.get("F")[:, 0],
-                                     opts["polish_starts"])
+            best = self._polish(value, best)
         # never propose an evaluated design again (a surrogate with zero variance
         # there makes it worthless): fall back to the best distinct candidate
         if exclude.size and np.min(np.linalg.norm(exclude - best, axis=1)) < 1e-9:
@@ -799,23 +795,6 @@ class MultiObjectiveBayesianDriver(Driver):
                 if np.min(np.linalg.norm(exclude - cand[i], axis=1)) >= 1e-9:
                     return cand[i]
         return best
-
-    def _polish_best(self, value, U, neg_values, starts):
-        """Polish the ``starts`` best distinct designs of the GA's population; the best.
-
-        Distinct: farther apart than 0.05 of the unit cube (a GA population crowds
-        around its best, so the next best of another mode is further down the list).
-        """
-        order = np.argsort(neg_values, kind="stable")
-        chosen = []
-        for i in order:
-            if all(np.linalg.norm(U[i] - U[j]) > 0.05 for j in chosen):
-                chosen.append(i)
-            if len(chosen) == starts:
-                break
-        polished = np.array([self._polish(value, np.clip(U[i], 0.0, 1.0)) for i in chosen])
-        scores = np.nan_to_num(value(polished), nan=-np.inf)
-        return polished[int(np.argmax(scores))]
 
     @staticmethod
     def _polish(value, u0, step=1e-6):
