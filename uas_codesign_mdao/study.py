@@ -147,6 +147,9 @@ def check_settings(settings, workers=1, procs_per_model=1):
     _integer(s["n_validate"], "n_validate", "--validate", 0)
     _integer(s["batch_size"], "batch_size", "--batch", 1)
     _integer(s["seed"], "seed", "--seed", 0)
+    if not isinstance(s.get("warm_start", False), bool):
+        raise ValueError(f"warm_start (--cold-starts) must be True or False; got "
+                         f"{s['warm_start']!r}")
     poly = options.get("poly", "linear")
     if (options.get("doe_points") is None and poly in _TREND_TERMS
             and s["n_initial"] is not None):  # None: the driver's 11 d - 5

@@ -197,3 +197,10 @@ def test_a_warm_start_naming_no_variable_is_refused_before_any_evaluation(tmp_pa
                                              "variable of the model"):
             prob.run_driver()
         assert not (tmp_path / "l.jsonl").exists()
+
+
+def test_a_warm_start_setting_that_is_not_a_bool_is_refused_before_the_folder(tmp_path):
+    with pytest.raises(ValueError, match=r"warm_start \(--cold-starts\) must be True or "
+                                         r"False; got 'yes'"):
+        study.run(tmp_path / "never", warm_start="yes", progress=False, figures=False)
+    assert not (tmp_path / "never").exists()
