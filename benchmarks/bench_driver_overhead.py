@@ -14,7 +14,11 @@ largest, and the hypervolume over the true front's (reference point (250, 0)).
 
 Target (issue 14): at most 0.5 s per iteration with two constraints, 1 s with six.
 
-Run: ``python3 benchmarks/bench_driver_overhead.py [--infill 100] [--initial 39]``
+With ``--workers 2`` (what ``study.run`` uses on two cores) the likelihood starts are
+spread over two processes.
+
+Run: ``python3 benchmarks/bench_driver_overhead.py [--infill 100] [--initial 39]
+[--workers 1,2] [--batches 1,2]``
 """
 
 import argparse
@@ -28,9 +32,10 @@ from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.problems import PROBLEMS, build_problem, true_hypervolume
 
 
-def run(extra, batch, args, ledger):
+def run(extra, batch, workers, args, ledger):
     driver = MultiObjectiveBayesianDriver(n_initial=args.initial, max_infill=args.infill,
                                           batch_size=batch, seed=0, n_validate=0,
+                                          workers=workers,
                                           ref_point=list(PROBLEMS["srn"][1]),
                                           ledger_file=ledger)
     if extra:
@@ -49,7 +54,7 @@ def run(extra, batch, args, ledger):
     timing = d.timing[1:]
     fit = np.array([t["fit"] for t in timing])
     acq = np.array([t["acquisition"] for t in timing])
-    return dict(constraints=d._n_con, batch=batch, wall=wall, fit=fit, acq=acq,
+    return dict(constraints=d._n_con, batch=batch, workers=workers, wall=wall, fit=fit, acq=acq,
                 hv=d.hv_history[-1] / true_hypervolume("srn"))
 
 
@@ -57,19 +62,25 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--initial", type=int, default=39)
     parser.add_argument("--infill", type=int, default=100)
+    parser.add_argument("--workers", default="1,2",
+                        help="worker counts to run (the likelihood fits are spread over them)")
+    parser.add_argument("--batches", default="1,2", help="batch sizes to run")
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for extra in (False, True):
-            for batch in (1, 2):
-                rows.append(run(extra, batch, args, f"{tmp}/l{extra}{batch}.jsonl"))
+            for batch in [int(b) for b in args.batches.split(",")]:
+                for workers in [int(w) for w in args.workers.split(",")]:
+                    rows.append(run(extra, batch, workers, args,
+                                    f"{tmp}/l{extra}{batch}{workers}.jsonl"))
     print(f"SRN, {args.initial} initial designs + {args.infill} infills, seed 0; seconds per "
           "iteration")
-    print("constraints  batch  fit+acq median  mean   max | fit mean  acq mean | "
+    print("constraints  batch  workers  fit+acq median  mean   max | fit mean  acq mean | "
           "HV / true  wall")
     for r in rows:
         both = r["fit"] + r["acq"]
-        print(f"{r['constraints']:11d}  {r['batch']:5d}  {np.median(both):14.3f}  "
+        print(f"{r['constraints']:11d}  {r['batch']:5d}  {r['workers']:7d}  "
+              f"{np.median(both):14.3f}  "
               f"{both.mean():5.3f}  {both.max():5.2f} | {r['fit'].mean():8.3f}  "
               f"{r['acq'].mean():8.3f} | {r['hv']:9.4f}  {r['wall']:5.1f}")
 
