@@ -56,22 +56,10 @@ def responses_meta(driver):
 def model_value(problem, name):
     """The value of a model variable (continuous or discrete) on every process.
 
-    Raises KeyError when the model has no variable ``name``.
+    Raises KeyError (OpenMDAO's) when the model has no variable ``name``.
     """
-    try:
-        value = problem.get_val(name, get_remote=True)
-    except KeyError:
-        raise
-    except Exception as exc:  # OpenMDAO says "not found" in several ways
-        if "not found" in str(exc) or "no variable" in str(exc).lower():
-            raise KeyError(name) from None
-        raise
+    value = problem.get_val(name, get_remote=True)
     return value.copy() if isinstance(value, np.ndarray) else value
-
-
-def set_model_value(problem, name, value):
-    """Set a model input (continuous or discrete)."""
-    problem.set_val(name, value)
 
 
 def _failure_message(exc):

@@ -179,3 +179,21 @@ def test_a_correlation_matrix_that_does_not_factorize_gets_more_nugget_not_an_er
     model._nugget = 100 * np.finfo(float).eps
     model.fit(X, y, full=False)
     assert model.nugget == model._nugget
+
+
+def test_predictions_sharing_distances_equal_each_models_own():
+    # models of the same designs share the candidates' distances (the driver's
+    # predict_all); models of other designs compute their own
+    from uas_codesign_mdao.drivers.surrogate import KrigingSurrogate, predict_all
+
+    rng = np.random.default_rng(4)
+    X = rng.random((20, 3))
+    models = [KrigingSurrogate(seed=j).fit(X, np.sin(3 * X[:, j]) + X[:, (j + 1) % 3])
+              for j in range(3)]
+    other = KrigingSurrogate(seed=9).fit(X[:15], X[:15, 0] ** 2)
+    P = rng.random((50, 3))
+    for (mean, sd), m in zip(predict_all(models + [other], P), models + [other]):
+        own_mean, own_sd = m.predict(P)
+        np.testing.assert_array_equal(mean, own_mean)
+        np.testing.assert_array_equal(sd, own_sd)
+    assert not np.allclose(predict_all(models, P)[0][0], predict_all(models, P)[1][0])

@@ -466,7 +466,7 @@ class MultiObjectiveBayesianDriver(Driver):
         for name, value in self._design_dict(x).items():
             prob.set_val(name, value, units=self._dv_units[name])
         for name, value in (self._carry_defaults if carry is None else carry).items():
-            compat.set_model_value(prob, name, value)
+            prob.set_val(name, value)
 
     def _responses_or_nan(self, ok, values):
         """(F, G, carried outputs) of a finished design; NaN and None for a failed one."""
