@@ -3,14 +3,16 @@ and a worker that dies costs one failed design, not the run."""
 
 import json
 import os
-import signal
+import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import openmdao.api as om
 import pytest
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, evaluators, mobo_driver
-from uas_codesign_mdao.drivers.problems import AnalyticComp, build_problem
+from uas_codesign_mdao.drivers.problems import build_problem
 
 OPTIONS = dict(n_initial=8, max_infill=6, batch_size=3, seed=2, ref_point=(11.0, 11.0),
                n_validate=3, front_generations=20)
@@ -94,16 +96,11 @@ def _fail(v):
     raise ValueError(f"bad task {v}")
 
 
-def _die(v):
-    if os.getpid() != PARENT:
-        os.kill(os.getpid(), signal.SIGKILL)
-    return os.getpid(), v
-
-
 PARENT = os.getpid()
+SCRIPT = pathlib.Path(__file__).with_name("dying_worker_script.py")
 
 
-def test_pool_map_spreads_tasks_raises_their_errors_and_survives_a_dying_worker():
+def test_pool_map_spreads_tasks_and_raises_their_errors():
     driver = MultiObjectiveBayesianDriver()
     prob, _ = build_problem("zdt1", driver)  # the workers' initializer needs the problem
     pool = evaluators.PoolEvaluator(driver, 2)
@@ -113,39 +110,33 @@ def test_pool_map_spreads_tasks_raises_their_errors_and_survives_a_dying_worker(
         assert PARENT not in {pid for pid, _ in out}  # done by the workers
         with pytest.raises(ValueError, match="bad task 1"):
             pool.map(_fail, [(1,), (2,)])
-        # a worker dies: the (pure) tasks are done in this process instead
-        assert pool.map(_die, [(3,), (4,)]) == [(PARENT, 3), (PARENT, 4)]
-        out = pool.map(_pid_square, [(2,), (3,)])  # a fresh pool afterwards
-        assert [v for _, v in out] == [4, 9] and PARENT not in {pid for pid, _ in out}
     finally:
         pool.close()
         del prob
 
 
-def test_a_dying_worker_fails_its_design_and_the_run_goes_on(tmp_path, monkeypatch):
-    compute = AnalyticComp.compute
-    test_process = os.getpid()
+def _in_own_process(mode, tmp_path):
+    """Run dying_worker_script.py (workers that die are forked apart from pytest)."""
+    proc = subprocess.run([sys.executable, str(SCRIPT), mode, str(tmp_path)],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, f"exit {proc.returncode}: {proc.stderr[-3000:]}"
+    return json.loads(proc.stdout.strip().splitlines()[-1])
 
-    def dying(self, inputs, outputs):
-        if inputs["x"][0] < 0.02:  # this design kills the (worker) process evaluating it
-            # never the test's own process: that would take the test runner down
-            assert os.getpid() != test_process, "the parent evaluated a design itself"
-            os.kill(os.getpid(), signal.SIGKILL)
-        compute(self, inputs, outputs)
 
-    monkeypatch.setattr(AnalyticComp, "compute", dying)
-    rng = np.random.default_rng(0)
-    doe = rng.uniform(0.1, 1.0, (8, 4))
-    doe[3, 0] = 0.01
-    driver, _, folder = _run(tmp_path, "dying", workers=2, doe_points=doe, max_infill=2,
-                             batch_size=2, n_validate=0)
-    failed = [e for e in driver.evaluations if not e["success"]]
+def test_a_dying_pool_worker_leaves_its_pure_tasks_to_this_process(tmp_path):
+    out = _in_own_process("map", tmp_path)
+    assert out["died"] == [[True, 3], [True, 4]]  # done in the script's own process
+    assert out["after"] == [[False, 4], [False, 9]]  # a fresh pool afterwards
+
+
+def test_a_dying_worker_fails_its_design_and_the_run_goes_on(tmp_path):
+    out = _in_own_process("run", tmp_path)
+    evaluations = out["evaluations"]
+    failed = [e for e in evaluations if not e["success"]]
     assert [e["index"] for e in failed] == [3]
     assert "worker process evaluating this design died" in failed[0]["msg"]
-    assert all(e["success"] for e in driver.evaluations if e["index"] != 3)
-    assert len(driver.evaluations) == 10
-    reader = om.CaseReader(str(folder / "cases.sql"))
-    assert len(reader.list_cases("driver", out_stream=None)) == 9  # the dead one has no case
+    assert len(evaluations) == 10
+    assert out["cases"] == 9  # the dead one has no case
 
 
 def test_workers_must_be_positive(tmp_path):
