@@ -34,7 +34,8 @@ setup(
     license="Apache-2.0",
     python_requires=">=3.10",
     packages=find_packages(include=["uas_codesign_mdao", "uas_codesign_mdao.*"]),
-    package_data={"uas_codesign_mdao": ["missions/*.yaml", "missions/suite/*.yaml"]},
+    package_data={"uas_codesign_mdao": ["missions/*.yaml", "missions/suite/*.yaml",
+                                        "drivers/fronts/*.csv"]},
     # Minimums verified together (Python 3.10 and 3.11, pip wheels only): np.trapezoid needs
     # numpy 2; smt >= 2.15 splits the likelihood starts (_create_optimizer; before 2.11
     # it breaks on import with jenn 2) and through pydoe needs numpy >= 2.2.6 and

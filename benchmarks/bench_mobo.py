@@ -1,30 +1,36 @@
 """Benchmark: the MOBO driver against pymoo's NSGA-II on analytic problems.
 
-For ZDT1, ZDT2, Branin-Currin, DTLZ2 (d = 4, m = 2) and the constrained SRN, several
-seeds, in one run:
+Problems (``uas_codesign_mdao.drivers.problems``): today's set ZDT1, ZDT2,
+Branin-Currin, DTLZ2 (d = 4, m = 2) and the constrained SRN, and the wider set OSY (6
+variables, 6 constraints), BNH, CTP1, the car side impact (3 objectives, 10
+constraints), DTLZ2 with 3 objectives (d = 6), ZDT3 (d = 6, disconnected front) and
+Kursawe. For every problem and seed, in one run:
 
 * the driver at the base budget (11 d - 5 initial designs + ``--infill`` infills; no
   validation designs, so the budgets are equal);
 * NSGA-II (population 20) at the same number of evaluations, and NSGA-II
   (population 50) at 10x that number, on the true functions;
-* hypervolume of the feasible evaluated front / the true front's (median, min, max),
-  and the driver's seconds per iteration split into surrogate fit and acquisition
-  (mean over the run and over its last 10 iterations, where the data is largest).
+* hypervolume of the feasible evaluated front / the true front's (median and range over
+  the seeds; the true front: closed form, or the stored reference front, see
+  ``benchmarks/reference_fronts.py``), and the driver's seconds per iteration split into
+  surrogate fit and acquisition (mean over the run and over its last 10 iterations).
 
-``--paper-ga`` adds the driver with the paper's acquisition GA (population 1000,
-100 generations, no polish) to show what the cheaper default costs in hypervolume.
+``--option name=value`` (repeatable, value as JSON) sets a driver option, to measure a
+setting against the defaults; ``--jobs 2`` runs two driver runs at a time (one BLAS
+thread each; the timing columns then share the machine).
 
-Targets (issue 4): at the base budget, hypervolume at least NSGA-II's with 10x the
-evaluations on every problem; fit + acquisition <= 2 s per iteration at 139 points in
-4-D with default settings.
+Targets (issue 15): at the base budget, median hypervolume at least NSGA-II's with 10x
+the evaluations on every problem.
 
-Run: ``python3 benchmarks/bench_mobo.py [--seeds 5] [--infill 100] [--problems zdt1,...]
-[--paper-ga]``
+Run: ``python3 benchmarks/bench_mobo.py [--seeds 5] [--infill 100] [--problems osy,...]
+[--option key=value] [--jobs 2]``
 """
 
 import argparse
+import json
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -35,14 +41,23 @@ from uas_codesign_mdao.drivers.problems import (
     PROBLEMS,
     bounds,
     build_problem,
+    constraint_upper,
+    constraints,
     evaluate,
+    num_constraints,
+    num_objectives,
     true_hypervolume,
 )
 
+TODAY = "zdt1,zdt2,branin_currin,dtlz2,srn"
+WIDER = "osy,bnh,ctp1,carside,dtlz2_3,zdt3,kursawe"
 
-def run_driver(name, seed, infill, **options):
+
+def run_driver(name, seed, infill, options):
+    """One driver run; hypervolume ratio and timing."""
     ref = PROBLEMS[name][1]
-    with tempfile.TemporaryDirectory() as tmp:
+    m = num_objectives(name)
+    with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
         driver = MultiObjectiveBayesianDriver(max_infill=infill, seed=seed, ref_point=ref,
                                               n_validate=0, ledger_file=f"{tmp}/ledger.jsonl",
                                               **options)
@@ -50,34 +65,36 @@ def run_driver(name, seed, infill, **options):
         t0 = time.perf_counter()
         prob.run_driver()
         wall = time.perf_counter() - t0
-    F = np.column_stack([driver.pareto["F"]["f1"], driver.pareto["F"]["f2"]])
+    F = np.column_stack([driver.pareto["F"][f"f{j + 1}"] for j in range(m)])
     steps = driver.timing[1:-1]
     fit = np.array([t["fit"] for t in steps])
     acq = np.array([t["acquisition"] for t in steps])
+    feasible = sum(bool(e["success"]) and bool(np.all(e["G"] <= 0)) for e in driver.evaluations)
     return dict(hv=hypervolume(F, ref) / true_hypervolume(name), wall=wall,
                 fit=fit.mean(), acq=acq.mean(), fit_last=fit[-10:].mean(),
-                acq_last=acq[-10:].mean(), n=len(driver.evaluations))
+                acq_last=acq[-10:].mean(), n=len(driver.evaluations), feasible=feasible)
 
 
 def run_nsga2(name, seed, budget, pop_size):
+    """NSGA-II on the true functions; hypervolume ratio of every evaluation's front."""
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize
 
     lo, hi = bounds(name)
-    n_con = 2 if name == "srn" else 0
+    m, n_con = num_objectives(name), num_constraints(name)
+    upper = constraint_upper(name)
     seen = []
 
     class _P(Problem):
         def __init__(self):
-            super().__init__(n_var=lo.size, n_obj=2, n_ieq_constr=n_con, xl=lo, xu=hi)
+            super().__init__(n_var=lo.size, n_obj=m, n_ieq_constr=n_con, xl=lo, xu=hi)
 
         def _evaluate(self, x, out, *args, **kwargs):
             F = np.array([evaluate(name, xi) for xi in x])
             out["F"] = F
             if n_con:
-                G = np.column_stack([x[:, 0] ** 2 + x[:, 1] ** 2 - 225.0,
-                                     x[:, 0] - 3.0 * x[:, 1] + 10.0])
+                G = np.array([constraints(name, xi) for xi in x]) - upper
                 out["G"] = G
                 F = np.where(np.all(G <= 0, axis=1)[:, None], F, np.inf)
             seen.append(F)
@@ -94,38 +111,54 @@ def summary(values):
     return f"{np.median(v):.4f} ({v.min():.4f}-{v.max():.4f})"
 
 
+def _options(pairs):
+    out = {}
+    for pair in pairs:
+        key, _, value = pair.partition("=")
+        out[key] = json.loads(value)
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--infill", type=int, default=100)
-    parser.add_argument("--problems", default="zdt1,zdt2,branin_currin,dtlz2,srn")
-    parser.add_argument("--paper-ga", action="store_true",
-                        help="also run the paper's GA setting (1000 x 100, slow)")
+    parser.add_argument("--problems", default=f"{TODAY},{WIDER}",
+                        help=f"comma-separated; 'today' = {TODAY}, 'wider' = {WIDER}")
+    parser.add_argument("--option", action="append", default=[],
+                        help="driver option name=JSON value (repeatable)")
+    parser.add_argument("--jobs", type=int, default=1, help="driver runs at a time")
+    parser.add_argument("--no-nsga2", action="store_true", help="driver runs only")
     args = parser.parse_args()
-    names = args.problems.split(",")
+    names = args.problems.replace("today", TODAY).replace("wider", WIDER).split(",")
+    options = _options(args.option)
+    print(f"driver options: {options or 'defaults'}; seeds 0-{args.seeds - 1}; "
+          f"infill {args.infill}")
     print(f"{'problem':<14} | {'MOBO HV/true':>22} | {'NSGA-II same':>22} | "
-          f"{'NSGA-II 10x':>22} | fit s/it (last 10) | acq s/it (last 10) | run s"
-          + (f" | {'MOBO paper GA':>22}" if args.paper_ga else ""))
-    with threadpool_limits(1):
+          f"{'NSGA-II 10x':>22} | fit s/it (last 10) | acq s/it (last 10) | run s | feas")
+    with ProcessPoolExecutor(args.jobs) as pool:
         for name in names:
             dim = PROBLEMS[name][0]
             budget = 11 * dim - 5 + args.infill
-            runs = [run_driver(name, s, args.infill) for s in range(args.seeds)]
-            same = [run_nsga2(name, s, budget, 20) for s in range(args.seeds)]
-            ten = [run_nsga2(name, s, 10 * budget, 50) for s in range(args.seeds)]
+            futures = [pool.submit(run_driver, name, s, args.infill, options)
+                       for s in range(args.seeds)]
+            if args.no_nsga2:
+                same = ten = [np.nan]
+            else:
+                same = [run_nsga2(name, s, budget, 20) for s in range(args.seeds)]
+                ten = [run_nsga2(name, s, 10 * budget, 50) for s in range(args.seeds)]
+            runs = [f.result() for f in futures]
             line = (f"{name:<14} | {summary([r['hv'] for r in runs]):>22} | "
                     f"{summary(same):>22} | {summary(ten):>22} | "
                     f"{np.mean([r['fit'] for r in runs]):5.2f} "
                     f"({np.mean([r['fit_last'] for r in runs]):5.2f})     | "
                     f"{np.mean([r['acq'] for r in runs]):5.2f} "
                     f"({np.mean([r['acq_last'] for r in runs]):5.2f})     | "
-                    f"{np.mean([r['wall'] for r in runs]):5.0f}")
-            if args.paper_ga:
-                paper = [run_driver(name, s, args.infill, ga_pop_size=1000, ga_generations=100,
-                                    polish=False) for s in range(args.seeds)]
-                line += f" | {summary([r['hv'] for r in paper]):>22}"
-            wins = np.median([r["hv"] for r in runs]) >= np.median(ten)
-            print(line + ("" if wins else "  (below NSGA-II 10x)"), flush=True)
+                    f"{np.mean([r['wall'] for r in runs]):5.0f} | "
+                    f"{np.median([r['feasible'] for r in runs]):4.0f}")
+            ratio = np.median([r["hv"] for r in runs]) / np.median(ten)
+            print(line + f" | MOBO/NSGA-II 10x {ratio:.4f}"
+                  + ("" if ratio >= 1 else "  (below)"), flush=True)
 
 
 if __name__ == "__main__":

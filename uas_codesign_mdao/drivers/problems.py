@@ -2,12 +2,36 @@
 
 ZDT1, ZDT2 (Zitzler et al. 2000), DTLZ2 with two objectives (Deb et al. 2002),
 Branin-Currin (Belakaria et al. 2019, as in BoTorch) and the constrained SRN
-(Srinivas & Deb 1994). ``true_hypervolume`` gives the exact hypervolume of the true
-front for the reference points used in the tests and the benchmark.
+(Srinivas & Deb 1994), written out here; and, as pymoo defines them, the wider set of
+``PYMOO``: OSY (Osyczka & Kundu 1995; 6 variables, 6 constraints), BNH (Binh & Korn
+1997), CTP1 (Deb et al. 2001), the car side-impact problem (Jain & Deb 2014; 3
+objectives, 10 constraints), DTLZ2 with 3 objectives in 6 variables, ZDT3 in 6 variables
+(disconnected front) and Kursawe (1991). ``true_hypervolume`` gives the hypervolume of
+the true front for the reference points used in the tests and the benchmarks: exact
+where the front is known in closed form, else that of the reference front stored in
+``fronts/<name>.csv`` (its header says how it was computed: ``benchmarks/
+reference_fronts.py``).
 """
+
+import functools
+import pathlib
 
 import numpy as np
 import openmdao.api as om
+
+#: where the stored reference fronts lie (package data)
+FRONTS = pathlib.Path(__file__).with_name("fronts")
+
+#: problems evaluated by pymoo's definitions: name -> (pymoo name, keyword arguments)
+PYMOO = {
+    "osy": ("osy", {}),
+    "bnh": ("bnh", {}),
+    "ctp1": ("ctp1", {}),
+    "carside": ("carside", {}),
+    "dtlz2_3": ("dtlz2", {"n_var": 6, "n_obj": 3}),
+    "zdt3": ("zdt3", {"n_var": 6}),
+    "kursawe": ("kursawe", {}),
+}
 
 #: name -> (dimension, reference point, exact hypervolume of the true front)
 PROBLEMS = {
@@ -21,11 +45,44 @@ PROBLEMS = {
     "branin_currin": (2, (18.0, 6.0), 59.36011874867746),
     # front on x1 = -2.5 and the two constraint boundaries; HV from true_front (below)
     "srn": (2, (250.0, 0.0), None),
+    # PYMOO's: the reference point is the reference front's nadir plus about 10 % of its
+    # extent, rounded outwards; HV of the stored front, but DTLZ2's octant of the sphere
+    "osy": (6, (0.0, 85.0), None),
+    "bnh": (2, (150.0, 55.0), None),
+    "ctp1": (2, (1.1, 1.1), None),
+    "carside": (7, (43.0, 4.5, 13.1), None),
+    "dtlz2_3": (6, (1.1, 1.1, 1.1), 1.331 - np.pi / 6.0),
+    "zdt3": (6, (1.0, 1.2), None),
+    "kursawe": (3, (-14.0, 2.4), None),
 }
 
 
+@functools.lru_cache(maxsize=None)
+def pymoo_problem(name):
+    """Pymoo's definition of problem ``name`` of ``PYMOO`` (one instance per name)."""
+    from pymoo.problems import get_problem
+
+    pymoo_name, kwargs = PYMOO[name]
+    return get_problem(pymoo_name, **kwargs)
+
+
+def num_objectives(name):
+    """Number of objectives of problem ``name``."""
+    return pymoo_problem(name).n_obj if name in PYMOO else 2
+
+
+def num_constraints(name):
+    """Number of inequality constraints (g <= 0, or SRN's two bounds) of ``name``."""
+    if name in PYMOO:
+        return pymoo_problem(name).n_ieq_constr
+    return 2 if name == "srn" else 0
+
+
 class AnalyticComp(om.ExplicitComponent):
-    """One analytic problem: input x (dimension d), outputs f (2) and, for SRN, g (2).
+    """One analytic problem: input x (dimension d), outputs f (objectives) and g.
+
+    ``g`` (constraints) exists for the constrained problems: SRN's two values with
+    upper bounds (225, 0); pymoo's constraints, feasible where g <= 0.
 
     Option ``fail_region``: evaluations with x[0] inside it raise om.AnalysisError
     (to test failure handling).
@@ -38,13 +95,15 @@ class AnalyticComp(om.ExplicitComponent):
                              desc="(lo, hi) of x[0] in which the evaluation fails")
 
     def setup(self):
-        """Add x, f (and g for SRN)."""
+        """Add x, f (and g for the constrained problems)."""
         name = self.options["problem"]
         dim = PROBLEMS[name][0]
-        self.add_input("x", val=np.full(dim, 0.5))
-        self.add_output("f", val=np.zeros(2))
-        if name == "srn":
-            self.add_output("g", val=np.zeros(2))
+        lo, hi = bounds(name)
+        self.add_input("x", val=0.5 * (lo + hi))
+        self.add_output("f", val=np.zeros(num_objectives(name)))
+        if num_constraints(name):
+            self.add_output("g", val=np.zeros(num_constraints(name)))
+        assert lo.size == dim
         self.evaluations = 0
 
     def compute(self, inputs, outputs):
@@ -54,14 +113,17 @@ class AnalyticComp(om.ExplicitComponent):
         region = self.options["fail_region"]
         if region is not None and region[0] <= x[0] <= region[1]:
             raise om.AnalysisError(f"x[0] = {x[0]:.3f} inside the failing region {region}")
-        outputs["f"] = evaluate(self.options["problem"], x)
-        if self.options["problem"] == "srn":
-            outputs["g"] = [x[0] ** 2 + x[1] ** 2, x[0] - 3.0 * x[1] + 10.0]
+        name = self.options["problem"]
+        outputs["f"] = evaluate(name, x)
+        if num_constraints(name):
+            outputs["g"] = constraints(name, x)
 
 
 def evaluate(name, x):
     """Objectives of problem ``name`` at x (physical)."""
     x = np.asarray(x, dtype=float)
+    if name in PYMOO:
+        return pymoo_problem(name).evaluate(x[None], return_values_of=["F"])[0]
     if name in ("zdt1", "zdt2"):
         g = 1.0 + 9.0 * np.sum(x[1:]) / (x.size - 1)
         f1 = x[0]
@@ -85,16 +147,49 @@ def evaluate(name, x):
     raise ValueError(f"unknown problem {name!r}")
 
 
+def constraint_upper(name):
+    """Upper bounds of the constraints ``g`` of problem ``name`` (feasible: g <= upper)."""
+    return np.array([225.0, 0.0]) if name == "srn" else np.zeros(num_constraints(name))
+
+
+def constraints(name, x):
+    """Constraint values of problem ``name`` at x: SRN's two, or pymoo's (g <= 0)."""
+    x = np.asarray(x, dtype=float)
+    if name == "srn":
+        return np.array([x[0] ** 2 + x[1] ** 2, x[0] - 3.0 * x[1] + 10.0])
+    if num_constraints(name):
+        return pymoo_problem(name).evaluate(x[None], return_values_of=["G"])[0]
+    return np.zeros(0)
+
+
 def bounds(name):
     """Lower and upper bounds of the design variables."""
     dim = PROBLEMS[name][0]
+    if name in PYMOO:
+        problem = pymoo_problem(name)
+        return np.asarray(problem.xl, float).copy(), np.asarray(problem.xu, float).copy()
     if name == "srn":
         return np.full(dim, -20.0), np.full(dim, 20.0)
     return np.zeros(dim), np.ones(dim)
 
 
+def stored_front(name):
+    """The reference front stored for problem ``name`` of ``PYMOO`` (n, m), and its header.
+
+    Raises FileNotFoundError naming ``benchmarks/reference_fronts.py`` if it is missing.
+    """
+    path = FRONTS / f"{name}.csv"
+    if not path.is_file():
+        raise FileNotFoundError(f"no reference front for {name!r} at {path}; "
+                                "benchmarks/reference_fronts.py computes it")
+    header = [ln[2:] for ln in path.read_text().splitlines() if ln.startswith("# ")]
+    return np.atleast_2d(np.loadtxt(path, delimiter=",")), header
+
+
 def true_front(name, n=2001):
-    """Points of the true Pareto front (n, 2)."""
+    """Points of the true Pareto front (n, m): closed form, or the stored reference front."""
+    if name in PYMOO:
+        return stored_front(name)[0]
     t = np.linspace(0.0, 1.0, n)
     if name == "zdt1":
         return np.column_stack([t, 1.0 - np.sqrt(t)])
@@ -122,8 +217,13 @@ def true_front(name, n=2001):
     raise ValueError(f"no analytic front for {name!r}")
 
 
+@functools.lru_cache(maxsize=None)
 def true_hypervolume(name):
-    """Exact hypervolume of the true front at the problem's reference point."""
+    """Hypervolume of the true front at the problem's reference point.
+
+    Exact where known in closed form; else that of the densely sampled closed-form front
+    (SRN) or of the stored reference front (``PYMOO``'s).
+    """
     dim, ref, hv = PROBLEMS[name]
     if hv is not None:
         return hv
@@ -133,21 +233,24 @@ def true_hypervolume(name):
 
 
 def build_problem(name, driver=None, fail_region=None, setup=True):
-    """An OpenMDAO problem for ``name``: design variable ``x``, objectives ``f1``, ``f2``.
+    """An OpenMDAO problem for ``name``: design variable ``x``, objectives ``f1``, ``f2``...
 
-    ``setup=False`` leaves it to the caller (to add more to the model first).
+    Constrained problems have the constraint ``g`` (SRN: upper bounds (225, 0); pymoo's:
+    upper bound 0). ``setup=False`` leaves it to the caller (to add more to the model
+    first).
     """
     prob = om.Problem(reports=False)
     comp = prob.model.add_subsystem("p", AnalyticComp(problem=name, fail_region=fail_region),
                                     promotes=["*"])
-    prob.model.add_subsystem("split", om.ExecComp(["f1 = f[0]", "f2 = f[1]"], f=np.zeros(2)),
-                             promotes=["*"])
+    m = num_objectives(name)
+    prob.model.add_subsystem("split", om.ExecComp([f"f{j + 1} = f[{j}]" for j in range(m)],
+                                                  f=np.zeros(m)), promotes=["*"])
     lo, hi = bounds(name)
     prob.model.add_design_var("x", lower=lo, upper=hi)
-    prob.model.add_objective("f1")
-    prob.model.add_objective("f2")
-    if name == "srn":
-        prob.model.add_constraint("g", upper=np.array([225.0, 0.0]))
+    for j in range(m):
+        prob.model.add_objective(f"f{j + 1}")
+    if num_constraints(name):
+        prob.model.add_constraint("g", upper=constraint_upper(name))
     if driver is not None:
         prob.driver = driver
     if setup:

@@ -1,0 +1,161 @@
+"""Compute the reference fronts of the wider benchmark and store them with their provenance.
+
+For every problem of ``uas_codesign_mdao.drivers.problems.PYMOO`` this writes
+``uas_codesign_mdao/drivers/fronts/<name>.csv``: the non-dominated feasible objective
+vectors (minimization, pymoo's definitions), and a header saying how they were found,
+with which versions, and the hypervolume at the problem's reference point.
+
+* where the Pareto set is known in closed form (BNH, CTP1, ZDT3, DTLZ2) it is sampled
+  densely and evaluated through pymoo (CTP1: on its active constraint, solved for x2);
+* else (OSY, Kursawe, car side impact) the union of long NSGA-II runs (population 400,
+  600 generations, seeds 0-2) is refined by the epsilon-constraint method: SLSQP
+  minimizing the first objective with the others bounded, started from the union's
+  points (every objective and constraint smooth there).
+
+The union is filtered for feasibility (every constraint <= 1e-9) and non-dominance.
+
+Run: ``python3 benchmarks/reference_fronts.py [--problems osy,...]`` (a few minutes).
+"""
+
+import argparse
+import datetime
+
+import numpy as np
+import pymoo
+import scipy
+from scipy.optimize import brentq, minimize
+
+from uas_codesign_mdao.drivers.pareto import hypervolume, non_dominated
+from uas_codesign_mdao.drivers.problems import FRONTS, PROBLEMS, PYMOO, pymoo_problem
+
+TOL = 1e-9
+MAX_POINTS = 5001  # stored per front
+
+
+def _evaluate(problem, X):
+    out = problem.evaluate(np.atleast_2d(X), return_values_of=["F", "G"])
+    F, G = (np.atleast_2d(v) for v in out)
+    G = G if G.size else np.zeros((len(F), 0))
+    return F, G
+
+
+def closed_form(name, problem, n):
+    """Designs on the known Pareto set (a superset: filtered afterwards)."""
+    if name == "bnh":
+        t = np.linspace(0.0, 5.0, n)
+        return np.column_stack([t, np.minimum(t, 3.0)])
+    if name == "zdt3":
+        X = np.zeros((n, problem.n_var))
+        X[:, 0] = np.linspace(0.0, 1.0, n)
+        return X
+    if name == "dtlz2_3":
+        k = int(np.sqrt(n))
+        a, b = np.meshgrid(np.linspace(0, 1, k), np.linspace(0, 1, k))
+        X = np.full((k * k, problem.n_var), 0.5)
+        X[:, 0], X[:, 1] = a.ravel(), b.ravel()
+        return X
+    if name == "ctp1":
+        # x2 = 0 (g = 1) unless a constraint is active; then g solves f2 = a_j exp(-b_j f1)
+        f1 = np.linspace(0.0, 1.0, n)
+        X = np.column_stack([f1, np.zeros(n)])
+        need = np.max(problem.a[None] * np.exp(-problem.b[None] * f1[:, None]), axis=1)
+        for i in np.flatnonzero(np.exp(-f1) < need):
+            X[i, 1] = brentq(lambda x2: (1 + x2) * np.exp(-f1[i] / (1 + x2)) - need[i],
+                             0.0, 1.0, xtol=1e-15)
+        return X
+    return None
+
+
+def nsga2_union(problem, seeds=(0, 1, 2), pop=400, generations=600):
+    """Designs of the final populations of long NSGA-II runs."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.optimize import minimize as pymoo_minimize
+
+    X = []
+    for seed in seeds:
+        res = pymoo_minimize(problem, NSGA2(pop_size=pop), ("n_gen", generations), seed=seed,
+                             verbose=False)
+        X.append(res.pop.get("X"))
+    return np.vstack(X)
+
+
+def epsilon_refine(problem, X):
+    """SLSQP: min f1 s.t. f_j <= f_j(x0) (j > 1) and the constraints, from every x0."""
+    out = []
+    bounds = list(zip(problem.xl, problem.xu))
+    for x0 in X:
+        F0, _ = _evaluate(problem, x0)
+        eps = F0[0, 1:]
+
+        def f1(x):
+            return _evaluate(problem, x)[0][0, 0]
+
+        def cons(x):
+            F, G = _evaluate(problem, x)
+            return np.concatenate([eps - F[0, 1:], -G[0]])
+
+        res = minimize(f1, x0, method="SLSQP", bounds=bounds,
+                       constraints=[{"type": "ineq", "fun": cons}],
+                       options={"maxiter": 200, "ftol": 1e-12})
+        out.append(np.clip(res.x, problem.xl, problem.xu))
+    return np.vstack(out)
+
+
+def front_of(name):
+    problem = pymoo_problem(name)
+    # DTLZ2: a 70 x 70 grid of the two angles (4900 points, stored whole)
+    X = closed_form(name, problem, 200001 if problem.n_obj == 2 else 4900)
+    if X is not None:
+        method = "closed-form Pareto set, sampled densely, evaluated by pymoo"
+    else:
+        start = nsga2_union(problem)
+        F, G = _evaluate(problem, start)
+        keep = np.all(G <= TOL, axis=1)
+        start = start[keep][non_dominated(F[keep])]
+        X = np.vstack([start, epsilon_refine(problem, start)])
+        method = ("union of NSGA-II final populations (population 400, 600 generations, "
+                  "seeds 0-2), non-dominated feasible ones refined by the epsilon-constraint "
+                  "method (SLSQP, ftol 1e-12, min f1 with f_j <= f_j(x0))")
+    F, G = _evaluate(problem, X)
+    keep = np.all(G <= TOL, axis=1) & np.all(np.isfinite(F), axis=1)
+    F = F[keep]
+    F = F[non_dominated(F)]
+    F = F[np.lexsort(F.T[::-1])]
+    if len(F) > MAX_POINTS:
+        # evenly over the sorted front, both ends kept: the dense sample's hypervolume
+        # changes by less than 1e-4 (relative), far below the benchmark's resolution
+        F = F[np.unique(np.round(np.linspace(0, len(F) - 1, MAX_POINTS)).astype(int))]
+        method += f", thinned to {MAX_POINTS} points evenly along the sorted front"
+    return F, method
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--problems", default=",".join(PYMOO))
+    args = parser.parse_args()
+    FRONTS.mkdir(exist_ok=True)
+    for name in args.problems.split(","):
+        pymoo_name, kwargs = PYMOO[name]
+        F, method = front_of(name)
+        ref = PROBLEMS[name][1]
+        hv = hypervolume(F, ref)
+        header = "\n".join([
+            f"reference Pareto front of {name}: pymoo's {pymoo_name!r} {kwargs or ''}"
+            f"(minimization), {len(F)} points, columns f1..f{F.shape[1]}",
+            f"method: {method}",
+            f"feasible: every constraint <= {TOL:g}; non-dominated",
+            f"hypervolume of these points at the reference point {tuple(ref)}: {hv:.10g}"
+            + (f" (the true front's, exact: {PROBLEMS[name][2]:.10g})"
+               if PROBLEMS[name][2] is not None else ""),
+            f"computed by benchmarks/reference_fronts.py on {datetime.date.today()} with "
+            f"pymoo {pymoo.__version__}, numpy {np.__version__}, scipy {scipy.__version__}",
+            f"front extent: min {np.round(F.min(axis=0), 6).tolist()}, "
+            f"max {np.round(F.max(axis=0), 6).tolist()}",
+        ])
+        np.savetxt(FRONTS / f"{name}.csv", F, delimiter=",", fmt="%.12g", header=header)
+        print(f"{name}: {len(F)} points, min {F.min(axis=0)}, max {F.max(axis=0)}, "
+              f"HV {hv:.8g}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
