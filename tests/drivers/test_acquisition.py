@@ -88,10 +88,10 @@ def test_log_ehvi_keeps_a_slope_where_ehvi_underflows():
     assert np.all(ehvi(mu, np.full((5, 2), 0.1), lower, upper) == 0.0)
 
 
-@pytest.mark.parametrize("m", [2, 3])
-def test_boxes_partition_the_non_dominated_region(m):
+@pytest.mark.parametrize("m, n", [(2, 8), (3, 8), (3, 40), (4, 12)])
+def test_boxes_partition_the_non_dominated_region(m, n):
     rng = np.random.default_rng(5)
-    F = _front(rng, 8, m)
+    F = _front(rng, n, m)
     ref = np.full(m, 1.5)
     floor = -1.0  # close the open boxes at a finite floor
     lower, upper = box_decomposition(F, ref)
@@ -100,6 +100,10 @@ def test_boxes_partition_the_non_dominated_region(m):
     if m == 2:
         assert len(lower) == len(F) + 1
         assert hypervolume(F, ref) == pytest.approx(_hv2d(F, ref), rel=1e-12)
+    else:
+        # the grid's cells with the same top along its last axis are merged: far fewer
+        # boxes than the (n + 1)^(m - 1) cells (and disjoint: the volume above is exact)
+        assert len(lower) < 0.5 * (len(F) + 1) ** (m - 1)
 
 
 def test_probability_of_feasibility():

@@ -44,13 +44,25 @@ def log_h(z):
 
 
 def _log_g_diff(upper, lower, mu, sigma):
-    """log(G(u) - G(l)) / per objective, broadcast (..., k) against (..., 1)."""
-    lu = log_h((upper - mu) / sigma)
-    ll = log_h((lower - mu) / sigma)
+    """log(G(u) - G(l)) per candidate, box and objective, (p, k, m).
+
+    The box corners take few distinct values per objective (the front's coordinates,
+    the reference, -inf): ``log h`` is evaluated on those alone, (p, distinct), and
+    gathered per box.
+    """
+    p, m = mu.shape
+    k = upper.shape[0]
+    lu, ll = np.empty((p, k, m)), np.empty((p, k, m))
+    for j in range(m):
+        values, inverse = np.unique(np.concatenate([upper[:, j], lower[:, j]]),
+                                    return_inverse=True)
+        table = log_h((values[None, :] - mu[:, j:j + 1]) / sigma[:, j:j + 1])
+        lu[:, :, j] = table[:, inverse[:k]]
+        ll[:, :, j] = table[:, inverse[k:]]
     with np.errstate(divide="ignore", invalid="ignore"):
         diff = lu + np.log1p(-np.exp(np.minimum(ll - lu, 0.0)))
     diff = np.where(np.isneginf(ll), lu, diff)
-    return diff + np.log(sigma)
+    return diff + np.log(sigma)[:, None, :]
 
 
 def log_ehvi(mu, sigma, lower, upper):
@@ -69,9 +81,10 @@ def log_ehvi(mu, sigma, lower, upper):
     ndarray (p,)
         log EHVI (``-inf`` only when no box has volume).
     """
-    mu = np.atleast_2d(mu)[:, None, :]
-    sigma = np.maximum(np.atleast_2d(sigma), 1e-12)[:, None, :]
-    terms = _log_g_diff(upper[None], lower[None], mu, sigma).sum(axis=2)  # (p, k)
+    mu = np.atleast_2d(np.asarray(mu, dtype=float))
+    sigma = np.maximum(np.atleast_2d(np.asarray(sigma, dtype=float)), 1e-12)
+    terms = _log_g_diff(np.asarray(upper, float), np.asarray(lower, float), mu,
+                        sigma).sum(axis=2)  # (p, k)
     return logsumexp(terms, axis=1)
 
 

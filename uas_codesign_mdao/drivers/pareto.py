@@ -35,8 +35,9 @@ def box_decomposition(front, ref_point):
     The region is ``{y <= ref, y not dominated by front}`` (minimization). On the grid
     of the front's coordinates in the first m - 1 objectives, each cell is one box,
     open downwards in the last objective up to the lowest front value that dominates
-    the cell's lower corner (or the reference). Exact for any number of objectives;
-    n + 1 boxes for two, at most (n + 1)^(m - 1) in general.
+    the cell's lower corner (or the reference); neighbouring cells along the last grid
+    axis with the same top are merged. Exact for any number of objectives; n + 1 boxes
+    for two, at most (n + 1)^(m - 1) in general.
 
     Parameters
     ----------
@@ -55,6 +56,7 @@ def box_decomposition(front, ref_point):
     P = P[np.all(P < ref, axis=1)]
     grids = [np.concatenate([[-np.inf], np.unique(P[:, j]), [ref[j]]]) for j in range(m - 1)]
     mesh = np.meshgrid(*[g[:-1] for g in grids], indexing="ij")
+    shape = mesh[0].shape
     lo = np.stack([g.ravel() for g in mesh], axis=1)                    # cell lower corners
     mesh_hi = np.meshgrid(*[g[1:] for g in grids], indexing="ij")
     hi = np.stack([g.ravel() for g in mesh_hi], axis=1)
@@ -65,6 +67,19 @@ def box_decomposition(front, ref_point):
     else:
         top = np.full(lo.shape[0], np.inf)
     top = np.minimum(top, ref[m - 1])
+    if m > 2:
+        # neighbouring cells along the last grid axis with the same top are one box
+        # (same integral, fewer terms: 3721 -> 671 boxes for 60 points on a sphere)
+        top_grid = top.reshape(shape)
+        first = np.ones(shape, bool)
+        first[..., 1:] = top_grid[..., 1:] != top_grid[..., :-1]
+        starts = np.flatnonzero(first.ravel())
+        # each run ends where the next starts, or at its row's end
+        run_id = np.cumsum(first.ravel()) - 1
+        ends = np.zeros(starts.size, int)
+        np.maximum.at(ends, run_id, np.arange(run_id.size))
+        lo, top = lo[starts], top[starts]
+        hi = np.column_stack([hi[starts, :m - 2], hi[ends, m - 2]])
     keep = top > -np.inf
     lower = np.column_stack([lo, np.full(lo.shape[0], -np.inf)])[keep]
     upper = np.column_stack([hi, top])[keep]
