@@ -13,7 +13,10 @@ Kursawe. For every problem and seed, in one run:
 * hypervolume of the feasible evaluated front / the true front's (median and range over
   the seeds; the true front: closed form, or the stored reference front, see
   ``benchmarks/reference_fronts.py``), and the driver's seconds per iteration split into
-  surrogate fit and acquisition (mean over the run and over its last 10 iterations).
+  surrogate fit and acquisition (mean over the run and over its last 10 iterations);
+* "bound": the hypervolume ratio of the best ``budget`` points of the true front
+  (greedy, two objectives): no method evaluating that many designs exceeds it, while
+  NSGA-II's 10x front may (BNH: 0.9972 against NSGA-II 10x's 0.9976).
 
 ``--option name=value`` (repeatable, value as JSON) sets a driver option, to measure a
 setting against the defaults; ``--jobs 2`` runs two driver runs at a time (one BLAS
@@ -46,6 +49,7 @@ from uas_codesign_mdao.drivers.problems import (
     evaluate,
     num_constraints,
     num_objectives,
+    true_front,
     true_hypervolume,
 )
 
@@ -106,6 +110,35 @@ def run_nsga2(name, seed, budget, pop_size):
     return hypervolume(front, PROBLEMS[name][1]) / true_hypervolume(name)
 
 
+def best_possible(name, mu):
+    """Hypervolume ratio of ``mu`` points of the true front chosen greedily (2 objectives).
+
+    An upper bound, to within the greedy choice's gap (a few 1e-5 on these fronts), for
+    any method that evaluates ``mu`` designs: the front of NSGA-II at 10x the budget
+    can lie above it. Each step adds the front point of largest hypervolume
+    contribution between its neighbours among those chosen.
+    """
+    if num_objectives(name) != 2:
+        return np.nan
+    F = true_front(name)
+    F = F[np.argsort(F[:, 0])]
+    ref = np.asarray(PROBLEMS[name][1], float)
+    chosen = np.zeros(len(F), bool)
+    total = 0.0
+    for _ in range(min(mu, len(F))):
+        idx = np.flatnonzero(chosen)
+        pos = np.searchsorted(F[idx, 0], F[:, 0])
+        right = np.where(pos < idx.size, F[idx[np.minimum(pos, idx.size - 1)], 0]
+                         if idx.size else ref[0], ref[0])
+        left = np.where(pos > 0, F[idx[np.maximum(pos - 1, 0)], 1] if idx.size else ref[1],
+                        ref[1])
+        gain = np.where(chosen, -np.inf, (right - F[:, 0]) * (left - F[:, 1]))
+        k = int(np.argmax(gain))
+        total += gain[k]
+        chosen[k] = True
+    return total / true_hypervolume(name)
+
+
 def summary(values):
     v = np.asarray(values)
     return f"{np.median(v):.4f} ({v.min():.4f}-{v.max():.4f})"
@@ -135,7 +168,7 @@ def main():
     print(f"driver options: {options or 'defaults'}; seeds 0-{args.seeds - 1}; "
           f"infill {args.infill}")
     print(f"{'problem':<14} | {'MOBO HV/true':>22} | {'NSGA-II same':>22} | "
-          f"{'NSGA-II 10x':>22} | fit s/it (last 10) | acq s/it (last 10) | run s | feas")
+          f"{'NSGA-II 10x':>22} | bound | fit s/it (last 10) | acq s/it (last 10) | run s | feas")
     with ProcessPoolExecutor(args.jobs) as pool:
         for name in names:
             dim = PROBLEMS[name][0]
@@ -150,6 +183,7 @@ def main():
             runs = [f.result() for f in futures]
             line = (f"{name:<14} | {summary([r['hv'] for r in runs]):>22} | "
                     f"{summary(same):>22} | {summary(ten):>22} | "
+                    f"{best_possible(name, budget):.4f}|"
                     f"{np.mean([r['fit'] for r in runs]):5.2f} "
                     f"({np.mean([r['fit_last'] for r in runs]):5.2f})     | "
                     f"{np.mean([r['acq'] for r in runs]):5.2f} "

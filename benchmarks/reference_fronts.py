@@ -8,9 +8,9 @@ with which versions, and the hypervolume at the problem's reference point.
 * where the Pareto set is known in closed form (BNH, CTP1, ZDT3, DTLZ2) it is sampled
   densely and evaluated through pymoo (CTP1: on its active constraint, solved for x2);
 * else (OSY, Kursawe, car side impact) the union of long NSGA-II runs (population 400,
-  600 generations, seeds 0-2) is refined by the epsilon-constraint method: SLSQP
-  minimizing the first objective with the others bounded, started from the union's
-  points (every objective and constraint smooth there).
+  600 generations, seeds 0-2), for OSY and the car side impact (smooth objectives and
+  constraints) refined by the epsilon-constraint method: SLSQP minimizing the first
+  objective with the others bounded, started from the union's points.
 
 The union is filtered for feasibility (every constraint <= 1e-9) and non-dominance.
 
@@ -30,6 +30,9 @@ from uas_codesign_mdao.drivers.problems import FRONTS, PROBLEMS, PYMOO, pymoo_pr
 
 TOL = 1e-9
 MAX_POINTS = 5001  # stored per front
+# refined by SLSQP (smooth objectives and constraints); Kursawe's |x|^0.8 and sin(x^3)
+# are not (SLSQP crawls there)
+SMOOTH = ("osy", "carside")
 
 
 def _evaluate(problem, X):
@@ -112,10 +115,14 @@ def front_of(name):
         F, G = _evaluate(problem, start)
         keep = np.all(G <= TOL, axis=1)
         start = start[keep][non_dominated(F[keep])]
-        X = np.vstack([start, epsilon_refine(problem, start)])
         method = ("union of NSGA-II final populations (population 400, 600 generations, "
-                  "seeds 0-2), non-dominated feasible ones refined by the epsilon-constraint "
-                  "method (SLSQP, ftol 1e-12, min f1 with f_j <= f_j(x0))")
+                  "seeds 0-2)")
+        if name in SMOOTH:
+            X = np.vstack([start, epsilon_refine(problem, start)])
+            method += (", its non-dominated feasible designs refined by the epsilon-"
+                       "constraint method (SLSQP, ftol 1e-12, min f1 with f_j <= f_j(x0))")
+        else:
+            X = start
     F, G = _evaluate(problem, X)
     keep = np.all(G <= TOL, axis=1) & np.all(np.isfinite(F), axis=1)
     F = F[keep]

@@ -47,13 +47,13 @@ PROBLEMS = {
     "srn": (2, (250.0, 0.0), None),
     # PYMOO's: the reference point is the reference front's nadir plus about 10 % of its
     # extent, rounded outwards; HV of the stored front, but DTLZ2's octant of the sphere
-    "osy": (6, (0.0, 85.0), None),
+    "osy": (6, (-18.0, 85.0), None),
     "bnh": (2, (150.0, 55.0), None),
     "ctp1": (2, (1.1, 1.1), None),
-    "carside": (7, (43.0, 4.5, 13.1), None),
+    "carside": (7, (45.0, 4.05, 12.8), None),
     "dtlz2_3": (6, (1.1, 1.1, 1.1), 1.331 - np.pi / 6.0),
     "zdt3": (6, (1.0, 1.2), None),
-    "kursawe": (3, (-14.0, 2.4), None),
+    "kursawe": (3, (-13.8, 1.2), None),
 }
 
 
