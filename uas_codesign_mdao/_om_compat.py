@@ -5,8 +5,9 @@ public ``System.get_design_vars / get_objectives / get_constraints`` (bounds in
 the variables' own units), sets values with ``Problem.set_val`` and reads them with
 ``Driver.get_*_values`` (model units, and driver-scaled to check its own scaling).
 What has no public equivalent is here: the weak reference to the problem, running the
-model as a driver iteration that the recorders see, and the success flag and message
-of a recorded case.
+model as a driver iteration that the recorders see, the success flag and message
+of a recorded case, the driver's ``supports`` flags (locked by a private attribute) and
+its list of recorders.
 
 Which exceptions are a failed design is the caller's ``failures`` (a tuple of
 classes): those are recorded as failed cases; any other exception is recorded as a
@@ -36,6 +37,28 @@ from openmdao.utils.record_util import create_local_meta
 def problem_of(driver):
     """The driver's Problem (``Driver._problem`` is a weak reference)."""
     return driver._problem()
+
+
+def declare_supports(driver, **flags):
+    """Set the driver's ``supports`` flags (what OpenMDAO checks the problem against).
+
+    ``Driver.supports`` is an OptionsDictionary that OpenMDAO's own drivers set in their
+    ``__init__`` and then lock through its private ``_read_only``; there is no public
+    setter. Unlocked, set, locked again, as they do.
+    """
+    driver.supports._read_only = False
+    for name, value in flags.items():
+        driver.supports[name] = value
+    driver.supports._read_only = True
+
+
+def driver_recorders(driver):
+    """The case recorders attached to the driver (``Driver._rec_mgr``, no public list).
+
+    For per-process recording under MPI: the driver sets each one's public
+    ``record_on_process`` before OpenMDAO starts them.
+    """
+    return list(driver._rec_mgr)
 
 
 def responses_meta(driver):
@@ -154,12 +177,12 @@ def evaluate_model(driver, read, failures=(AnalysisError,)):
         ok, msg = False, _failure_message(exc)
     except Exception as exc:  # noqa: BLE001 - sent to the parent, which raises it
         ok, msg = False, traceback.format_exc()
-        error = (_picklable(exc), msg)
+        error = (picklable(exc), msg)
     return (ok, msg, result, model._outputs.asarray().copy(), model._inputs.asarray().copy(),
             error)
 
 
-def _picklable(exc):
+def picklable(exc):
     """``exc`` if it survives pickling (to the parent process), else a RuntimeError."""
     try:
         pickle.loads(pickle.dumps(exc))

@@ -98,10 +98,10 @@ class _Unpicklable(Exception):
 
 
 def test_an_exception_that_does_not_pickle_becomes_a_runtime_error_naming_it():
-    exc = compat._picklable(_Unpicklable(1, 2))
+    exc = compat.picklable(_Unpicklable(1, 2))
     assert type(exc) is RuntimeError and "_Unpicklable: 1/2" in str(exc)
     same = KeyError("k")
-    assert compat._picklable(same) is same
+    assert compat.picklable(same) is same
 
 
 class Picky(om.ExplicitComponent):

@@ -72,14 +72,14 @@ class SerialEvaluator:
         """Evaluate ``jobs``; yield ``(job, ok, msg, F, G)`` as each finishes."""
         driver = self.driver
         for job in jobs:
-            driver._set_design(job[1], job[3])
+            driver.model_io.set_design(job[1], job[3])
             try:
                 ok, msg, values = compat.run_recorded_case(driver, job[2],
-                                                           driver._read_responses,
-                                                           driver._failures)
+                                                           driver.model_io.read_responses,
+                                                           driver.model_io.failures)
             except Exception as exc:  # noqa: BLE001 - not a failed design: stop the run
                 _raise_from(job, exc)
-            yield (job, ok, msg) + driver._responses_or_nan(ok, values)
+            yield (job, ok, msg) + driver.model_io.responses_or_nan(ok, values)
 
     @staticmethod
     def map(fn, tasks):
@@ -92,8 +92,8 @@ class SerialEvaluator:
 
 def _work(x, carry):
     driver = _WORKER_DRIVER
-    driver._set_design(x, carry)
-    return compat.evaluate_model(driver, driver._read_responses, driver._failures)
+    driver.model_io.set_design(x, carry)
+    return compat.evaluate_model(driver, driver.model_io.read_responses, driver.model_io.failures)
 
 
 def _init_worker():
@@ -135,7 +135,7 @@ class PoolEvaluator:
         if error is not None:
             errors.append((job, *error))
             return None
-        return (job, ok, msg) + driver._responses_or_nan(ok, values)
+        return (job, ok, msg) + driver.model_io.responses_or_nan(ok, values)
 
     def run(self, jobs):
         """Evaluate ``jobs`` concurrently; yield ``(job, ok, msg, F, G)`` as each finishes.
@@ -172,7 +172,7 @@ class PoolEvaluator:
                     except cf.process.BrokenProcessPool as exc:
                         msg = f"the worker process evaluating this design died ({exc})"
                         driver = self.driver
-                        yield (job, False, msg) + driver._responses_or_nan(False, None)
+                        yield (job, False, msg) + driver.model_io.responses_or_nan(False, None)
                         continue
                 yield self._finish(job, result, errors)
 
@@ -224,16 +224,16 @@ class MPIEvaluator:
         for k, job in enumerate(jobs):
             if k % self.parallel != driver._color:
                 continue
-            driver._set_design(job[1], job[3])
+            driver.model_io.set_design(job[1], job[3])
             try:
                 ok, msg, values = compat.run_recorded_case(driver, job[2],
-                                                           driver._read_responses,
-                                                           driver._failures)
+                                                           driver.model_io.read_responses,
+                                                           driver.model_io.failures)
             except Exception as exc:  # noqa: BLE001 - raised on every process below
-                error = (job[0], compat._picklable(exc), traceback.format_exc(),
+                error = (job[0], compat.picklable(exc), traceback.format_exc(),
                          self.comm.rank)
                 break
-            F, G, carried = driver._responses_or_nan(ok, values)
+            F, G, carried = driver.model_io.responses_or_nan(ok, values)
             mine.append((job[0], ok, msg, F, G, carried))
         # every process of a colour holds the same values; its first one reports them
         # (errors from any process: one rank of a colour may fail alone)

@@ -216,7 +216,7 @@ class KrigingSurrogate:
         self._gamma = solve_triangular(C.T, rho)
         self._beta = beta
         self._Ft, self._G = Ft, G  # (for tests: SMT's variance from the same factors)
-        self._Xn, self._ym, self._ysd = Xn, ym, ysd
+        self._Xn, self._Y, self._ym, self._ysd = Xn, Y, ym, ysd
         # explicit inverses of the triangular factors: prediction is then two matrix
         # products per batch of candidates
         self._C_inv = solve_triangular(C, np.eye(n), lower=True)
@@ -266,6 +266,39 @@ class KrigingSurrogate:
         scale = self._y_std * self._ysd
         mean = self._y_mean + self._y_std * (self._ym + self._ysd * mean)
         return mean, np.sqrt(np.maximum(mse, 0.0)) * scale
+
+    def leave_one_out(self):
+        """Leave-one-out predictions at the training designs, hyperparameters fixed.
+
+        For each training point i, the mean and standard deviation at its design of
+        the posterior on the other points, with the same correlation lengths, nugget
+        and input normalization, the trend coefficients and the process variance
+        re-estimated (SMT's GLS and MLE) on the n - 1 points. Closed form (Dubrule
+        1983, universal Kriging): with ``P = R^-1 - R^-1 F (F' R^-1 F)^-1 F' R^-1``
+        and ``a = P y`` (= the posterior's ``gamma``), the left-out residual is
+        ``a_i / P_ii``, the kriging variance ``1 / P_ii`` (prior ``1 + nugget``) and
+        ``y' P y`` drops by ``a_i^2 / P_ii``, so the n - 1 point process variance is
+        ``(n sigma2 - a_i^2 / P_ii) / (n - 1)``; equal to refitting without the point
+        (tested to 1e-8).
+
+        Returns
+        -------
+        (ndarray, ndarray)
+            Means and standard deviations (n,), in the output's units.
+        """
+        n = self._Xn.shape[0]
+        if n < 2 + self._G.shape[0]:
+            raise ValueError(f"leave-one-out needs more than {1 + self._G.shape[0]} points "
+                             f"for the {self.poly} trend; got {n}")
+        # P = C^-T (I - Q Q') C^-1 with Q = Ft G^-1, so P = C_inv' C_inv - FtC' FtC
+        p_diag = np.sum(self._C_inv ** 2, axis=0) - np.sum(self._FtC ** 2, axis=0)
+        a = self._gamma
+        mean = self._Y - a / p_diag
+        sigma2 = (n * self._sigma2 - a ** 2 / p_diag) / (n - 1)
+        mse = np.maximum(sigma2, 0.0) * np.maximum(1.0 / p_diag - self.nugget, 0.0)
+        scale = self._y_std * self._ysd
+        return (self._y_mean + self._y_std * (self._ym + self._ysd * mean),
+                np.sqrt(mse) * scale)
 
     def smt_predict(self, X):
         """SMT's own prediction with the last full fit's model (for tests)."""
@@ -376,3 +409,36 @@ def _krg_class():
 
     _KRG = _Parts
     return _KRG
+
+
+def loo_metrics(y, mean, sd, scale=1.0):
+    """Accuracy of leave-one-out predictions (``mean``, ``sd``) of true values ``y``.
+
+    Parameters
+    ----------
+    y, mean, sd : ndarray (n,)
+    scale : float
+        Units of ``y`` per reported unit: ``loo_rmse`` is divided by it (the driver
+        passes ``|scaler|`` to report model units).
+
+    Returns
+    -------
+    dict
+        ``loo_rmse``; ``loo_rmse_normalized`` (RMSE / std(y)); ``loo_r2`` (1 - SSE /
+        SST); ``loo_coverage_95`` (fraction of ``|y - mean| <= 1.96 sd``); ``n``. NaN
+        where undefined (no points; constant y for the normalized ones).
+    """
+    y, mean, sd = (np.asarray(v, dtype=float).ravel() for v in (y, mean, sd))
+    n = int(y.size)
+    if n == 0:
+        return {"loo_rmse": np.nan, "loo_rmse_normalized": np.nan, "loo_r2": np.nan,
+                "loo_coverage_95": np.nan, "n": 0}
+    error = y - mean
+    rmse = float(np.sqrt(np.mean(error ** 2)))
+    spread = float(np.std(y))
+    sst = float(np.sum((y - np.mean(y)) ** 2))
+    return {"loo_rmse": rmse / float(scale),
+            "loo_rmse_normalized": rmse / spread if spread > 0 else np.nan,
+            "loo_r2": 1.0 - float(np.sum(error ** 2)) / sst if sst > 0 else np.nan,
+            "loo_coverage_95": float(np.mean(np.abs(error) <= 1.96 * sd)),
+            "n": n}

@@ -1,0 +1,341 @@
+"""Infill: the surrogates of every response, the acquisition and its maximization.
+
+* :class:`Surrogates`: a universal Kriging model per objective entry and constraint row
+  (driver-scaled), and of the success indicator once a design has failed; fitted on a
+  schedule (hyperparameters every ``refit_every`` iterations, from scratch every
+  ``multistart_every``, the posterior alone in between), the likelihood fits spread over
+  the evaluator's processes.
+* :func:`acquisition`: log EHVI plus the log probabilities of feasibility and success
+  (or those probabilities alone while no feasible design is known).
+* :func:`maximize`: a genetic algorithm (pymoo) seeded with the best random candidates,
+  then :func:`polish` (L-BFGS-B); never an evaluated design again.
+* :func:`kriging_believer`: ``q`` proposals, each one's predicted means joining the data
+  (hyperparameters kept) before the next.
+
+Plain numpy, scipy, pymoo and SMT: no OpenMDAO import.
+"""
+
+import copy
+import time
+
+import numpy as np
+from scipy.special import log_ndtr
+
+from .acquisition import log_ehvi, log_probability_of_feasibility
+from .layout import feasible
+from .pareto import box_decomposition, non_dominated
+from .surrogate import KrigingSurrogate, best_fit, fitted, loo_metrics, predict_all
+
+
+def _serial_map(fn, tasks):
+    return [fn(*task) for task in tasks]
+
+
+class Surrogates:
+    """The Kriging models of a run: one per response row, and the success model.
+
+    Parameters
+    ----------
+    n_models : int
+        Objective entries plus constraint rows.
+    n_start, hyper_opt, poly, corr :
+        As :class:`.surrogate.KrigingSurrogate`.
+    seed : int
+        Model ``j`` gets ``seed + j``; the success model ``seed + n_models``.
+    refit_every, multistart_every : int
+        The driver's options of the same names.
+
+    Attributes
+    ----------
+    models : list of KrigingSurrogate
+    success_model : KrigingSurrogate
+    """
+
+    def __init__(self, n_models, n_start, hyper_opt, poly, corr, seed, refit_every,
+                 multistart_every):
+        self.models = [KrigingSurrogate(n_start, hyper_opt, poly, corr, seed=seed + j)
+                       for j in range(n_models)]
+        self.success_model = KrigingSurrogate(n_start, hyper_opt, poly, corr,
+                                              seed=seed + n_models)
+        self.refit_every = refit_every
+        self.multistart_every = multistart_every
+
+    @staticmethod
+    def targets(F, G, ok):
+        """What the response models are trained on: ``[F, G]`` with failures imputed.
+
+        Failed designs enter every surrogate at the worst value seen, so that EHVI does
+        not extrapolate good objectives into a failing region (the success model then
+        discounts its border); measured on ZDT1 with 40 % of the domain failing: without
+        it 5 of 12 infills failed.
+        """
+        Y = np.hstack([F, G])
+        if not np.all(ok):
+            Y = Y.copy()
+            Y[~ok] = np.nanmax(Y[ok], axis=0) if np.any(ok) else 0.0
+        return Y
+
+    def fit(self, X, F, G, ok, iteration, evaluator=None):
+        """Fit (or update) every surrogate; returns whether the success model is used.
+
+        Parameters
+        ----------
+        X, F, G, ok : ndarray
+            Designs (unit cube), driver-scaled objectives and constraints, success.
+        iteration : int
+            Decides the schedule: a likelihood fit when ``iteration % refit_every ==
+            0`` (0: the first and the final fit), from scratch every
+            ``multistart_every``.
+        evaluator : object with ``map(fn, tasks)`` and ``processes``, or None
+            Spreads the likelihood fits (independent per surrogate, and per part of a
+            surrogate's multistart). None: the Kriging believer's fantasised data,
+            posterior updates only, in this process.
+        """
+        believer = evaluator is None
+        full = not believer and iteration % self.refit_every == 0
+        models = self.models
+        every = self.multistart_every
+        if not believer and every and iteration > 0 and iteration % every == 0:
+            for model in models + [self.success_model]:
+                model.theta = None  # from scratch: SMT's multistart
+        Y = self.targets(F, G, ok)
+        jobs = [(j, Y[:, j]) for j in range(Y.shape[1])]
+        use_success = not np.all(ok)
+        if use_success:
+            jobs.append((len(models), ok.astype(float)))
+        everyone = models + [self.success_model]
+        train = [(j, y) for j, y in jobs if full or everyone[j].theta is None]
+        # the believer's updates run on rank 0 alone: no collective map
+        spread = _serial_map if believer else evaluator.map
+        processes = 1 if believer else evaluator.processes
+        # each surrogate's likelihood starts in as many parts as there are processes
+        tasks = [(j, everyone[j], y, part, parts) for j, y in train
+                 for parts in [min(processes, everyone[j].n_starts())]
+                 for part in range(parts)]
+        trained = spread(fitted, [(m, X, y, True, part, parts)
+                                  for _, m, y, part, parts in tasks])
+        for j, _ in train:
+            everyone[j] = best_fit([m for t, m in zip(tasks, trained) if t[0] == j])
+        refitted = {j for j, _ in train}
+        for j, y in jobs:
+            if j not in refitted:
+                everyone[j].fit(X, y, full=False)
+        self.models, self.success_model = everyone[:-1], everyone[-1]
+        return use_success
+
+    def predict(self, U, use_success):
+        """Means and standard deviations (n, rows) at U, and the log success probability."""
+        models = self.models + ([self.success_model] if use_success else [])
+        preds = predict_all(models, U)
+        n = len(self.models)
+        mu = np.column_stack([p[0] for p in preds[:n]])
+        sd = np.column_stack([p[1] for p in preds[:n]])
+        log_ok = np.zeros(U.shape[0])
+        if use_success:
+            m, s = preds[-1]
+            log_ok = log_ndtr((m - 0.5) / np.maximum(s, 1e-9))
+        return mu, sd, log_ok
+
+    def thetas(self):
+        """The response models' correlation lengths."""
+        return [m.theta for m in self.models]
+
+    def accuracy(self, X, F, G, ok, names, scale):
+        """Leave-one-out accuracy of every model on (X, F, G, ok), hyperparameters fixed.
+
+        Each model keeps its correlation lengths (the last likelihood fit's); its
+        posterior is recomputed on copies for the data given, then the closed-form
+        leave-one-out predictions (:meth:`.KrigingSurrogate.leave_one_out`) are compared
+        with the true values of the successful designs (the success model: of all).
+
+        Parameters
+        ----------
+        X, F, G, ok : ndarray
+            Designs (unit cube), driver-scaled objectives and constraints, success.
+        names : list of str
+            A name per response row (:meth:`.ProblemLayout.row_names`).
+        scale : ndarray
+            ``|driver scaled / model|`` per row: RMSE is reported in model units.
+
+        Returns
+        -------
+        dict
+            Name -> :func:`.surrogate.loo_metrics` (``loo_rmse``,
+            ``loo_rmse_normalized``, ``loo_r2``, ``loo_coverage_95``, ``n``); the success
+            model as ``"success"`` when a design failed and it has been fitted.
+        """
+        Y = self.targets(F, G, ok)
+        report = {}
+        for j, (name, model) in enumerate(zip(names, self.models)):
+            mean, sd = _refitted(model, X, Y[:, j]).leave_one_out()
+            report[name] = loo_metrics(Y[ok, j], mean[ok], sd[ok], scale[j])
+        if not np.all(ok) and self.success_model.theta is not None:
+            y = ok.astype(float)
+            mean, sd = _refitted(self.success_model, X, y).leave_one_out()
+            report["success"] = loo_metrics(y, mean, sd)
+        return report
+
+
+def _refitted(model, X, y):
+    """A copy of ``model`` with its posterior on (X, y), hyperparameters kept."""
+    clone = copy.copy(model)  # the posterior's arrays are rebound, never written in place
+    return clone.fit(X, y, full=False)
+
+
+def acquisition(surrogates, front_F, ref_scaled, n_obj, use_success):
+    """The acquisition value on rows of the unit cube (higher is better).
+
+    Parameters
+    ----------
+    surrogates : Surrogates
+    front_F : ndarray or None
+        The (believed) feasible front, driver-scaled; None: no feasible design yet,
+        the probabilities alone.
+    ref_scaled : ndarray
+        The hypervolume reference point, driver-scaled.
+    n_obj : int
+    use_success : bool
+        Multiply in the success probability.
+    """
+    if front_F is not None and len(front_F):
+        lower, upper = box_decomposition(front_F, ref_scaled)
+    else:
+        lower = upper = None
+
+    def value(U):
+        mu, sd, log_ok = surrogates.predict(U, use_success)
+        score = log_probability_of_feasibility(mu[:, n_obj:], sd[:, n_obj:]) + log_ok
+        if lower is not None:
+            score = score + log_ehvi(mu[:, :n_obj], sd[:, :n_obj], lower, upper)
+        return score
+
+    return value
+
+
+def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, polished=True):
+    """GA (pymoo) on the unit cube, seeded by the best random candidates.
+
+    Parameters
+    ----------
+    value : callable
+        Acquisition on rows (n, dim).
+    rng : numpy.random.Generator
+        Draws the candidates and the GA's seed.
+    exclude : ndarray (m, dim)
+        Designs never to propose again (evaluated or already in the batch).
+    dim, n_candidates, pop_size, generations : int
+    polished : bool
+        Refine the GA's best with :func:`polish`.
+
+    Returns
+    -------
+    ndarray (dim,)
+    """
+    from pymoo.algorithms.soo.nonconvex.ga import GA
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    cand = rng.random((n_candidates, dim))
+    scores = value(cand)
+    order = np.argsort(-np.nan_to_num(scores, nan=-np.inf))
+    pop = cand[order[:pop_size]]
+
+    class _Acq(Problem):
+        def __init__(self):
+            super().__init__(n_var=dim, n_obj=1, xl=0.0, xu=1.0)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            out["F"] = -np.nan_to_num(value(x), nan=-1e300, neginf=-1e300)[:, None]
+
+    res = minimize(_Acq(), GA(pop_size=pop_size, sampling=pop, eliminate_duplicates=False),
+                   ("n_gen", generations), seed=int(rng.integers(2 ** 31)), verbose=False)
+    best = np.clip(np.atleast_2d(res.X)[0], 0.0, 1.0)
+    if polished:
+        best = polish(value, best)
+    # never propose an evaluated design again (a surrogate with zero variance
+    # there makes it worthless): fall back to the best distinct candidate
+    if exclude.size and np.min(np.linalg.norm(exclude - best, axis=1)) < 1e-9:
+        for i in order:
+            if np.min(np.linalg.norm(exclude - cand[i], axis=1)) >= 1e-9:
+                return cand[i]
+    return best
+
+
+def polish(value, u0, step=1e-6):
+    """L-BFGS-B on the acquisition from ``u0``; the better of the two.
+
+    The gradient is a central difference (one-sided at the bounds), its 2 d points
+    and the centre evaluated in one call: the acquisition is vectorized, so one
+    call of 2 d + 1 points costs about what one point does.
+    """
+    from scipy.optimize import minimize as local
+
+    dim = u0.size
+    eye = np.eye(dim)
+
+    def neg_and_grad(u):
+        u = np.clip(u, 0.0, 1.0)
+        up, down = np.minimum(u + step, 1.0), np.maximum(u - step, 0.0)
+        v = value(np.vstack([u, u + eye * (up - u), u - eye * (u - down)]))
+        if not np.isfinite(v[0]):
+            return 1e300, np.zeros(dim)
+        grad = (v[1:dim + 1] - v[dim + 1:]) / (up - down)
+        return -v[0], -np.where(np.isfinite(grad), grad, 0.0)
+
+    start = neg_and_grad(u0)[0]
+    polished = local(neg_and_grad, u0, jac=True, method="L-BFGS-B",
+                     bounds=[(0.0, 1.0)] * dim, options={"maxiter": 50})
+    return np.clip(polished.x, 0.0, 1.0) if polished.fun < start else u0
+
+
+def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_obj, rng,
+                     settings):
+    """Maximize the acquisition ``q`` times, the Kriging believer between proposals.
+
+    Parameters
+    ----------
+    surrogates : Surrogates
+        Fitted to ``data``; updated in place with the fantasies (posterior only).
+    data : (ndarray, ndarray, ndarray, ndarray)
+        X (unit cube), F, G (driver-scaled), ok of the evaluations.
+    front_F : ndarray or None
+        The evaluated feasible front, driver-scaled.
+    q : int
+    use_success : bool
+    ref_scaled : ndarray
+    n_obj : int
+    rng : numpy.random.Generator
+    settings : mapping
+        ``n_candidates``, ``ga_pop_size``, ``ga_generations``, ``polish``.
+
+    Returns
+    -------
+    (ndarray, float, float)
+        The designs (q, dim), seconds spent on the believer's updates and maximizing.
+    """
+    t_acq = time.perf_counter()
+    X, F, G, ok = data
+    dim = X.shape[1]
+    batch, fit_time = [], 0.0
+    exclude = X.copy()
+    for b in range(q):
+        if b > 0:
+            # Kriging believer: the proposed design's predicted means join the
+            # data (hyperparameters kept) before the next proposal
+            mu, _, _ = surrogates.predict(batch[-1][None], use_success)
+            X = np.vstack([X, batch[-1]])
+            F = np.vstack([F, mu[:, :n_obj]])
+            G = np.vstack([G, mu[:, n_obj:]])
+            ok = np.append(ok, True)
+            t_b = time.perf_counter()
+            surrogates.fit(X, F, G, ok, iteration=None)
+            fit_time += time.perf_counter() - t_b
+            feas = np.flatnonzero(feasible(G, ok))
+            front_F = F[feas[non_dominated(F[feas])]] if feas.size else None
+        value = acquisition(surrogates, front_F, ref_scaled, n_obj, use_success)
+        u = maximize(value, rng, exclude, dim, settings["n_candidates"],
+                     settings["ga_pop_size"], settings["ga_generations"], settings["polish"])
+        exclude = np.vstack([exclude, u])
+        batch.append(u)
+    acq_time = time.perf_counter() - t_acq - fit_time
+    return np.array(batch), fit_time, acq_time
