@@ -48,7 +48,7 @@ def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name):
     # the history is the hypervolume of everything evaluated so far, after the DoE and
     # each batch of two infills: recomputed here from the objectives of the designs (the
     # model's formula at x, not the driver's records) with the independent sweep
-    X = np.array([driver._to_physical(e["x"]) for e in driver.evaluations])
+    X = np.array([driver.layout.to_physical(e["x"]) for e in driver.evaluations])
     F_all = np.array([evaluate(name, x) for x in X])
     n_doe = 11 * dim - 5
     expected = [_sweep_hv(F_all[:n_doe + k], np.array(ref)) for k in range(0, 101, 2)]
@@ -68,7 +68,7 @@ def test_constrained_srn_reports_only_feasible_designs_and_validates_the_front(t
     assert np.all(x[:, 0] - 3 * x[:, 1] + 10.0 <= 1e-9)
     # derived reference point: the feasible DoE designs' worst plus 10 % of their range,
     # recomputed from the designs with SRN's own formulas
-    X = np.array([driver._to_physical(e["x"]) for e in driver.evaluations
+    X = np.array([driver.layout.to_physical(e["x"]) for e in driver.evaluations
                   if e["phase"] == "doe"])
     feasible = (X[:, 0] ** 2 + X[:, 1] ** 2 <= 225.0) & (X[:, 0] - 3 * X[:, 1] + 10.0 <= 0)
     assert 0 < feasible.sum() < len(X)
@@ -120,7 +120,7 @@ def test_recorder_round_trip_and_case_names(tmp_path):
     assert sum("_doe" in n for n in names) == 6 and sum("_infill" in n for n in names) == 3
     assert sum("_validation" in n for n in names) == 2
     for case, entry in zip(reader.get_cases("driver"), driver.evaluations):
-        x = driver._to_physical(entry["x"])
+        x = driver.layout.to_physical(entry["x"])
         np.testing.assert_allclose(case.get_design_vars()["x"], x, rtol=1e-12)
         np.testing.assert_allclose([case["f1"][0], case["f2"][0]], entry["F"], rtol=1e-12)
     ledger = [json.loads(line) for line in (tmp_path / "ledger.jsonl").read_text().splitlines()]
@@ -188,8 +188,11 @@ def _problem(tmp_path, **kwargs):
     (dict(options=dict(doe_points=[[5.0], [0.0]])), r"doe_points lie outside"),
 ])
 def test_clear_errors(tmp_path, kwargs, message):
+    # raised at final_setup, before anything runs (and again by run_driver)
+    prob = _problem(tmp_path, **kwargs)
     with pytest.raises((ValueError, RuntimeError), match=message):
-        prob = _problem(tmp_path, **kwargs)
+        prob.final_setup()
+    with pytest.raises((ValueError, RuntimeError), match=message):
         prob.run_driver()
 
 
@@ -197,7 +200,7 @@ def test_user_doe_points_replace_the_lhs(tmp_path):
     prob = _problem(tmp_path, options=dict(doe_points={"x": [[-1.0], [0.5], [3.0]]},
                                            max_infill=2, n_validate=0))
     prob.run_driver()
-    doe = [prob.driver._to_physical(e["x"])[0] for e in prob.driver.evaluations[:3]]
+    doe = [prob.driver.layout.to_physical(e["x"])[0] for e in prob.driver.evaluations[:3]]
     np.testing.assert_allclose(doe, [-1.0, 0.5, 3.0])
     # x = -1 (f = 1, 9) is dominated by x = 0.5 (0.25, 2.25); x = 3 (9, 1) by any x in
     # (1, 3) the infill finds
@@ -265,7 +268,7 @@ def test_duplicate_and_near_duplicate_doe_designs_are_named_and_the_run_complete
     np.testing.assert_allclose(F[5], F[2], rtol=1e-10)
     # the surrogates, fitted to all the data, interpolate at both copies
     X = np.array([e["x"] for e in driver.evaluations])
-    for j, model in enumerate(driver._models):
+    for j, model in enumerate(driver.surrogates.models):
         mean, sd = model.predict(X[[2, 3, 5, 7]])
         np.testing.assert_allclose(mean, F[[2, 3, 5, 7], j], rtol=1e-6, atol=1e-6)
     # no design evaluated twice by the infill or the validation

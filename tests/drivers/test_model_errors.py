@@ -43,7 +43,7 @@ def _records(path):
 @pytest.mark.parametrize("workers", [1, 2])
 def test_a_programming_error_stops_the_run_and_the_fixed_code_resumes_it(
         tmp_path, monkeypatch, reference, workers):
-    bad_x = reference._to_physical(reference.evaluations[BAD]["x"])
+    bad_x = reference.layout.to_physical(reference.evaluations[BAD]["x"])
     compute = AnalyticComp.compute
 
     def buggy(self, inputs, outputs):
@@ -102,7 +102,7 @@ def test_named_failure_classes_are_failed_designs_and_the_run_goes_on(
 
     monkeypatch.setattr(AnalyticComp, "compute", diverging)
     driver, _ = _run(tmp_path / "ledger.jsonl", workers, failure_exceptions=(SolverDiverged,))
-    x0 = np.array([driver._to_physical(e["x"])[0] for e in driver.evaluations])
+    x0 = np.array([driver.layout.to_physical(e["x"])[0] for e in driver.evaluations])
     ok = np.array([e["success"] for e in driver.evaluations])
     assert np.any(x0 > 0.8)
     np.testing.assert_array_equal(ok, x0 <= 0.8)
@@ -123,7 +123,7 @@ def test_failure_exceptions_must_be_exception_classes(tmp_path):
 def test_under_mpi_an_error_on_one_colour_stops_every_rank_and_the_fix_resumes(
         tmp_path, reference):
     # colour 0 evaluates design 10, colour 1 design 11 of the same batch
-    bad_x = reference._to_physical(reference.evaluations[BAD]["x"]).tolist()
+    bad_x = reference.layout.to_physical(reference.evaluations[BAD]["x"]).tolist()
     script = str(pathlib.Path(__file__).with_name("mpi_error_script.py"))
     env = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_rmaps_base_oversubscribe": "1",

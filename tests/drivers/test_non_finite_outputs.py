@@ -28,7 +28,7 @@ def test_nan_and_inf_outputs_are_failed_evaluations(tmp_path, monkeypatch, worke
                                           ledger_file=str(tmp_path / "ledger.jsonl"))
     prob, _ = build_problem("zdt1", driver)
     prob.run_driver()
-    x0 = np.array([driver._to_physical(e["x"])[0] for e in driver.evaluations])
+    x0 = np.array([driver.layout.to_physical(e["x"])[0] for e in driver.evaluations])
     bad = (x0 < 0.15) | (x0 > 0.85)
     assert bad.any() and not bad.all()
     ok = np.array([e["success"] for e in driver.evaluations])

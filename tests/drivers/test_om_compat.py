@@ -24,8 +24,12 @@ class Flaky(om.ExplicitComponent):
 def _problem(tmp_path):
     prob = om.Problem(reports=False)
     prob.model.add_subsystem("c", Flaky(), promotes=["*"])
+    # a second objective: the driver checks its layout (two or more) at final_setup
+    prob.model.add_subsystem("d", om.ExecComp("z = -x", x={"units": "m"}, z={"units": "m"}),
+                             promotes=["*"])
     prob.model.add_design_var("x", lower=-200.0, upper=2000.0, units="cm", ref=100.0)
     prob.model.add_objective("y", units="cm**2")
+    prob.model.add_objective("z")
     prob.model.add_constraint("x", upper=5.0, lower=-1.0, alias="xc")
     driver = MultiObjectiveBayesianDriver()
     prob.driver = driver
@@ -41,7 +45,7 @@ def test_metadata_in_the_variables_own_units(tmp_path):
     dvs, objs, cons = compat.responses_meta(driver)
     assert dvs["x"]["lower"] == pytest.approx(-200.0) and dvs["x"]["upper"] == 2000.0
     assert dvs["x"]["units"] == "cm" and dvs["x"]["size"] == 1
-    assert list(objs) == ["y"]
+    assert list(objs) == ["y", "z"]
     assert cons["xc"]["upper"] == 5.0 and cons["xc"]["lower"] == -1.0
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, evaluators, mobo_driver
+from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, evaluators, infill
 from uas_codesign_mdao.drivers.problems import AnalyticComp, build_problem
 
 OPTIONS = dict(n_initial=8, max_infill=6, batch_size=3, seed=2, ref_point=(11.0, 11.0),
@@ -42,7 +42,7 @@ def test_pool_gives_the_in_process_results_and_records_every_case(tmp_path):
     reader = om.CaseReader(str(folder / "cases.sql"))
     cases = reader.get_cases("driver")
     assert len(cases) == 17
-    by_x = {tuple(np.round(pooled._to_physical(e["x"]), 12)): e for e in pooled.evaluations}
+    by_x = {tuple(np.round(pooled.layout.to_physical(e["x"]), 12)): e for e in pooled.evaluations}
     for case in cases:
         entry = by_x[tuple(np.round(case.get_design_vars()["x"], 12))]
         np.testing.assert_allclose([case["f1"][0], case["f2"][0]], entry["F"], rtol=1e-12)
@@ -61,14 +61,14 @@ def _logged_fit(model, X, y, full, part, parts):
     return _FITTED(model, X, y, full, part, parts)
 
 
-_FITTED = mobo_driver.fitted
+_FITTED = infill.fitted
 
 
 def test_the_likelihood_fits_run_in_the_workers_and_give_the_in_process_models(
         tmp_path, monkeypatch):
     log = tmp_path / "fits.txt"
     _FIT_LOG[:] = [log]
-    monkeypatch.setattr(mobo_driver, "fitted", _logged_fit)
+    monkeypatch.setattr(infill, "fitted", _logged_fit)
     serial, _, _ = _run(tmp_path, "serial", workers=1, problem="branin_currin")
     in_process = [line.split() for line in log.read_text().splitlines()]
     log.unlink()
@@ -79,7 +79,7 @@ def test_the_likelihood_fits_run_in_the_workers_and_give_the_in_process_models(
     # in the pool: none in the parent, each surrogate's starts in two parts
     assert in_pool and str(os.getpid()) not in {pid for pid, _, _ in in_pool}
     assert {(part, parts) for _, part, parts in in_pool} == {("0", "2"), ("1", "2")}
-    for a, b in zip(serial._models, pooled._models):
+    for a, b in zip(serial.surrogates.models, pooled.surrogates.models):
         np.testing.assert_array_equal(a.theta, b.theta)
         np.testing.assert_array_equal(a._gamma, b._gamma)
     for a, b in zip(serial.evaluations, pooled.evaluations):

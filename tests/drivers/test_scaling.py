@@ -81,13 +81,13 @@ def test_a_maximized_objective_finds_the_known_front_and_reports_model_units(tmp
     for k in (0, 5):  # after the DoE and after five infills
         ev = d.evaluations[:17 + k]
         Fk = np.array([e["F"] for e in ev])
-        Xk = np.array([d._to_physical(e["x"]) for e in ev])
+        Xk = np.array([d.layout.to_physical(e["x"]) for e in ev])
         feasible = (Xk[:, 0] >= 0.5) & (Xk.sum(axis=1) <= 2.5)
         assert d.hv_history[k] == pytest.approx(
             _sweep_hv(_to_min(Fk[feasible]), _to_min(ref[None])[0]), rel=1e-12)
     # constraints as g <= 0 in model units: 0.5 - x1 and x1 + x2 - 2.5
     for e in d.evaluations:
-        x = d._to_physical(e["x"])
+        x = d.layout.to_physical(e["x"])
         np.testing.assert_allclose(e["G"], [0.5 - x[0], x.sum() - 2.5], rtol=0, atol=1e-15)
     # predicted front: model units, near the true one; validations evaluated there
     P = np.column_stack([d.predicted_front["F"]["h1"], d.predicted_front["F"]["f2"]])
@@ -108,7 +108,7 @@ def test_the_derived_reference_point_is_the_doe_worst_in_the_sense_optimized(tmp
     prob.run_driver()
     d = prob.driver
     doe = [e for e in d.evaluations if e["phase"] == "doe"]
-    X = np.array([d._to_physical(e["x"]) for e in doe])
+    X = np.array([d.layout.to_physical(e["x"]) for e in doe])
     h1 = -(X ** 2).sum(axis=1)
     f2 = (X[:, 0] - 2.0) ** 2 + X[:, 1] ** 2
     feasible = (X[:, 0] >= 0.5) & (X.sum(axis=1) <= 2.5)
@@ -177,4 +177,4 @@ def test_a_scaler_that_cannot_be_undone_is_a_clear_error(tmp_path, kind, message
     prob.driver = MultiObjectiveBayesianDriver(ledger_file=str(tmp_path / "l.jsonl"))
     prob.setup()
     with pytest.raises(ValueError, match=message):
-        prob.run_driver()
+        prob.final_setup()

@@ -47,7 +47,7 @@ prob.run_driver()
 prob.cleanup()
 owners = MPI.COMM_WORLD.gather(owners, root=0)
 fits = MPI.COMM_WORLD.gather(fits, root=0)
-thetas = [m.theta.tolist() for m in driver._models]
+thetas = [m.theta.tolist() for m in driver.surrogates.models]
 same_models = MPI.COMM_WORLD.gather(thetas, root=0)
 if rank == 0:
     result = {"x": [np.asarray(e["x"]).tolist() for e in driver.evaluations],

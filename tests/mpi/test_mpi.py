@@ -48,7 +48,7 @@ def test_colours_reproduce_the_serial_run_and_record_per_colour(tmp_path):
     # the likelihood fits were spread over both processes, and gave the serial models
     assert all(len(f) > 0 for f in result["fits"]), result["fits"]
     assert result["same_models"]
-    np.testing.assert_array_equal(result["thetas"], [m.theta for m in serial._models])
+    np.testing.assert_array_equal(result["thetas"], [m.theta for m in serial.surrogates.models])
     np.testing.assert_array_equal(result["F"], [e["F"] for e in serial.evaluations])
     # OpenMDAO's parallel recording: one file per colour, each case exactly once
     names = []

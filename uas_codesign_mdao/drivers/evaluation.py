@@ -18,7 +18,10 @@ import pathlib
 import numpy as np
 
 from .. import _om_compat as compat
-from .ledger import LedgerError, decode_value, encode_value
+from .ledger import Ledger, LedgerError, LedgerView, decode_value, encode_value
+
+__all__ = ["EvaluationBook", "LedgerView", "ModelIO", "doe_waves", "ledger_signature",
+           "open_ledger", "read_json", "warm_start_defaults"]
 
 #: driver options that change a run's result: part of the ledger's signature
 SIGNATURE_OPTIONS = ("max_infill", "batch_size", "seed", "poly", "corr", "n_start",
@@ -58,6 +61,17 @@ def ledger_signature(layout, plan, options):
            if options["warm_start"] else {}),
         **{f"metadata.{k}": v for k, v in (options["ledger_metadata"] or {}).items()},
     }
+
+
+def open_ledger(path, signature, resume, checkpoint):
+    """The run's :class:`.ledger.Ledger` (on one process: it writes the files).
+
+    A new run (not ``resume``) removes the ``checkpoint`` of an earlier run first: it
+    would misjudge this run's ledger on a resume.
+    """
+    if not resume:
+        pathlib.Path(checkpoint).unlink(missing_ok=True)
+    return Ledger(path, signature, resume=resume)
 
 
 def doe_waves(n, waves):

@@ -284,6 +284,38 @@ def _call(fn_task):
     return fn(*task)
 
 
+def split_colours(comm, procs_per_model, where="driver"):
+    """Split ``comm`` into colours of ``procs_per_model`` processes (OpenMDAO's convention).
+
+    Returns
+    -------
+    (comm, int, int)
+        This process's colour's communicator, its colour, the number of colours
+        (``comm``, 0, 1 without MPI or on one process).
+    """
+    from openmdao.utils.mpi import MPI
+
+    if not MPI or comm.size == 1:
+        return comm, 0, 1
+    ppm = procs_per_model
+    if comm.size % ppm:
+        raise RuntimeError(f"{where}: {comm.size} MPI processes cannot be split "
+                           f"into models of procs_per_model={ppm}; use a multiple of "
+                           f"{ppm} processes or another procs_per_model")
+    n_colors = comm.size // ppm
+    color = comm.rank % n_colors
+    return comm.Split(color), color, n_colors
+
+
+def for_driver(driver):
+    """The evaluator a driver's run uses: MPI colours, a process pool, or this process."""
+    if driver._under_mpi:
+        return MPIEvaluator(driver)
+    if driver.options["workers"] > 1:
+        return PoolEvaluator(driver, driver.options["workers"])
+    return SerialEvaluator(driver)
+
+
 def world_comm():
     """MPI's COMM_WORLD when running under mpirun with more than one process, else None."""
     from openmdao.utils.mpi import MPI

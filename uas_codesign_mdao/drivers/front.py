@@ -97,9 +97,57 @@ def predict_front(predict, dim, n_obj, n_con, use_success, pop_size, generations
     return U[order], Fp[order]
 
 
+def predict_and_choose(predict, layout, use_success, settings, seed):
+    """The predicted front as reported, and the designs to validate (unit cube).
+
+    ``settings``: ``front_pop_size``, ``front_generations``, ``n_validate`` (the
+    driver's options); the other arguments as :func:`predict_front`'s.
+    """
+    U, Fp = predict_front(predict, layout.dim, layout.n_obj, layout.n_con, use_success,
+                          settings["front_pop_size"], settings["front_generations"], seed)
+    return predicted_set(layout, U, Fp), U[validation_choice(len(U), settings["n_validate"])]
+
+
 def validation_choice(n_points, n_validate):
     """Indices of ``n_validate`` points spread evenly along a sorted front of ``n_points``."""
     n = min(n_validate, n_points)
     if not n:
         return np.zeros(0, dtype=int)
     return np.unique(np.round(np.linspace(0, n_points - 1, n)).astype(int))
+
+
+# ------------------------------------------------- reported in model units
+def pareto_set(layout, evaluations):
+    """The feasible non-dominated evaluated designs, sorted by the first objective.
+
+    Returns
+    -------
+    dict
+        ``'X'`` (design variable name -> array, physical units), ``'F'`` (objective
+        name -> array, model units), ``'index'`` (evaluation numbers).
+    """
+    X, F, _, _ = layout.arrays(evaluations)
+    _, Fs, Gs, ok = layout.arrays(evaluations, scaled=True)
+    idx = evaluated_front(Fs, Gs, ok)
+    idx = idx[np.argsort(Fs[idx, 0])] if idx.size else idx
+    return {"X": layout.split_x(layout.to_physical(X[idx])), "F": layout.split_f(F[idx]),
+            "index": idx}
+
+
+def predicted_set(layout, U, Fp):
+    """:func:`predict_front`'s designs and driver-scaled means as reported."""
+    if not len(U):
+        return {"X": {}, "F": {}}
+    return {"X": layout.split_x(layout.to_physical(U)),
+            "F": layout.split_f(layout.unscaled_f(Fp)), "unit": U}
+
+
+def validated_set(layout, entries):
+    """The validation evaluations as reported: designs, objectives, success, feasibility."""
+    if not entries:
+        return {"X": {}, "F": {}, "success": np.zeros(0, bool), "feasible": np.zeros(0, bool),
+                "index": np.zeros(0, int)}
+    X, F, G, ok = layout.arrays(entries)
+    return {"X": layout.split_x(layout.to_physical(X)), "F": layout.split_f(F),
+            "success": ok, "feasible": feasible(G, ok),
+            "index": np.array([e["index"] for e in entries])}

@@ -176,6 +176,14 @@ class Surrogates:
         return report
 
 
+def accuracy_line(name, metrics):
+    """One line of :meth:`Surrogates.accuracy`'s report, for a verbose run."""
+    m = metrics
+    return (f"leave-one-out {name}: R^2 {m['loo_r2']:.4f}  RMSE {m['loo_rmse']:.4g} "
+            f"({m['loo_rmse_normalized']:.3g} std)  95 % coverage "
+            f"{m['loo_coverage_95']:.2f}  n {m['n']}")
+
+
 def _refitted(model, X, y):
     """A copy of ``model`` with its posterior on (X, y), hyperparameters kept."""
     clone = copy.copy(model)  # the posterior's arrays are rebound, never written in place

@@ -1,41 +1,27 @@
 """Multi-objective Bayesian optimization as an OpenMDAO driver.
 
 The outer loop of the co-design method (paper sections II.B and IV.A,
-``docs/modelling.md`` section 8), usable on any problem with bounded continuous
-design variables, two or more objectives and inequality constraints:
+``docs/modelling.md`` section 8), for bounded continuous design variables, two or more
+objectives and inequality constraints: a maximin Latin hypercube (or ``doe_points``);
+per infill, universal Kriging (SMT) of every response and of the success indicator once
+a design failed, a GA (pymoo) maximizing log EHVI plus the log probabilities of
+feasibility and success, the Kriging believer for batches; at the end NSGA-II on the
+surrogate means predicts the front, ``n_validate`` designs along it are evaluated, and
+the surrogates' leave-one-out accuracy is reported (``surrogate_accuracy``).
 
-1. a maximin Latin hypercube of ``n_initial`` designs (or the user's ``doe_points``);
-2. per infill: universal Kriging (SMT; trend ``poly`` and kernel ``corr``, by default
-   linear and Matern 5/2) of every objective and constraint, and of the success
-   indicator once an evaluation has failed; a genetic algorithm (pymoo) maximizes log
-   EHVI (exact, any number of objectives) plus the log probabilities of feasibility
-   and of success, or those probabilities alone while no feasible design is known;
-   the winner is evaluated;
-3. NSGA-II on the surrogate means predicts the front; ``n_validate`` designs spread
-   along it are evaluated on the true model; the surrogates' leave-one-out accuracy
-   on all the data is reported (``surrogate_accuracy``).
-
-Scaling is OpenMDAO's: the driver optimizes the driver-scaled responses,
-``(value + adder) * scaler``, so a negative objective scaler maximizes that objective;
-constraints keep the feasible set they declare in model units (:mod:`.layout`).
-Everything reported (``pareto``, the fronts, ``evaluations``, ``ref_point``,
-``hv_history``, the ledger) is in model units. The driver works on the unit cube of
-the design variables' bounds.
-
-Every evaluation is a recorded driver case (``success`` and ``msg`` honest, the case
-name says ``doe``, ``infill`` or ``validation``) and a pair of records in an
-append-only, fsync'ed ledger; ``restart_from`` continues a crashed run from it. A
-design fails (is recorded as failed and the run goes on) when the model raises
-``om.AnalysisError``, an exception of a class in the option ``failure_exceptions``, or
-gives a non-finite objective or constraint. Any other exception (a ``TypeError`` or
-``KeyError`` from a programming error) stops the run with its traceback; the ledger
-then holds every finished evaluation and ``restart_from`` continues once the code is
-fixed.
+The driver optimizes OpenMDAO's driver-scaled responses, ``(value + adder) * scaler``
+(a negative objective scaler maximizes); constraints keep the feasible set declared in
+model units; everything reported is in model units (:mod:`.layout`). Every evaluation is
+a recorded driver case and a pair of fsync'ed ledger records: ``restart_from``
+continues a crashed run. ``om.AnalysisError``, the ``failure_exceptions`` and
+non-finite outputs are failed designs; any other exception stops the run with its
+traceback (the ledger keeps every finished evaluation).
 
 The parts: :mod:`.layout` (the problem flattened, options checked), :mod:`.evaluation`
-(setting designs, the ledger, warm starts), :mod:`.infill` (surrogates, acquisition,
-its maximization), :mod:`.front` (evaluated and predicted fronts), :mod:`.evaluators`
-(serial, process pool, MPI). This class holds the options, the loop and the glue.
+(designs on the model, the ledger, warm starts), :mod:`.infill` (surrogates,
+acquisition, its maximization), :mod:`.front` (evaluated and predicted fronts),
+:mod:`.evaluators` (serial, process pool, MPI). This class: the options, the loop and
+the glue.
 """
 
 import pathlib
@@ -47,17 +33,11 @@ from openmdao.utils.mpi import MPI
 from threadpoolctl import threadpool_limits
 
 from .. import _om_compat as compat
-from . import evaluators
-from .evaluation import (EvaluationBook, ModelIO, doe_waves, ledger_signature, read_json,
-                         warm_start_defaults)
-from .front import (derive_ref_point, evaluated_front, front_hypervolume, predict_front,
-                    validation_choice)
-from .infill import Surrogates, kriging_believer
+from . import evaluation, evaluators, front
+from .infill import Surrogates, accuracy_line, kriging_believer
 from .layout import ProblemLayout, RunPlan
-from .ledger import Ledger, LedgerView, write_checkpoint
+from .ledger import write_checkpoint
 from .surrogate import CORR, POLY
-
-PHASES = ("doe", "infill", "validation")
 
 
 class MultiObjectiveBayesianDriver(Driver):
@@ -69,7 +49,7 @@ class MultiObjectiveBayesianDriver(Driver):
     Attributes
     ----------
     layout : ProblemLayout
-        The problem flattened (after ``final_setup``): design slices and bounds,
+        The problem flattened (from ``final_setup`` on): design slices and bounds,
         ``to_physical``/``to_unit``, objective and constraint rows, scaling.
     pareto : dict
         Feasible non-dominated evaluated designs: ``'X'`` (design variable name ->
@@ -78,26 +58,23 @@ class MultiObjectiveBayesianDriver(Driver):
     predicted_front : dict
         NSGA-II on the surrogates: ``'X'``, ``'F'`` (predicted means, model units).
     validated_front : dict
-        The designs chosen from the predicted front, evaluated: ``'X'``, ``'F'``,
-        ``'success'``, ``'feasible'``, ``'index'``.
+        Designs of the predicted front, evaluated: ``'X'``, ``'F'``, ``'success'``,
+        ``'feasible'``, ``'index'``.
     ref_point : ndarray
         Hypervolume reference point used (given, or derived from the DoE), model units.
     hv_history : list of float
         Hypervolume of the evaluated feasible front after the DoE and every infill, in
-        model units (the driver-scaled hypervolume divided by the product of
-        ``|scaler|``).
+        model units (driver-scaled hypervolume / product of ``|scaler|``).
     timing : list of dict
         Per iteration: seconds spent in ``fit``, ``acquisition``, ``evaluation``.
     evaluations : list of dict
-        Every evaluation: ``index``, ``phase``, ``x`` (unit cube), ``F`` (objectives,
-        model units), ``G`` (constraints as g <= 0 in model units, ``g = value -
-        upper`` or ``lower - value``), ``success``, ``msg``.
+        ``index``, ``phase``, ``x`` (unit cube), ``F`` (model units), ``G`` (g <= 0 in
+        model units, ``g = value - upper`` or ``lower - value``), ``success``, ``msg``.
     surrogate_accuracy : dict
-        After the run, per objective entry and constraint row (``layout.row_names()``)
-        and ``'success'`` (the success model, when a design failed): the leave-one-out
-        accuracy on all evaluations, hyperparameters fixed (``loo_rmse`` in model
-        units, ``loo_rmse_normalized`` = RMSE / std, ``loo_r2``, ``loo_coverage_95``,
-        ``n``).
+        Leave-one-out accuracy on all evaluations, hyperparameters fixed, per
+        ``layout.row_names()`` entry and ``'success'`` (the success model, if a design
+        failed): ``loo_rmse`` (model units), ``loo_rmse_normalized`` (RMSE / std),
+        ``loo_r2``, ``loo_coverage_95``, ``n`` (:meth:`.infill.Surrogates.accuracy`).
     surrogates : Surrogates
         The fitted Kriging models (after the run).
     """
@@ -214,17 +191,8 @@ class MultiObjectiveBayesianDriver(Driver):
     def _setup_comm(self, comm):
         """Split the problem's processes into colours of ``procs_per_model``."""
         self._problem_comm = comm
-        self.comm = comm
-        if not MPI or comm.size == 1:
-            return comm
-        ppm = self.options["procs_per_model"]
-        if comm.size % ppm:
-            raise RuntimeError(f"{self.msginfo}: {comm.size} MPI processes cannot be split "
-                               f"into models of procs_per_model={ppm}; use a multiple of "
-                               f"{ppm} processes or another procs_per_model")
-        self._n_colors = comm.size // ppm
-        self._color = comm.rank % self._n_colors
-        self.comm = comm.Split(self._color)
+        self.comm, self._color, self._n_colors = evaluators.split_colours(
+            comm, self.options["procs_per_model"], self.msginfo)
         return self.comm
 
     @property
@@ -260,8 +228,8 @@ class MultiObjectiveBayesianDriver(Driver):
         """Build the layout and check the options against it; raise naming the option."""
         self.layout = ProblemLayout(*compat.responses_meta(self), where=self.msginfo)
         self._plan = RunPlan(self.layout, self.options, (compat.AnalysisError,), warn=warn)
-        self._carry_defaults = warm_start_defaults(problem, self.options["warm_start"] or {},
-                                                   self.msginfo)
+        self._carry_defaults = evaluation.warm_start_defaults(
+            problem, self.options["warm_start"] or {}, self.msginfo)
 
     @property
     def budget(self):
@@ -290,35 +258,26 @@ class MultiObjectiveBayesianDriver(Driver):
         self.ledger_file = pathlib.Path(path)
         self._checkpoint = self.ledger_file.with_suffix(".checkpoint.json")
         resume = opts["restart_from"] is not None
-
-        def open_ledger():
-            if not resume:
-                # an earlier run's checkpoint would misjudge this run's ledger on resume
-                self._checkpoint.unlink(missing_ok=True)
-            return Ledger(path, ledger_signature(layout, plan, opts), resume=resume)
-
+        signature = evaluation.ledger_signature(layout, plan, opts)
         # rank 0 owns the ledger (and every file); the others get what it read
-        ledger = self._share(open_ledger)
+        ledger = self._share(lambda: evaluation.open_ledger(path, signature, resume,
+                                                            self._checkpoint))
         callback = opts["callback"]
-        self._book = EvaluationBook(
-            layout, ledger if self._is_root else LedgerView(ledger.started, ledger.done),
+        self._book = evaluation.EvaluationBook(
+            layout, ledger if self._is_root else evaluation.LedgerView(ledger.started,
+                                                                       ledger.done),
             self.ledger_file, opts["warm_start"], self._is_root, self.msginfo,
             self._get_name(), None if callback is None else (lambda e: callback(self, e)),
             evaluations=self.evaluations)
         if resume:
-            self._book.check_resumed(lambda: self._share(lambda: read_json(self._checkpoint)))
-        self.model_io = ModelIO(self, layout, opts["warm_start"], self._carry_defaults,
-                                plan.failures)
-        seed = opts["seed"]
+            self._book.check_resumed(
+                lambda: self._share(lambda: evaluation.read_json(self._checkpoint)))
+        self.model_io = evaluation.ModelIO(self, layout, opts["warm_start"],
+                                           self._carry_defaults, plan.failures)
         self.surrogates = Surrogates(layout.n_obj + layout.n_con, opts["n_start"],
-                                     opts["hyper_opt"], opts["poly"], opts["corr"], seed,
+                                     opts["hyper_opt"], opts["poly"], opts["corr"], opts["seed"],
                                      opts["refit_every"], opts["multistart_every"])
-        if self._under_mpi:
-            self._evaluator = evaluators.MPIEvaluator(self)
-        elif opts["workers"] > 1:
-            self._evaluator = evaluators.PoolEvaluator(self, opts["workers"])
-        else:
-            self._evaluator = evaluators.SerialEvaluator(self)
+        self._evaluator = evaluators.for_driver(self)
         try:
             # one BLAS thread here as in every worker: a two-thread BLAS rounds the
             # likelihood differently and moves SMT's fitted correlation lengths by 1e-4
@@ -332,16 +291,14 @@ class MultiObjectiveBayesianDriver(Driver):
         opts, layout, plan = self.options, self.layout, self._plan
         t0 = time.perf_counter()
         waves = opts["doe_waves"] if opts["warm_start"] else 1
-        for wave in doe_waves(len(plan.doe_unit), waves):
+        for wave in evaluation.doe_waves(len(plan.doe_unit), waves):
             self._evaluate(plan.doe_unit[wave], "doe", 0)
         if plan.given_ref is not None:
-            self._ref_scaled = layout.scaled_f(plan.given_ref)
-            self.ref_point = plan.given_ref
+            self._ref_scaled, self.ref_point = layout.scaled_f(plan.given_ref), plan.given_ref
         else:
-            self._ref_scaled = derive_ref_point(*self._data()[1:], where=self.msginfo)
+            self._ref_scaled = front.derive_ref_point(*self._data()[1:], where=self.msginfo)
             self.ref_point = layout.unscaled_f(self._ref_scaled)
         self._record_iteration(0, 0.0, 0.0, t0)
-
         remaining, iteration = opts["max_infill"], 0
         while remaining > 0:
             iteration += 1
@@ -351,12 +308,10 @@ class MultiObjectiveBayesianDriver(Driver):
             self._evaluate(batch, "infill", iteration)
             remaining -= q
             self._record_iteration(iteration, fit_time, acq_time, t_eval)
-
         self._predict_and_validate(iteration + 1)
-        self._collect()
-        X, F, G, ok = self._data()
+        self.pareto = front.pareto_set(layout, self.evaluations)
         self.surrogate_accuracy = self.surrogates.accuracy(
-            X, F, G, ok, layout.row_names(), layout.response_scale())
+            *self._data(), layout.row_names(), layout.response_scale())
         self._report_accuracy()
         self._save_checkpoint(iteration + 1, final=True)
         return self.pareto["index"].size == 0
@@ -368,19 +323,15 @@ class MultiObjectiveBayesianDriver(Driver):
         """X (unit cube), F, G (driver-scaled) and success of every evaluation."""
         return self.layout.arrays(self.evaluations, scaled=True)
 
-    def _hv(self):
-        """Hypervolume of the evaluated front, in model units."""
-        return front_hypervolume(*self._data()[1:], self._ref_scaled) / \
-            self.layout.volume_scale()
-
-    def _record_iteration(self, iteration, fit_time, acq_time, t_eval):
-        """Hypervolume and timing after an iteration (0: the DoE); checkpoint, report."""
-        self.hv_history.append(self._hv())
+    def _record_iteration(self, iteration, fit_time, acq_time, t_eval, report=True):
+        """Hypervolume (model units) and timing after an iteration; checkpoint, report."""
+        hv = front.front_hypervolume(*self._data()[1:], self._ref_scaled)
+        self.hv_history.append(hv / self.layout.volume_scale())
         self.timing.append(dict(iteration=iteration, fit=fit_time, acquisition=acq_time,
                                 evaluation=time.perf_counter() - t_eval))
-        if iteration:
+        if iteration and report:
             self._save_checkpoint(iteration)
-        if self.options["verbose"]:
+        if self.options["verbose"] and report:
             t = self.timing[-1]
             print(f"[MOBO] iteration {iteration:3d}  evaluations {len(self.evaluations):4d}  "
                   f"hypervolume {self.hv_history[-1]:.6g}  fit {t['fit']:.2f} s  "
@@ -409,9 +360,9 @@ class MultiObjectiveBayesianDriver(Driver):
         """Maximize the acquisition ``q`` times, Kriging believer between (rank 0)."""
         rng = np.random.default_rng([self.options["seed"], iteration])
         data = self._data()
-        front = evaluated_front(*data[1:])
-        return kriging_believer(self.surrogates, data, data[1][front] if front.size else None,
-                                q, use_success, self._ref_scaled, self.layout.n_obj, rng,
+        idx = front.evaluated_front(*data[1:])
+        return kriging_believer(self.surrogates, data, data[1][idx] if idx.size else None, q,
+                                use_success, self._ref_scaled, self.layout.n_obj, rng,
                                 self.options)
 
     def _save_checkpoint(self, iteration, final=False):
@@ -425,53 +376,17 @@ class MultiObjectiveBayesianDriver(Driver):
         write_checkpoint(self._checkpoint, state)
 
     def _report_accuracy(self):
-        if not self.options["verbose"]:
-            return
-        for name, a in self.surrogate_accuracy.items():
-            print(f"[MOBO] leave-one-out {name}: R^2 {a['loo_r2']:.4f}  RMSE "
-                  f"{a['loo_rmse']:.4g} ({a['loo_rmse_normalized']:.3g} std)  95 % "
-                  f"coverage {a['loo_coverage_95']:.2f}  n {a['n']}", flush=True)
+        for name, metrics in self.surrogate_accuracy.items() if self.options["verbose"] else ():
+            print(f"[MOBO] {accuracy_line(name, metrics)}", flush=True)
 
-    # ------------------------------------------------------------------ front
     def _predict_and_validate(self, iteration):
         """NSGA-II on the surrogate means; evaluate a spread of the predicted front."""
         use_success = self._fit(0)  # a full refit on all the data, on every rank
-        self.predicted_front, chosen = self._share(
-            lambda: self._predict_front(iteration, use_success))
+        rng = np.random.default_rng([self.options["seed"], iteration])
+        self.predicted_front, chosen = self._share(lambda: front.predict_and_choose(
+            self.surrogates.predict, self.layout, use_success, self.options,
+            int(rng.integers(2 ** 31))))
         t0 = time.perf_counter()
         entries = self._evaluate(chosen, "validation", iteration) if len(chosen) else []
-        layout = self.layout
-        if entries:
-            X, F, G, ok = layout.arrays(entries)
-            self.validated_front = {
-                "X": layout.split_x(layout.to_physical(X)), "F": layout.split_f(F),
-                "success": ok, "feasible": layout.feasible(G, ok),
-                "index": np.array([e["index"] for e in entries])}
-        else:
-            self.validated_front = {"X": {}, "F": {}, "success": np.zeros(0, bool),
-                                    "feasible": np.zeros(0, bool), "index": np.zeros(0, int)}
-        self.hv_history.append(self._hv())
-        self.timing.append(dict(iteration=iteration, fit=0.0, acquisition=0.0,
-                                evaluation=time.perf_counter() - t0))
-
-    def _predict_front(self, iteration, use_success):
-        """The predicted front (model units) and the designs to validate (rank 0)."""
-        opts, layout = self.options, self.layout
-        rng = np.random.default_rng([opts["seed"], iteration])
-        U, Fp = predict_front(self.surrogates.predict, layout.dim, layout.n_obj, layout.n_con,
-                              use_success, opts["front_pop_size"], opts["front_generations"],
-                              int(rng.integers(2 ** 31)))
-        if not len(U):
-            return {"X": {}, "F": {}}, U
-        predicted = {"X": layout.split_x(layout.to_physical(U)),
-                     "F": layout.split_f(layout.unscaled_f(Fp)), "unit": U}
-        return predicted, U[validation_choice(len(U), opts["n_validate"])]
-
-    def _collect(self):
-        layout = self.layout
-        X, F, _, _ = layout.arrays(self.evaluations)
-        _, Fs, Gs, ok = self._data()
-        idx = evaluated_front(Fs, Gs, ok)
-        idx = idx[np.argsort(Fs[idx, 0])] if idx.size else idx
-        self.pareto = {"X": layout.split_x(layout.to_physical(X[idx])),
-                       "F": layout.split_f(F[idx]), "index": idx}
+        self.validated_front = front.validated_set(self.layout, entries)
+        self._record_iteration(iteration, 0.0, 0.0, t0, report=False)
