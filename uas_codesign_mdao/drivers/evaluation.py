@@ -192,6 +192,8 @@ class EvaluationBook:
         Recorded case names are ``<case_prefix>_<phase>``.
     notify : callable or None
         Called with every new evaluation (a dict), in index order, on the root.
+    evaluations : list or None
+        The list to append the evaluations to (the driver's ``evaluations``).
 
     Attributes
     ----------
@@ -200,8 +202,8 @@ class EvaluationBook:
         ``success``, ``msg``, ``resumed``, ``warm_from``, ``carry``.
     """
 
-    def __init__(self, layout, ledger, ledger_file, warm_start, is_root, where,
-                 case_prefix, notify=None, evaluations=None):
+    def __init__(self, layout, ledger, ledger_file, warm_start=None, is_root=True,
+                 where="driver", case_prefix="driver", notify=None, evaluations=None):
         self.layout = layout
         self.ledger = ledger
         self.ledger_file = pathlib.Path(ledger_file)
@@ -211,6 +213,23 @@ class EvaluationBook:
         self.case_prefix = case_prefix
         self.notify = notify
         self.evaluations = [] if evaluations is None else evaluations
+
+    @classmethod
+    def open(cls, layout, path, signature, resume, checkpoint, share, is_root, **kwargs):
+        """The book of a new run, or of a resumed one (its ledger read and checked).
+
+        ``share(make)`` calls ``make`` on the process that owns the files (the root)
+        and gives its value, or raises its exception, on every process; the other
+        processes keep a :class:`.ledger.LedgerView` of what the root read. ``kwargs``:
+        the constructor's other arguments.
+        """
+        ledger = share(lambda: open_ledger(path, signature, resume, checkpoint))
+        if not is_root:
+            ledger = LedgerView(ledger.started, ledger.done)
+        book = cls(layout, ledger, path, is_root=is_root, **kwargs)
+        if resume:
+            book.check_resumed(lambda: share(lambda: read_json(checkpoint)))
+        return book
 
     def check_resumed(self, read_checkpoint):
         """A resume must not trust a ledger that was cut short or does not fit.

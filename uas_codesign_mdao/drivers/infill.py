@@ -60,6 +60,13 @@ class Surrogates:
         self.refit_every = refit_every
         self.multistart_every = multistart_every
 
+    @classmethod
+    def from_options(cls, n_models, options):
+        """The surrogates a driver's options (``n_start``, ``poly``, ...) ask for."""
+        return cls(n_models, options["n_start"], options["hyper_opt"], options["poly"],
+                   options["corr"], options["seed"], options["refit_every"],
+                   options["multistart_every"])
+
     @staticmethod
     def targets(F, G, ok):
         """What the response models are trained on: ``[F, G]`` with failures imputed.

@@ -180,7 +180,6 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Called as callback(driver, evaluation) after every evaluation "
                      "(progress displays); evaluation is the dict in driver.evaluations")
 
-
     def _get_name(self):
         return "MultiObjectiveBayesian"
 
@@ -204,10 +203,8 @@ class MultiObjectiveBayesianDriver(Driver):
             for recorder in compat.driver_recorders(self):
                 # as DOEDriver's run_parallel: each colour's first process writes its
                 # colour's cases (cases.sql_<rank>); one colour: one file, from rank 0
-                if self._n_colors > 1:
-                    recorder.record_on_process = self.comm.rank == 0
-                else:
-                    recorder.record_on_process = self._problem_comm.rank == 0
+                comm = self.comm if self._n_colors > 1 else self._problem_comm
+                recorder.record_on_process = comm.rank == 0
         super()._setup_recording()
 
     @property
@@ -257,26 +254,17 @@ class MultiObjectiveBayesianDriver(Driver):
             pathlib.Path(prob.get_outputs_dir(mkdir=True)) / "mobo_ledger.jsonl")
         self.ledger_file = pathlib.Path(path)
         self._checkpoint = self.ledger_file.with_suffix(".checkpoint.json")
-        resume = opts["restart_from"] is not None
-        signature = evaluation.ledger_signature(layout, plan, opts)
-        # rank 0 owns the ledger (and every file); the others get what it read
-        ledger = self._share(lambda: evaluation.open_ledger(path, signature, resume,
-                                                            self._checkpoint))
         callback = opts["callback"]
-        self._book = evaluation.EvaluationBook(
-            layout, ledger if self._is_root else evaluation.LedgerView(ledger.started,
-                                                                       ledger.done),
-            self.ledger_file, opts["warm_start"], self._is_root, self.msginfo,
-            self._get_name(), None if callback is None else (lambda e: callback(self, e)),
+        # rank 0 owns the ledger (and every file); the others get what it read
+        self._book = evaluation.EvaluationBook.open(
+            layout, self.ledger_file, evaluation.ledger_signature(layout, plan, opts),
+            opts["restart_from"] is not None, self._checkpoint, self._share, self._is_root,
+            warm_start=opts["warm_start"], where=self.msginfo, case_prefix=self._get_name(),
+            notify=None if callback is None else (lambda e: callback(self, e)),
             evaluations=self.evaluations)
-        if resume:
-            self._book.check_resumed(
-                lambda: self._share(lambda: evaluation.read_json(self._checkpoint)))
         self.model_io = evaluation.ModelIO(self, layout, opts["warm_start"],
                                            self._carry_defaults, plan.failures)
-        self.surrogates = Surrogates(layout.n_obj + layout.n_con, opts["n_start"],
-                                     opts["hyper_opt"], opts["poly"], opts["corr"], opts["seed"],
-                                     opts["refit_every"], opts["multistart_every"])
+        self.surrogates = Surrogates.from_options(layout.n_obj + layout.n_con, opts)
         self._evaluator = evaluators.for_driver(self)
         try:
             # one BLAS thread here as in every worker: a two-thread BLAS rounds the
@@ -312,7 +300,8 @@ class MultiObjectiveBayesianDriver(Driver):
         self.pareto = front.pareto_set(layout, self.evaluations)
         self.surrogate_accuracy = self.surrogates.accuracy(
             *self._data(), layout.row_names(), layout.response_scale())
-        self._report_accuracy()
+        for name, metrics in self.surrogate_accuracy.items() if opts["verbose"] else ():
+            print(f"[MOBO] {accuracy_line(name, metrics)}", flush=True)
         self._save_checkpoint(iteration + 1, final=True)
         return self.pareto["index"].size == 0
 
@@ -374,10 +363,6 @@ class MultiObjectiveBayesianDriver(Driver):
         if final:
             state["surrogate_accuracy"] = self.surrogate_accuracy
         write_checkpoint(self._checkpoint, state)
-
-    def _report_accuracy(self):
-        for name, metrics in self.surrogate_accuracy.items() if self.options["verbose"] else ():
-            print(f"[MOBO] {accuracy_line(name, metrics)}", flush=True)
 
     def _predict_and_validate(self, iteration):
         """NSGA-II on the surrogate means; evaluate a spread of the predicted front."""
