@@ -12,13 +12,13 @@ import openmdao.api as om
 from openmdao.utils.mpi import MPI
 
 from uas_codesign_mdao.codesign import build_codesign_problem
-from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, mobo_driver
+from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, infill
 from uas_codesign_mdao.drivers.problems import build_problem
 
 kind, out = sys.argv[1], sys.argv[2]
 rank = MPI.COMM_WORLD.rank
 fits = []  # the surrogates whose likelihood this process fitted
-_fitted = mobo_driver.fitted
+_fitted = infill.fitted
 
 
 def counted(model, X, y, full, part, parts):
@@ -26,7 +26,7 @@ def counted(model, X, y, full, part, parts):
     return _fitted(model, X, y, full, part, parts)
 
 
-mobo_driver.fitted = counted
+infill.fitted = counted
 if kind == "analytic":
     driver = MultiObjectiveBayesianDriver(n_initial=8, max_infill=6, batch_size=2, seed=4,
                                           ref_point=(11.0, 11.0), n_validate=2,
