@@ -54,8 +54,8 @@ def run(extra, batch, workers, args, ledger):
     timing = d.timing[1:]
     fit = np.array([t["fit"] for t in timing])
     acq = np.array([t["acquisition"] for t in timing])
-    return dict(constraints=d.layout.n_con, batch=batch, workers=workers, wall=wall, fit=fit, acq=acq,
-                hv=d.hv_history[-1] / true_hypervolume("srn"))
+    return dict(constraints=d.layout.n_con, batch=batch, workers=workers, wall=wall, fit=fit,
+                acq=acq, hv=d.hv_history[-1] / true_hypervolume("srn"))
 
 
 def main():

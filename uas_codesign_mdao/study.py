@@ -17,7 +17,8 @@ read again (editing the mission file after the run changes neither):
 * ``cases.sql`` (``cases_resume<N>.sql`` for resumed parts): OpenMDAO case databases
   (under MPI with several colours, OpenMDAO's parallel files ``cases.sql_<rank>`` and
   ``cases.sql_meta``);
-* ``driver.json``: the driver's results (fronts, hypervolume history, timing);
+* ``driver.json``: the driver's results (fronts, hypervolume history, timing, the
+  surrogates' leave-one-out accuracy);
 * ``summary.json``, ``table1.md`` and the PNG figures, rebuilt by :func:`report`.
 
 Every setting, the mission and the output folder are checked before the folder is
@@ -558,6 +559,7 @@ def _finish(out, driver, wall, resume, figures):
         "timing": driver.timing,
         "predicted_front": _front_dict(driver.predicted_front),
         "validated_index": driver.validated_front["index"],
+        "surrogate_accuracy": driver.surrogate_accuracy,
         "evaluations": [dict(index=e["index"], phase=e["phase"], x=_physical(e["x"]),
                              F=e["F"], G=e["G"], success=e["success"], msg=e["msg"])
                         for e in evaluations],
