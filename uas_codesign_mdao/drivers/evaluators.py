@@ -72,14 +72,14 @@ class SerialEvaluator:
         """Evaluate ``jobs``; yield ``(job, ok, msg, F, G)`` as each finishes."""
         driver = self.driver
         for job in jobs:
-            driver._set_design(job[1], job[3])
+            driver.model_io.set_design(job[1], job[3])
             try:
                 ok, msg, values = compat.run_recorded_case(driver, job[2],
-                                                           driver._read_responses,
-                                                           driver._failures)
+                                                           driver.model_io.read_responses,
+                                                           driver.model_io.failures)
             except Exception as exc:  # noqa: BLE001 - not a failed design: stop the run
                 _raise_from(job, exc)
-            yield (job, ok, msg) + driver._responses_or_nan(ok, values)
+            yield (job, ok, msg) + driver.model_io.responses_or_nan(ok, values)
 
     @staticmethod
     def map(fn, tasks):
@@ -92,8 +92,8 @@ class SerialEvaluator:
 
 def _work(x, carry):
     driver = _WORKER_DRIVER
-    driver._set_design(x, carry)
-    return compat.evaluate_model(driver, driver._read_responses, driver._failures)
+    driver.model_io.set_design(x, carry)
+    return compat.evaluate_model(driver, driver.model_io.read_responses, driver.model_io.failures)
 
 
 def _init_worker():
@@ -135,7 +135,7 @@ class PoolEvaluator:
         if error is not None:
             errors.append((job, *error))
             return None
-        return (job, ok, msg) + driver._responses_or_nan(ok, values)
+        return (job, ok, msg) + driver.model_io.responses_or_nan(ok, values)
 
     def run(self, jobs):
         """Evaluate ``jobs`` concurrently; yield ``(job, ok, msg, F, G)`` as each finishes.
@@ -172,7 +172,7 @@ class PoolEvaluator:
                     except cf.process.BrokenProcessPool as exc:
                         msg = f"the worker process evaluating this design died ({exc})"
                         driver = self.driver
-                        yield (job, False, msg) + driver._responses_or_nan(False, None)
+                        yield (job, False, msg) + driver.model_io.responses_or_nan(False, None)
                         continue
                 yield self._finish(job, result, errors)
 
@@ -224,16 +224,16 @@ class MPIEvaluator:
         for k, job in enumerate(jobs):
             if k % self.parallel != driver._color:
                 continue
-            driver._set_design(job[1], job[3])
+            driver.model_io.set_design(job[1], job[3])
             try:
                 ok, msg, values = compat.run_recorded_case(driver, job[2],
-                                                           driver._read_responses,
-                                                           driver._failures)
+                                                           driver.model_io.read_responses,
+                                                           driver.model_io.failures)
             except Exception as exc:  # noqa: BLE001 - raised on every process below
-                error = (job[0], compat._picklable(exc), traceback.format_exc(),
+                error = (job[0], compat.picklable(exc), traceback.format_exc(),
                          self.comm.rank)
                 break
-            F, G, carried = driver._responses_or_nan(ok, values)
+            F, G, carried = driver.model_io.responses_or_nan(ok, values)
             mine.append((job[0], ok, msg, F, G, carried))
         # every process of a colour holds the same values; its first one reports them
         # (errors from any process: one rank of a colour may fail alone)
@@ -282,6 +282,38 @@ class MPIEvaluator:
 def _call(fn_task):
     fn, task = fn_task
     return fn(*task)
+
+
+def split_colours(comm, procs_per_model, where="driver"):
+    """Split ``comm`` into colours of ``procs_per_model`` processes (OpenMDAO's convention).
+
+    Returns
+    -------
+    (comm, int, int)
+        This process's colour's communicator, its colour, the number of colours
+        (``comm``, 0, 1 without MPI or on one process).
+    """
+    from openmdao.utils.mpi import MPI
+
+    if not MPI or comm.size == 1:
+        return comm, 0, 1
+    ppm = procs_per_model
+    if comm.size % ppm:
+        raise RuntimeError(f"{where}: {comm.size} MPI processes cannot be split "
+                           f"into models of procs_per_model={ppm}; use a multiple of "
+                           f"{ppm} processes or another procs_per_model")
+    n_colors = comm.size // ppm
+    color = comm.rank % n_colors
+    return comm.Split(color), color, n_colors
+
+
+def for_driver(driver):
+    """The evaluator a driver's run uses: MPI colours, a process pool, or this process."""
+    if driver._under_mpi:
+        return MPIEvaluator(driver)
+    if driver.options["workers"] > 1:
+        return PoolEvaluator(driver, driver.options["workers"])
+    return SerialEvaluator(driver)
 
 
 def world_comm():
