@@ -30,6 +30,7 @@ from uas_codesign_mdao.drivers.problems import FRONTS, PROBLEMS, PYMOO, pymoo_pr
 
 TOL = 1e-9
 MAX_POINTS = 5001  # stored per front
+FMT = "%.12g"  # stored digits
 # refined by SLSQP (smooth objectives and constraints); Kursawe's |x|^0.8 and sin(x^3)
 # are not (SLSQP crawls there)
 SMOOTH = ("osy", "carside")
@@ -125,7 +126,9 @@ def front_of(name):
             X = start
     F, G = _evaluate(problem, X)
     keep = np.all(G <= TOL, axis=1) & np.all(np.isfinite(F), axis=1)
-    F = F[keep]
+    # rounded as stored first: points that differ below the stored digits would
+    # otherwise be stored as dominated pairs or duplicates
+    F = np.char.mod(FMT, F[keep]).astype(float)
     F = F[non_dominated(F)]
     F = F[np.lexsort(F.T[::-1])]
     if len(F) > MAX_POINTS:
@@ -159,7 +162,7 @@ def main():
             f"front extent: min {np.round(F.min(axis=0), 6).tolist()}, "
             f"max {np.round(F.max(axis=0), 6).tolist()}",
         ])
-        np.savetxt(FRONTS / f"{name}.csv", F, delimiter=",", fmt="%.12g", header=header)
+        np.savetxt(FRONTS / f"{name}.csv", F, delimiter=",", fmt=FMT, header=header)
         print(f"{name}: {len(F)} points, min {F.min(axis=0)}, max {F.max(axis=0)}, "
               f"HV {hv:.8g}", flush=True)
 
