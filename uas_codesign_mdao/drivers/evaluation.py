@@ -59,6 +59,8 @@ def ledger_signature(layout, plan, options):
         # (only when used: ledgers written before warm starts existed still resume)
         **({k: options[k] for k in ("warm_start", "doe_waves")}
            if options["warm_start"] else {}),
+        **({k: options[k] for k in ("front_candidates", "front_sigma")}
+           if options["front_candidates"] else {}),
         **{f"metadata.{k}": v for k, v in (options["ledger_metadata"] or {}).items()},
     }
 

@@ -227,7 +227,24 @@ def acquisition(surrogates, front_F, ref_scaled, n_obj, use_success):
     return value
 
 
-def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, polished=True):
+def around_front(rng, front_X, n, sigma):
+    """``n`` candidates near the front's designs (unit cube): the local part of the seed.
+
+    Each is a design of ``front_X`` drawn uniformly, moved by a normal step of standard
+    deviation ``sigma`` per coordinate and clipped to the cube (BoTorch's
+    ``sample_around_best`` for several incumbents). Where the feasible set is a thin
+    region along active constraints (OSY, the car side impact), random candidates
+    rarely land in it; near the front they do.
+    """
+    if n <= 0 or front_X is None or not len(front_X):
+        return np.zeros((0, front_X.shape[1] if front_X is not None else 0))
+    pick = rng.integers(len(front_X), size=n)
+    return np.clip(front_X[pick] + sigma * rng.standard_normal((n, front_X.shape[1])),
+                   0.0, 1.0)
+
+
+def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, polished=True,
+             local=None):
     """GA (pymoo) on the unit cube, seeded by the best random candidates.
 
     Parameters
@@ -241,6 +258,8 @@ def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, poli
     dim, n_candidates, pop_size, generations : int
     polished : bool
         Refine the GA's best with :func:`polish`.
+    local : ndarray (k, dim) or None
+        Further candidates (:func:`around_front`), scored with the random ones.
 
     Returns
     -------
@@ -251,6 +270,8 @@ def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, poli
     from pymoo.optimize import minimize
 
     cand = rng.random((n_candidates, dim))
+    if local is not None and len(local):
+        cand = np.vstack([cand, local])
     scores = value(cand)
     order = np.argsort(-np.nan_to_num(scores, nan=-np.inf))
     pop = cand[order[:pop_size]]
@@ -304,7 +325,7 @@ def polish(value, u0, step=1e-6):
 
 
 def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_obj, rng,
-                     settings):
+                     settings, front_X=None):
     """Maximize the acquisition ``q`` times, the Kriging believer between proposals.
 
     Parameters
@@ -321,7 +342,10 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
     n_obj : int
     rng : numpy.random.Generator
     settings : mapping
-        ``n_candidates``, ``ga_pop_size``, ``ga_generations``, ``polish``.
+        ``n_candidates``, ``ga_pop_size``, ``ga_generations``, ``polish``,
+        ``front_candidates``, ``front_sigma``.
+    front_X : ndarray or None
+        The designs (unit cube) of ``front_F``, for :func:`around_front`.
 
     Returns
     -------
@@ -333,6 +357,7 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
     dim = X.shape[1]
     batch, fit_time = [], 0.0
     exclude = X.copy()
+    front_X = front_X if front_F is not None else None
     for b in range(q):
         if b > 0:
             # Kriging believer: the proposed design's predicted means join the
@@ -347,9 +372,13 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
             fit_time += time.perf_counter() - t_b
             feas = np.flatnonzero(feasible(G, ok))
             front_F = F[feas[non_dominated(F[feas])]] if feas.size else None
+            front_X = X[feas[non_dominated(F[feas])]] if feas.size else None
         value = acquisition(surrogates, front_F, ref_scaled, n_obj, use_success)
+        local = around_front(rng, front_X, settings["front_candidates"],
+                             settings["front_sigma"])
         u = maximize(value, rng, exclude, dim, settings["n_candidates"],
-                     settings["ga_pop_size"], settings["ga_generations"], settings["polish"])
+                     settings["ga_pop_size"], settings["ga_generations"], settings["polish"],
+                     local)
         exclude = np.vstack([exclude, u])
         batch.append(u)
     acq_time = time.perf_counter() - t_acq - fit_time

@@ -149,6 +149,12 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Refine the GA's best design with L-BFGS-B on the acquisition")
         declare("n_candidates", default=2000, types=int, lower=1,
                 desc="Random candidates whose best seed the GA population")
+        declare("front_candidates", default=0, types=int, lower=0,
+                desc="Candidates near the evaluated front's designs, scored with the "
+                     "random ones for the GA's seed (front design + normal step of "
+                     "front_sigma per unit-cube coordinate); 0: random candidates only")
+        declare("front_sigma", default=0.05, types=float, lower=1e-6, upper=1.0,
+                desc="Standard deviation (unit cube) of the steps of front_candidates")
         declare("front_pop_size", default=100, types=int, lower=4,
                 desc="NSGA-II population for the predicted front")
         declare("front_generations", default=100, types=int, lower=1,
@@ -352,7 +358,7 @@ class MultiObjectiveBayesianDriver(Driver):
         idx = front.evaluated_front(*data[1:])
         return kriging_believer(self.surrogates, data, data[1][idx] if idx.size else None, q,
                                 use_success, self._ref_scaled, self.layout.n_obj, rng,
-                                self.options)
+                                self.options, data[0][idx] if idx.size else None)
 
     def _save_checkpoint(self, iteration, final=False):
         if not self._is_root:
