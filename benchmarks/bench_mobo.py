@@ -120,7 +120,10 @@ def best_possible(name, mu):
     """
     if num_objectives(name) != 2:
         return np.nan
-    F = true_front(name)
+    try:
+        F = true_front(name)
+    except ValueError:
+        return np.nan  # its true hypervolume is known, not its front (Branin-Currin)
     F = F[np.argsort(F[:, 0])]
     ref = np.asarray(PROBLEMS[name][1], float)
     chosen = np.zeros(len(F), bool)
