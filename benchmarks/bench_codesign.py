@@ -4,7 +4,7 @@ Runs ``uas_codesign_mdao.study.run`` (default: the paper's 39 initial designs, 1
 infills and 5 validations, i.e. 144 designs and 288 trajectory optimizations) twice in
 one process, one after the other, report and figures included:
 
-* ``before``: the behaviour before issue 14: one worker, one design per infill
+* ``before``: the earlier defaults: one worker, one design per infill
   iteration, every trajectory optimization started cold
   (``workers=1, batch_size=1, warm_start=False``);
 * ``after``: ``study.run``'s defaults (every usable core, batches of
@@ -19,7 +19,7 @@ evaluated front (model units, reference point of each run's own DoE); and the ra
 the run's wall time to one cold evaluation of the default design (aero chain and both
 trajectory optimizations, the NLPs already built) measured in the same process.
 
-Target (issue 14): ``after`` at most 2 minutes on the 2-core machine, hypervolume within
+Target: ``after`` at most 2 minutes on the 2-core machine, hypervolume within
 1 % of ``before``.
 
 Run: ``python3 benchmarks/bench_codesign.py [--initial 39] [--infill 100] [--validate 5]

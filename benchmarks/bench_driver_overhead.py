@@ -12,7 +12,7 @@ infills: 139 points at the end), one design per iteration (``batch_size=1``) and
 It prints per iteration the median and mean of fit + acquisition and of each, the
 largest, and the hypervolume over the true front's (reference point (250, 0)).
 
-Target (issue 14): at most 0.5 s per iteration with two constraints, 1 s with six.
+Target: at most 0.5 s per iteration with two constraints, 1 s with six.
 
 With ``--workers 2`` (what ``study.run`` uses on two cores) the likelihood starts are
 spread over two processes.

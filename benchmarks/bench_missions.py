@@ -8,7 +8,7 @@ efficiency, as the co-design solves them), this runs two option sets in one proc
 
 * ``after``: ``codesign.trajectory_settings(objective)``, the co-design's current
   settings, read at run time;
-* ``before``: the settings of the co-design when issue 13 was opened, frozen in
+* ``before``: the co-design's earlier settings, frozen in
   :data:`BEFORE` (the baseline of the ratios).
 
 Every measured solve is a real cold solve: the optimizers (NLPs) are built before the
@@ -29,7 +29,7 @@ optimum using no more energy, the effectiveness optimum no more time, than the o
 Totals: convergence rates, gaps, times, rule violations, and the survey's cold solve
 times (default design, median of 3) after / before.
 
-Targets (issue 13): >= 95 % of design-mission pairs converge and pass their check;
+Target: >= 95 % of design-mission pairs converge and pass their check;
 >= 95 % of solves within 1 % of the multi-start best; survey cold solves no slower
 than today (effectiveness 0.52 s, efficiency 1.28 s median on one core).
 
@@ -67,7 +67,7 @@ from uas_codesign_mdao.flight.precheck import SUITE_SURVEY, suite_missions
 
 OBJECTIVES = ("effectiveness", "efficiency")  # the co-design's order (warm-up reuses the first)
 
-#: The co-design's per-objective trajectory settings when issue 13 was opened
+#: The co-design's earlier per-objective trajectory settings
 #: (``codesign.trajectory_settings`` at commit 9ccae38), frozen as the "before" baseline.
 #: Options the solver gains later get their legacy values here (an entry per objective);
 #: a name TrajectoryOptimizer does not know stops the run with an error naming it.
@@ -96,7 +96,7 @@ END_TOLERANCE = 1e-3    # target miss, inlet, outlet [m] and end-speed mismatch 
 RULE_TOLERANCE = 1e-3   # relative slack of the sanity rules (solver tolerance, not physics)
 WITHIN = 0.01           # "within 1 % of the multi-start best"
 SURVEY_REPEATS = 3
-ISSUE_SURVEY_TIMES = {"effectiveness": 0.52, "efficiency": 1.28}  # issue 13's ceiling [s]
+ISSUE_SURVEY_TIMES = {"effectiveness": 0.52, "efficiency": 1.28}  # the earlier cold-solve times [s]
 
 
 # ---------------------------------------------------------------- settings

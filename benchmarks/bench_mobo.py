@@ -16,13 +16,16 @@ Kursawe. For every problem and seed, in one run:
   surrogate fit and acquisition (mean over the run and over its last 10 iterations);
 * "bound": the hypervolume ratio of the best ``budget`` points of the true front
   (greedy, two objectives): no method evaluating that many designs exceeds it, while
-  NSGA-II's 10x front may (BNH: 0.9972 against NSGA-II 10x's 0.9976).
+  NSGA-II's 10x front may; "given DoE" (median over the seeds): the best the infills
+  can add to the run's own feasible DoE points, which lie off the front. Where it is
+  below NSGA-II 10x, no choice of the infills reaches the target with the paper's DoE
+  size (11 d - 5).
 
 ``--option name=value`` (repeatable, value as JSON) sets a driver option, to measure a
 setting against the defaults; ``--jobs 2`` runs two driver runs at a time (one BLAS
 thread each; the timing columns then share the machine).
 
-Targets (issue 15): at the base budget, median hypervolume at least NSGA-II's with 10x
+Target: at the base budget, median hypervolume at least NSGA-II's with 10x
 the evaluations on every problem.
 
 Run: ``python3 benchmarks/bench_mobo.py [--seeds 5] [--infill 100] [--problems osy,...]
@@ -74,7 +77,10 @@ def run_driver(name, seed, infill, options):
     fit = np.array([t["fit"] for t in steps])
     acq = np.array([t["acquisition"] for t in steps])
     feasible = sum(bool(e["success"]) and bool(np.all(e["G"] <= 0)) for e in driver.evaluations)
+    doe = [e["F"] for e in driver.evaluations if e["phase"] == "doe" and e["success"]
+           and np.all(e["G"] <= 0)]
     return dict(hv=hypervolume(F, ref) / true_hypervolume(name), wall=wall,
+                bound_doe=best_possible(name, infill, np.array(doe).reshape(-1, m)),
                 fit=fit.mean(), acq=acq.mean(), fit_last=fit[-10:].mean(),
                 acq_last=acq[-10:].mean(), n=len(driver.evaluations), feasible=feasible)
 
@@ -110,13 +116,32 @@ def run_nsga2(name, seed, budget, pop_size):
     return hypervolume(front, PROBLEMS[name][1]) / true_hypervolume(name)
 
 
-def best_possible(name, mu):
-    """Hypervolume ratio of ``mu`` points of the true front chosen greedily (2 objectives).
+def _gains(P, S, ref):
+    """Hypervolume each row of P adds to the set S (two objectives, minimization).
+
+    S's attainment surface is a staircase: on ``[s1_k, s1_(k+1))`` its height is
+    ``s2_k`` (S non-dominated, sorted by f1), ``ref2`` left of its first point; a point
+    p adds the area between p's quadrant and the staircase, segment by segment.
+    """
+    S = S[np.all(S < ref, axis=1)]
+    S = S[non_dominated(S)] if len(S) else S
+    S = S[np.argsort(S[:, 0])]
+    edges = np.concatenate([[-np.inf], S[:, 0], [ref[0]]])
+    heights = np.concatenate([[ref[1]], S[:, 1]])
+    width = np.clip(edges[None, 1:] - np.maximum(P[:, :1], edges[None, :-1]), 0.0, None)
+    height = np.clip(heights[None, :] - P[:, 1:2], 0.0, None)
+    return np.sum(width * height, axis=1)
+
+
+def best_possible(name, mu, start=None):
+    """Hypervolume ratio of ``start`` plus ``mu`` points of the true front chosen
+    greedily (two objectives; NaN otherwise, or where the front is not known).
 
     An upper bound, to within the greedy choice's gap (a few 1e-5 on these fronts), for
-    any method that evaluates ``mu`` designs: the front of NSGA-II at 10x the budget
+    any method that evaluates ``mu`` designs besides those of ``start`` (e.g. a DoE's
+    objectives, whose points lie off the front): the front of NSGA-II at 10x the budget
     can lie above it. Each step adds the front point of largest hypervolume
-    contribution between its neighbours among those chosen.
+    contribution to what is chosen.
     """
     if num_objectives(name) != 2:
         return np.nan
@@ -124,21 +149,16 @@ def best_possible(name, mu):
         F = true_front(name)
     except ValueError:
         return np.nan  # its true hypervolume is known, not its front (Branin-Currin)
-    F = F[np.argsort(F[:, 0])]
     ref = np.asarray(PROBLEMS[name][1], float)
+    S = np.zeros((0, 2)) if start is None else np.asarray(start, float).reshape(-1, 2)
+    total = hypervolume(S, ref) if len(S) else 0.0
     chosen = np.zeros(len(F), bool)
-    total = 0.0
     for _ in range(min(mu, len(F))):
-        idx = np.flatnonzero(chosen)
-        pos = np.searchsorted(F[idx, 0], F[:, 0])
-        right = np.where(pos < idx.size, F[idx[np.minimum(pos, idx.size - 1)], 0]
-                         if idx.size else ref[0], ref[0])
-        left = np.where(pos > 0, F[idx[np.maximum(pos - 1, 0)], 1] if idx.size else ref[1],
-                        ref[1])
-        gain = np.where(chosen, -np.inf, (right - F[:, 0]) * (left - F[:, 1]))
+        gain = np.where(chosen, -np.inf, _gains(F, S, ref))
         k = int(np.argmax(gain))
         total += gain[k]
         chosen[k] = True
+        S = np.vstack([S, F[k]])
     return total / true_hypervolume(name)
 
 
@@ -171,7 +191,8 @@ def main():
     print(f"driver options: {options or 'defaults'}; seeds 0-{args.seeds - 1}; "
           f"infill {args.infill}")
     print(f"{'problem':<14} | {'MOBO HV/true':>22} | {'NSGA-II same':>22} | "
-          f"{'NSGA-II 10x':>22} | bound | fit s/it (last 10) | acq s/it (last 10) | run s | feas")
+          f"{'NSGA-II 10x':>22} | bound (given DoE) | fit s/it (last 10) | "
+          f"acq s/it (last 10) | run s | feas")
     with ProcessPoolExecutor(args.jobs) as pool:
         for name in names:
             dim = PROBLEMS[name][0]
@@ -186,7 +207,8 @@ def main():
             runs = [f.result() for f in futures]
             line = (f"{name:<14} | {summary([r['hv'] for r in runs]):>22} | "
                     f"{summary(same):>22} | {summary(ten):>22} | "
-                    f"{best_possible(name, budget):.4f}|"
+                    f"{best_possible(name, budget):.4f} "
+                    f"({np.median([r['bound_doe'] for r in runs]):.4f})   | "
                     f"{np.mean([r['fit'] for r in runs]):5.2f} "
                     f"({np.mean([r['fit_last'] for r in runs]):5.2f})     | "
                     f"{np.mean([r['acq'] for r in runs]):5.2f} "

@@ -1,4 +1,4 @@
-"""Benchmark: parallel evaluation and batch infill (issue 6).
+"""Benchmark: parallel evaluation and batch infill.
 
 Part 1, wall time of a fixed co-design budget (the paper's problem and mission, seed 0,
 ``--initial`` DoE designs + ``--infill`` infills in batches of ``--batch`` (4) +

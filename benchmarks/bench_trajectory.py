@@ -12,7 +12,7 @@ prints in one run:
   (57 variables), from the same Fourier guess;
 * median wall time per solve, iterations, objective, and the ratio baseline / ours.
 
-Targets (issue 3): median <= 2 s cold and <= 1 s warm on one core, >= 5x faster
+Target: median <= 2 s cold and <= 1 s warm on one core, >= 5x faster
 than the finite-difference SQP, same optimum within 0.1 %.
 
 Run: ``python3 benchmarks/bench_trajectory.py [--quick] [--no-baseline]``

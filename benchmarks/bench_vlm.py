@@ -10,7 +10,7 @@ For 8 x 20 and 16 x 60 vortices per semispan this prints, measured in one run:
 * the ratio AVL / ours (the baseline is AVL, measured in the same run);
 * the largest deviation from AVL per quantity over the paper's four named designs.
 
-Targets (issue 2): <= 10 ms at 8 x 20 and <= 0.3 s at 16 x 60 on 2 cores, at least 5x
+Target: <= 10 ms at 8 x 20 and <= 0.3 s at 16 x 60 on 2 cores, at least 5x
 faster than AVL at equal density, within the tolerances of docs/modelling.md section 2.
 
 Run: ``python3 benchmarks/bench_vlm.py [--quick]``
