@@ -4,7 +4,8 @@
   (driver-scaled), and of the success indicator once a design has failed; fitted on a
   schedule (hyperparameters every ``refit_every`` iterations, from scratch every
   ``multistart_every``, the posterior alone in between), the likelihood fits spread over
-  the evaluator's processes.
+  the evaluator's processes; with ``corr="auto"`` each response's kernel is chosen at
+  every likelihood fit by the leave-one-out likelihood.
 * :func:`acquisition`: log EHVI plus the log probabilities of feasibility and success
   (or those probabilities alone while no feasible design is known).
 * :func:`maximize`: a genetic algorithm (pymoo) seeded with the best random candidates,
@@ -24,7 +25,15 @@ from scipy.special import log_ndtr
 from .acquisition import log_ehvi, log_probability_of_feasibility
 from .layout import feasible
 from .pareto import box_decomposition, non_dominated
-from .surrogate import KrigingSurrogate, best_fit, fitted, loo_metrics, predict_all
+from .surrogate import (
+    AUTO_KERNELS,
+    KrigingSurrogate,
+    best_fit,
+    fitted,
+    loo_log_density,
+    loo_metrics,
+    predict_all,
+)
 
 
 def _serial_map(fn, tasks):
@@ -38,8 +47,13 @@ class Surrogates:
     ----------
     n_models : int
         Objective entries plus constraint rows.
-    n_start, hyper_opt, poly, corr :
+    n_start, hyper_opt, poly :
         As :class:`.surrogate.KrigingSurrogate`.
+    corr : str
+        As :class:`.surrogate.KrigingSurrogate`, or ``"auto"``: at every likelihood fit
+        each response is fitted with every kernel of
+        :data:`.surrogate.AUTO_KERNELS` and keeps the one of highest leave-one-out
+        likelihood (:func:`.surrogate.loo_log_density`; ties to the first).
     seed : int
         Model ``j`` gets ``seed + j``; the success model ``seed + n_models``.
     refit_every, multistart_every : int
@@ -48,15 +62,18 @@ class Surrogates:
     Attributes
     ----------
     models : list of KrigingSurrogate
+        The models in use (with ``corr="auto"``, each response's chosen kernel).
     success_model : KrigingSurrogate
     """
 
     def __init__(self, n_models, n_start, hyper_opt, poly, corr, seed, refit_every,
                  multistart_every):
-        self.models = [KrigingSurrogate(n_start, hyper_opt, poly, corr, seed=seed + j)
-                       for j in range(n_models)]
-        self.success_model = KrigingSurrogate(n_start, hyper_opt, poly, corr,
-                                              seed=seed + n_models)
+        self.kernels = AUTO_KERNELS if corr == "auto" else (corr,)
+        # one model per kernel, response row and the success indicator (the last)
+        self._pool = {k: [KrigingSurrogate(n_start, hyper_opt, poly, k, seed=seed + j)
+                          for j in range(n_models + 1)] for k in self.kernels}
+        first = self._pool[self.kernels[0]]
+        self.models, self.success_model = first[:-1], first[-1]
         self.refit_every = refit_every
         self.multistart_every = multistart_every
 
@@ -103,8 +120,9 @@ class Surrogates:
         models = self.models
         every = self.multistart_every
         if not believer and every and iteration > 0 and iteration % every == 0:
-            for model in models + [self.success_model]:
-                model.theta = None  # from scratch: SMT's multistart
+            for pool in self._pool.values():
+                for model in pool:
+                    model.theta = None  # from scratch: SMT's multistart
         Y = self.targets(F, G, ok)
         jobs = [(j, Y[:, j]) for j in range(Y.shape[1])]
         use_success = not np.all(ok)
@@ -115,20 +133,40 @@ class Surrogates:
         # the believer's updates run on rank 0 alone: no collective map
         spread = _serial_map if believer else evaluator.map
         processes = 1 if believer else evaluator.processes
-        # each surrogate's likelihood starts in as many parts as there are processes
-        tasks = [(j, everyone[j], y, part, parts) for j, y in train
-                 for parts in [min(processes, everyone[j].n_starts())]
+        # each surrogate's likelihood starts (per kernel) in as many parts as there are
+        # processes
+        tasks = [(k, j, self._pool[k][j], y, part, parts) for j, y in train
+                 for k in self.kernels
+                 for parts in [min(processes, self._pool[k][j].n_starts())]
                  for part in range(parts)]
         trained = spread(fitted, [(m, X, y, True, part, parts)
-                                  for _, m, y, part, parts in tasks])
-        for j, _ in train:
-            everyone[j] = best_fit([m for t, m in zip(tasks, trained) if t[0] == j])
+                                  for _, _, m, y, part, parts in tasks])
+        for j, y in train:
+            for k in self.kernels:
+                self._pool[k][j] = best_fit([m for t, m in zip(tasks, trained)
+                                             if t[:2] == (k, j)])
+            everyone[j] = self._chosen(j, y)
         refitted = {j for j, _ in train}
         for j, y in jobs:
             if j not in refitted:
                 everyone[j].fit(X, y, full=False)
         self.models, self.success_model = everyone[:-1], everyone[-1]
         return use_success
+
+    def _chosen(self, j, y):
+        """Row ``j``'s fresh fit of the kernel of best leave-one-out likelihood on ``y``.
+
+        The only fit when ``corr`` names a kernel.
+        """
+        fits = [self._pool[k][j] for k in self.kernels]
+        if len(fits) == 1:
+            return fits[0]
+        scores = [loo_log_density(m, y) for m in fits]
+        return fits[int(np.argmax(np.nan_to_num(scores, nan=-np.inf)))]
+
+    def kernels_in_use(self):
+        """The kernel of every response model (and of the success model, last)."""
+        return [m.corr for m in self.models + [self.success_model]]
 
     def predict(self, U, use_success):
         """Means and standard deviations (n, rows) at U, and the log success probability."""

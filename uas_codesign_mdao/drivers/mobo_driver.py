@@ -122,8 +122,10 @@ class MultiObjectiveBayesianDriver(Driver):
                      "None: the DoE's worst value plus 10 % of its range, per objective")
         declare("poly", default="linear", values=list(POLY),
                 desc="Kriging trend (SMT poly)")
-        declare("corr", default="matern52", values=list(CORR),
-                desc="Kriging kernel (SMT corr)")
+        declare("corr", default="matern52", values=list(CORR) + ["auto"],
+                desc="Kriging kernel (SMT corr); 'auto': per response, at every "
+                     "likelihood fit, the Matern 5/2 or 3/2 fit of higher leave-one-out "
+                     "likelihood")
         declare("failure_exceptions", default=(), types=(tuple, list), recordable=False,
                 desc="Exception classes, besides om.AnalysisError, that mark a design as "
                      "failed (the run goes on); any other exception stops the run")
@@ -365,7 +367,8 @@ class MultiObjectiveBayesianDriver(Driver):
             return
         state = {"iteration": iteration, "final": final, "evaluations": len(self.evaluations),
                  "ref_point": self.ref_point, "hv_history": self.hv_history,
-                 "timing": self.timing, "theta": self.surrogates.thetas()}
+                 "timing": self.timing, "theta": self.surrogates.thetas(),
+                 "corr": self.surrogates.kernels_in_use()}
         if final:
             state["surrogate_accuracy"] = self.surrogate_accuracy
         write_checkpoint(self._checkpoint, state)

@@ -25,6 +25,8 @@ POLY = {"constant": lambda d: 1, "linear": lambda d: d + 1,
 #: SMT kernels implemented by the fast posterior (SMT's pow_exp, with its extra
 #: exponent, and the periodic squar_sin_exp are not)
 CORR = ("matern52", "matern32", "squar_exp", "abs_exp")
+#: the kernels ``corr="auto"`` chooses from, per response, at every likelihood fit
+AUTO_KERNELS = ("matern52", "matern32")
 
 
 def distances(A, B):
@@ -409,6 +411,23 @@ def _krg_class():
 
     _KRG = _Parts
     return _KRG
+
+
+def loo_log_density(model, y):
+    """Sum over the training points of the leave-one-out log predictive density.
+
+    ``sum_i log N(y_i; m_(-i), s_(-i)^2)`` with :meth:`KrigingSurrogate.leave_one_out`
+    (hyperparameters fixed): the cross-validated likelihood that ranks kernels fitted
+    to the same data (Rasmussen & Williams 2006, section 5.4.2). ``y``: the values the
+    model was fitted to.
+    """
+    from scipy.stats import norm
+
+    y = np.asarray(y, dtype=float).ravel()
+    mean, sd = model.leave_one_out()
+    # an interpolated duplicate has zero left-out variance: floor it, relative to y
+    sd = np.maximum(sd, 1e-9 * max(float(np.std(y)), 1e-300))
+    return float(np.sum(norm.logpdf(y, mean, sd)))
 
 
 def loo_metrics(y, mean, sd, scale=1.0):
