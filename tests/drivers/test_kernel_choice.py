@@ -86,3 +86,13 @@ def test_a_driver_run_with_auto_records_each_responses_kernel(tmp_path):
     assert set(checkpoint["corr"]) <= set(AUTO_KERNELS)
     header = json.loads((tmp_path / "ledger.jsonl").read_text().splitlines()[0])
     assert "auto" in json.dumps(header)  # a ledger of matern52 runs is not resumed
+
+
+def test_too_few_points_to_leave_one_out_keep_the_first_kernel():
+    # a linear trend in one dimension has two coefficients: three points fit it, but
+    # leaving one out would leave the trend exactly determined
+    X = np.array([[0.1], [0.5], [0.9]])
+    F = np.column_stack([np.sin(3.0 * X[:, 0]), np.cos(3.0 * X[:, 0])])
+    with pytest.raises(ValueError, match="leave-one-out needs more than 3 points"):
+        _fitted("matern32", X, F).models[0].leave_one_out()
+    assert _fitted("auto", X, F).kernels_in_use() == ["matern52"] * 3

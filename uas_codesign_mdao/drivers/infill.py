@@ -161,7 +161,10 @@ class Surrogates:
         fits = [self._pool[k][j] for k in self.kernels]
         if len(fits) == 1:
             return fits[0]
-        scores = [loo_log_density(m, y) for m in fits]
+        try:
+            scores = [loo_log_density(m, y) for m in fits]
+        except ValueError:  # too few points to leave one out for the trend: the first
+            return fits[0]
         return fits[int(np.argmax(np.nan_to_num(scores, nan=-np.inf)))]
 
     def kernels_in_use(self):
@@ -270,9 +273,10 @@ def around_front(rng, front_X, n, sigma):
 
     Each is a design of ``front_X`` drawn uniformly, moved by a normal step of standard
     deviation ``sigma`` per coordinate and clipped to the cube (BoTorch's
-    ``sample_around_best`` for several incumbents). Where the feasible set is a thin
-    region along active constraints (OSY, the car side impact), random candidates
-    rarely land in it; near the front they do.
+    ``sample_around_best`` for several incumbents). An acquisition peak in a thin
+    feasible sliver next to the front is rarely hit by random candidates, and often by
+    these (tested); on the benchmark problems it did not pay across the board (Kursawe
+    gained, OSY lost: the driver's ``front_candidates`` option is off by default).
     """
     if n <= 0 or front_X is None or not len(front_X):
         return np.zeros((0, front_X.shape[1] if front_X is not None else 0))
