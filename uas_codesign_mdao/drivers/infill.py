@@ -399,7 +399,6 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
     dim = X.shape[1]
     batch, fit_time = [], 0.0
     exclude = X.copy()
-    front_X = front_X if front_F is not None else None
     for b in range(q):
         if b > 0:
             # Kriging believer: the proposed design's predicted means join the
@@ -413,8 +412,9 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
             surrogates.fit(X, F, G, ok, iteration=None)
             fit_time += time.perf_counter() - t_b
             feas = np.flatnonzero(feasible(G, ok))
-            front_F = F[feas[non_dominated(F[feas])]] if feas.size else None
-            front_X = X[feas[non_dominated(F[feas])]] if feas.size else None
+            on_front = feas[non_dominated(F[feas])] if feas.size else None
+            front_F = F[on_front] if feas.size else None
+            front_X = X[on_front] if feas.size else None
         value = acquisition(surrogates, front_F, ref_scaled, n_obj, use_success)
         local = around_front(rng, front_X, settings["front_candidates"],
                              settings["front_sigma"])
