@@ -14,12 +14,12 @@ Kursawe. For every problem and seed, in one run:
   the seeds; the true front: closed form, or the stored reference front, see
   ``benchmarks/reference_fronts.py``), and the driver's seconds per iteration split into
   surrogate fit and acquisition (mean over the run and over its last 10 iterations);
-* "bound": the hypervolume ratio of the best ``budget`` points of the true front
-  (greedy, two objectives): no method evaluating that many designs exceeds it, while
-  NSGA-II's 10x front may; "given DoE" (median over the seeds): the best the infills
-  can add to the run's own feasible DoE points, which lie off the front. Where it is
-  below NSGA-II 10x, no choice of the infills reaches the target with the paper's DoE
-  size (11 d - 5).
+* "bound" (two objectives): the hypervolume ratio of the best ``budget`` points of the
+  true front (exact subset selection): no method evaluating that many designs exceeds
+  it, while NSGA-II's 10x front may; "given DoE" (median over the seeds): the best the
+  infills can add to the run's own feasible DoE points, which lie off the front. Where
+  it is below NSGA-II 10x, no choice of the infills reaches the target with the
+  paper's DoE size (11 d - 5).
 
 ``--option name=value`` (repeatable, value as JSON) sets a driver option, to measure a
 setting against the defaults; ``--jobs 2`` runs two driver runs at a time (one BLAS
@@ -45,6 +45,7 @@ from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.pareto import hypervolume, non_dominated
 from uas_codesign_mdao.drivers.problems import (
     PROBLEMS,
+    best_front_hypervolume,
     bounds,
     build_problem,
     constraint_upper,
@@ -52,7 +53,6 @@ from uas_codesign_mdao.drivers.problems import (
     evaluate,
     num_constraints,
     num_objectives,
-    true_front,
     true_hypervolume,
 )
 
@@ -80,7 +80,7 @@ def run_driver(name, seed, infill, options):
     doe = [e["F"] for e in driver.evaluations if e["phase"] == "doe" and e["success"]
            and np.all(e["G"] <= 0)]
     return dict(hv=hypervolume(F, ref) / true_hypervolume(name), wall=wall,
-                bound_doe=best_possible(name, infill, np.array(doe).reshape(-1, m)),
+                bound_doe=best_front_hypervolume(name, infill, np.array(doe).reshape(-1, m)),
                 fit=fit.mean(), acq=acq.mean(), fit_last=fit[-10:].mean(),
                 acq_last=acq[-10:].mean(), n=len(driver.evaluations), feasible=feasible)
 
@@ -114,52 +114,6 @@ def run_nsga2(name, seed, budget, pop_size):
     F = F[np.all(np.isfinite(F), axis=1)]
     front = F[non_dominated(F)] if len(F) else F
     return hypervolume(front, PROBLEMS[name][1]) / true_hypervolume(name)
-
-
-def _gains(P, S, ref):
-    """Hypervolume each row of P adds to the set S (two objectives, minimization).
-
-    S's attainment surface is a staircase: on ``[s1_k, s1_(k+1))`` its height is
-    ``s2_k`` (S non-dominated, sorted by f1), ``ref2`` left of its first point; a point
-    p adds the area between p's quadrant and the staircase, segment by segment.
-    """
-    S = S[np.all(S < ref, axis=1)]
-    S = S[non_dominated(S)] if len(S) else S
-    S = S[np.argsort(S[:, 0])]
-    edges = np.concatenate([[-np.inf], S[:, 0], [ref[0]]])
-    heights = np.concatenate([[ref[1]], S[:, 1]])
-    width = np.clip(edges[None, 1:] - np.maximum(P[:, :1], edges[None, :-1]), 0.0, None)
-    height = np.clip(heights[None, :] - P[:, 1:2], 0.0, None)
-    return np.sum(width * height, axis=1)
-
-
-def best_possible(name, mu, start=None):
-    """Hypervolume ratio of ``start`` plus ``mu`` points of the true front chosen
-    greedily (two objectives; NaN otherwise, or where the front is not known).
-
-    An upper bound, to within the greedy choice's gap (a few 1e-5 on these fronts), for
-    any method that evaluates ``mu`` designs besides those of ``start`` (e.g. a DoE's
-    objectives, whose points lie off the front): the front of NSGA-II at 10x the budget
-    can lie above it. Each step adds the front point of largest hypervolume
-    contribution to what is chosen.
-    """
-    if num_objectives(name) != 2:
-        return np.nan
-    try:
-        F = true_front(name)
-    except ValueError:
-        return np.nan  # its true hypervolume is known, not its front (Branin-Currin)
-    ref = np.asarray(PROBLEMS[name][1], float)
-    S = np.zeros((0, 2)) if start is None else np.asarray(start, float).reshape(-1, 2)
-    total = hypervolume(S, ref) if len(S) else 0.0
-    chosen = np.zeros(len(F), bool)
-    for _ in range(min(mu, len(F))):
-        gain = np.where(chosen, -np.inf, _gains(F, S, ref))
-        k = int(np.argmax(gain))
-        total += gain[k]
-        chosen[k] = True
-        S = np.vstack([S, F[k]])
-    return total / true_hypervolume(name)
 
 
 def summary(values):
@@ -207,7 +161,7 @@ def main():
             runs = [f.result() for f in futures]
             line = (f"{name:<14} | {summary([r['hv'] for r in runs]):>22} | "
                     f"{summary(same):>22} | {summary(ten):>22} | "
-                    f"{best_possible(name, budget):.4f} "
+                    f"{best_front_hypervolume(name, budget):.4f} "
                     f"({np.median([r['bound_doe'] for r in runs]):.4f})   | "
                     f"{np.mean([r['fit'] for r in runs]):5.2f} "
                     f"({np.mean([r['fit_last'] for r in runs]):5.2f})     | "

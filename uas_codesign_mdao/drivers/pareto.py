@@ -84,3 +84,86 @@ def box_decomposition(front, ref_point):
     lower = np.column_stack([lo, np.full(lo.shape[0], -np.inf)])[keep]
     upper = np.column_stack([hi, top])[keep]
     return lower, upper
+
+
+def best_subset_hypervolume(P, k, ref_point, start=None, return_chosen=False):
+    """Largest hypervolume of ``start`` plus at most ``k`` rows of ``P`` (two objectives).
+
+    Exact hypervolume subset selection by dynamic programming, O(k n^2) time and
+    O(n^2) memory for n candidate points: sorted by the first objective, a chosen point
+    i adds, up to the next chosen point l, the area between its second objective and
+    what ``start`` already dominates there, so the total is a sum over consecutive
+    chosen pairs.
+
+    Parameters
+    ----------
+    P : ndarray (n, 2)
+        Candidate points (minimization).
+    k : int
+        Largest number of points to choose.
+    ref_point : ndarray (2,)
+    start : ndarray (s, 2), optional
+        Points that are in the set anyway (their hypervolume is included).
+    return_chosen : bool
+        Also return the chosen rows' indices into ``P``.
+
+    Returns
+    -------
+    float
+        ``max over C, |C| <= k, of hypervolume(start + C)``.
+    chosen : ndarray of int
+        Only with ``return_chosen``: the rows of ``P`` in C (sorted).
+    """
+    ref = np.asarray(ref_point, dtype=float)
+    P = np.atleast_2d(np.asarray(P, dtype=float))
+    if ref.size != 2 or P.shape[1] != 2:
+        raise ValueError("best_subset_hypervolume: two objectives only "
+                         f"(got points of {P.shape[1]}, reference of {ref.size})")
+    S = np.zeros((0, 2)) if start is None else np.asarray(start, float).reshape(-1, 2)
+    base = hypervolume(S, ref) if len(S) else 0.0
+    rows = np.flatnonzero(np.all(P < ref, axis=1))
+    if k < 1 or not rows.size:
+        return (base, np.zeros(0, int)) if return_chosen else base
+    rows = rows[non_dominated(P[rows])]
+    rows = rows[np.argsort(P[rows, 0])]
+    x, y = P[rows, 0], P[rows, 1]
+    # what start dominates: height min(ref2, lowest f2 of start left of x), piecewise
+    # constant on [edges_j, edges_j+1)
+    S = S[np.all(S < ref, axis=1)]
+    S = S[non_dominated(S)] if len(S) else S
+    S = S[np.argsort(S[:, 0])]
+    edges = np.concatenate([[-np.inf], S[:, 0], [np.inf]])
+    heights = np.concatenate([[ref[1]], S[:, 1]])
+    upper = np.append(x, ref[0])            # the next chosen point's f1, or ref1 (last)
+    # gain[i, l]: area point i adds on [x_i, upper_l) above y_i (l > i; else unused)
+    gain = np.zeros((x.size, upper.size))
+    for lo_e, hi_e, h in zip(edges[:-1], edges[1:], heights):
+        depth = np.clip(h - y, 0.0, None)
+        if not np.any(depth):
+            continue
+        width = np.clip(np.minimum(upper[None, :], hi_e) - np.maximum(x, lo_e)[:, None],
+                        0.0, None)
+        gain += width * depth[:, None]
+    best = gain[:, -1].copy()               # one point: i alone up to ref1
+    chain = gain[:, :-1]
+    chain[np.tril_indices(x.size)] = -np.inf  # only a later point can follow i
+    follow = []                             # per added point: i's successor, -1 = none
+    for _ in range(min(k, x.size) - 1):
+        # i followed by the best arrangement (of one fewer point) starting at l > i
+        total = chain + best[None, :]
+        nxt = np.argmax(total, axis=1)
+        longer = total[np.arange(x.size), nxt]
+        if not np.any(longer > best):
+            break                           # more points add nothing
+        follow.append(np.where(longer > best, nxt, -1))
+        best = np.maximum(best, longer)
+    i = int(np.argmax(best))
+    value = base + float(best[i])
+    if not return_chosen:
+        return value
+    chosen = [i]
+    for nxt in reversed(follow):
+        if nxt[i] >= 0:
+            i = int(nxt[i])
+            chosen.append(i)
+    return value, np.sort(rows[chosen])

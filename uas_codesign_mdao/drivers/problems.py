@@ -232,6 +232,47 @@ def true_hypervolume(name):
     return hypervolume(true_front(name, 20001), ref)
 
 
+def best_front_hypervolume(name, mu, start=None, max_points=2000):
+    """Hypervolume ratio of ``start`` plus the best ``mu`` points of the true front.
+
+    Two objectives (NaN for more, or where the front is not known). What ``mu``
+    evaluated designs can add to ``start`` (e.g. a run's feasible DoE objectives) at
+    best: every feasible objective vector is weakly dominated by a front
+    point, so no ``mu`` designs beat the best ``mu`` front points, chosen exactly
+    (:func:`~uas_codesign_mdao.drivers.pareto.best_subset_hypervolume`) among
+    ``max_points`` evenly spread over the sorted front sample. The sample's spacing
+    costs little: the optimum is stationary in the points' positions along the front
+    (BNH, 117 points: 0.99733 from 2000 points and from all 5001).
+
+    Parameters
+    ----------
+    name : str
+    mu : int
+        Number of designs.
+    start : ndarray (s, 2), optional
+        Objectives that are in the set anyway.
+    max_points : int
+        Front points to choose from (the selection is O(mu n^2)).
+
+    Returns
+    -------
+    float
+        The hypervolume divided by :func:`true_hypervolume`.
+    """
+    from .pareto import best_subset_hypervolume, non_dominated
+
+    if num_objectives(name) != 2:
+        return np.nan
+    try:
+        F = true_front(name)
+    except ValueError:
+        return np.nan  # its true hypervolume is known, not its front (Branin-Currin)
+    F = F[non_dominated(F)]
+    F = F[np.argsort(F[:, 0])]
+    F = F[np.unique(np.linspace(0, len(F) - 1, min(len(F), max_points)).round().astype(int))]
+    return best_subset_hypervolume(F, mu, PROBLEMS[name][1], start) / true_hypervolume(name)
+
+
 def build_problem(name, driver=None, fail_region=None, setup=True):
     """An OpenMDAO problem for ``name``: design variable ``x``, objectives ``f1``, ``f2``...
 
