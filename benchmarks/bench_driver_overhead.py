@@ -2,7 +2,8 @@
 
 On problems with known fronts, at the co-design's budget (39 initial designs, 100
 infills: 139 points at the end), one design per iteration (``batch_size=1``) and two
-(``batch_size=2``, the co-design's default), in one process:
+(``batch_size=2``, the co-design's default), in one process, with the co-design's
+kernel and acquisition seeding (``codesign.PAPER_DRIVER_OPTIONS``):
 
 * SRN (Srinivas & Deb, 2 variables, 2 constraints);
 * SRN with four more constraints, inactive on the whole domain (``x1 <= 25``, ``x2 <=
@@ -28,6 +29,7 @@ import time
 import numpy as np
 import openmdao.api as om
 
+from uas_codesign_mdao.codesign import PAPER_DRIVER_OPTIONS
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.problems import PROBLEMS, build_problem, true_hypervolume
 
@@ -37,7 +39,10 @@ def run(extra, batch, workers, args, ledger):
                                           batch_size=batch, seed=0, n_validate=0,
                                           workers=workers,
                                           ref_point=list(PROBLEMS["srn"][1]),
-                                          ledger_file=ledger)
+                                          ledger_file=ledger,
+                                          # the co-design's kernel and seeding: this
+                                          # is its driver's overhead
+                                          **PAPER_DRIVER_OPTIONS)
     if extra:
         prob, _ = build_problem("srn", driver=driver, setup=False)
         prob.model.add_subsystem("more", om.ExecComp(

@@ -16,7 +16,8 @@ give this workload at that moment).
 
 Part 2, hypervolume per evaluation for batch sizes q = 1, 2, 4 at equal evaluations
 (11 d - 5 + ``--hv-infill``) on ZDT1, Branin-Currin and DTLZ2, ``--seeds`` seeds: the
-median ratio to the true front's hypervolume, and q's loss against q = 1.
+median ratio to the true front's hypervolume, and q's loss against q = 1, with the
+co-design's kernel and acquisition seeding (``codesign.PAPER_DRIVER_OPTIONS``).
 
 Targets: speed-up >= 1.7x with 2 workers on 2 cores; q = 2 and 4 lose at most 2 %
 hypervolume at equal evaluations.
@@ -207,15 +208,18 @@ def part_codesign(args):
 
 
 def hv_run(name, q, seed, infill):
+    from uas_codesign_mdao.codesign import PAPER_DRIVER_OPTIONS
     from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
     from uas_codesign_mdao.drivers.pareto import hypervolume
     from uas_codesign_mdao.drivers.problems import build_problem
 
     dim, ref, _ = PROBLEMS[name]
     with tempfile.TemporaryDirectory() as tmp:
+        # the co-design's kernel and seeding: this measures its batches' cost
         driver = MultiObjectiveBayesianDriver(max_infill=infill, batch_size=q, seed=seed,
                                               ref_point=ref, n_validate=0,
-                                              ledger_file=f"{tmp}/l.jsonl")
+                                              ledger_file=f"{tmp}/l.jsonl",
+                                              **PAPER_DRIVER_OPTIONS)
         prob, _ = build_problem(name, driver)
         prob.run_driver()
     F = np.column_stack([driver.pareto["F"][k] for k in driver.pareto["F"]])

@@ -32,6 +32,9 @@ RECORDED = ["kL", "kD", "k_l", "k_m", "k_n", "Cm_alpha", "Cn_beta", "static_marg
             "CDi", "trajectories.*"]
 #: not recorded: the trajectory solutions carried between designs (the ledger has them)
 NOT_RECORDED = ["*.optimum", "*.initial_guess"]
+#: the paper's surrogate kernel and acquisition seeding, which the co-design keeps
+#: (the driver's defaults differ: docs/departures.md, section 19)
+PAPER_DRIVER_OPTIONS = {"corr": "matern52", "front_candidates": 0}
 #: warm starts across designs (driver option warm_start): each trajectory component's
 #: optimum starts the same component's solve of the designs proposed later
 WARM_START = {f"trajectories.{objective}.initial_guess": f"trajectories.{objective}.optimum"
@@ -152,8 +155,10 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     calibration : None or 'paper'
     driver_options : dict, optional
         MultiObjectiveBayesianDriver options (``n_initial``, ``max_infill``, ``seed``,
-        ``ledger_file``, ...). Its ``ledger_metadata`` gets :func:`ledger_metadata`
-        (the mission and model settings a resume must match) added.
+        ``ledger_file``, ...), over ``PAPER_DRIVER_OPTIONS`` (the paper's kernel and
+        acquisition seeding, where the driver's own defaults differ). Its
+        ``ledger_metadata`` gets :func:`ledger_metadata` (the mission and model
+        settings a resume must match) added.
     recorder : None, str or CaseRecorder
         A SqliteRecorder file name (or a recorder) attached to the driver; it records
         the design variables, objectives, constraints and the scalars in ``RECORDED``.
@@ -178,7 +183,7 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     prob.model.add_objective("J_energy", units="N*s")
     prob.model.add_objective("J_time", units="s")
     _stability(prob.model)
-    options = dict(driver_options or {})
+    options = {**PAPER_DRIVER_OPTIONS, **(driver_options or {})}
     options["ledger_metadata"] = {
         **ledger_metadata(mission, coefficient_model, calibration, trajectory_options, lattice),
         **(options.get("ledger_metadata") or {})}

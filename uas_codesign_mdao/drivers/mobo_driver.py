@@ -122,10 +122,10 @@ class MultiObjectiveBayesianDriver(Driver):
                      "None: the DoE's worst value plus 10 % of its range, per objective")
         declare("poly", default="linear", values=list(POLY),
                 desc="Kriging trend (SMT poly)")
-        declare("corr", default="matern52", values=list(CORR) + ["auto"],
+        declare("corr", default="auto", values=list(CORR) + ["auto"],
                 desc="Kriging kernel (SMT corr); 'auto': per response, at every "
                      "likelihood fit, the Matern 5/2 or 3/2 fit of higher leave-one-out "
-                     "likelihood")
+                     "likelihood (the paper's: 'matern52')")
         declare("failure_exceptions", default=(), types=(tuple, list), recordable=False,
                 desc="Exception classes, besides om.AnalysisError, that mark a design as "
                      "failed (the run goes on); any other exception stops the run")
@@ -151,10 +151,11 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Refine the GA's best design with L-BFGS-B on the acquisition")
         declare("n_candidates", default=2000, types=int, lower=1,
                 desc="Random candidates whose best seed the GA population")
-        declare("front_candidates", default=0, types=int, lower=0,
+        declare("front_candidates", default=500, types=int, lower=0,
                 desc="Candidates near the evaluated front's designs, scored with the "
                      "random ones for the GA's seed (front design + normal step of "
-                     "front_sigma per unit-cube coordinate); 0: random candidates only")
+                     "front_sigma per unit-cube coordinate); 0: random candidates only "
+                     "(the paper's)")
         declare("front_sigma", default=0.05, types=float, lower=1e-6, upper=1.0,
                 desc="Standard deviation (unit cube) of the steps of front_candidates")
         declare("front_pop_size", default=100, types=int, lower=4,
