@@ -10,6 +10,7 @@ import pytest
 from tests.conftest import available
 from uas_codesign_mdao.cli import main
 from uas_codesign_mdao.codesign import (
+    PAPER_DRIVER_OPTIONS,
     build_codesign_problem,
     build_sequential_problem,
     design_of,
@@ -50,6 +51,17 @@ def test_small_codesign_run_records_every_case(tmp_path):
     assert driver.pareto["index"].size >= 1
     for i in driver.pareto["index"]:
         assert np.all(driver.evaluations[i]["G"] <= 0)
+    # the paper's surrogate kernel and acquisition seeding, not the driver's defaults
+    assert driver.options["corr"] == "matern52" and driver.options["front_candidates"] == 0
+    assert set(driver.surrogates.kernels_in_use()) == {"matern52"}
+
+
+def test_driver_options_override_the_paper_settings(tmp_path):
+    prob = build_codesign_problem(driver_options=dict(
+        corr="auto", front_candidates=100, ledger_file=str(tmp_path / "l.jsonl")))
+    assert prob.driver.options["corr"] == "auto"
+    assert prob.driver.options["front_candidates"] == 100
+    assert PAPER_DRIVER_OPTIONS == {"corr": "matern52", "front_candidates": 0}
 
 
 def test_sequential_baseline_returns_a_stable_design():
