@@ -125,7 +125,7 @@ class MultiObjectiveBayesianDriver(Driver):
         declare("corr", default="auto", values=list(CORR) + ["auto"],
                 desc="Kriging kernel (SMT corr); 'auto': per response, at every "
                      "likelihood fit, the Matern 5/2 or 3/2 fit of higher leave-one-out "
-                     "likelihood (the paper's: 'matern52')")
+                     "likelihood (the co-design's: 'matern52')")
         declare("failure_exceptions", default=(), types=(tuple, list), recordable=False,
                 desc="Exception classes, besides om.AnalysisError, that mark a design as "
                      "failed (the run goes on); any other exception stops the run")
@@ -155,7 +155,7 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Candidates near the evaluated front's designs, scored with the "
                      "random ones for the GA's seed (front design + normal step of "
                      "front_sigma per unit-cube coordinate); 0: random candidates only "
-                     "(the paper's)")
+                     "(the co-design's)")
         declare("front_sigma", default=0.05, types=float, lower=1e-6, upper=1.0,
                 desc="Standard deviation (unit cube) of the steps of front_candidates")
         declare("front_pop_size", default=100, types=int, lower=4,
