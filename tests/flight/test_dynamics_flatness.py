@@ -12,8 +12,10 @@ from uas_codesign_mdao.flight import (
 )
 from uas_codesign_mdao.flight.flatness import FLAT_OUTPUTS, evaluate
 
-K = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
-KV = [K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n")]
+# a zero-lift angle of +0.88 deg (the default design's washout) exercises the lift
+# about the zero-lift line everywhere below
+K = dict(kL=0.5178, kD=0.00191, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.0154)
+KV = [K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0")]
 
 
 def test_numpy_and_casadi_models_agree():
@@ -42,12 +44,41 @@ def test_level_trim_is_an_equilibrium():
     dx = state_derivative(x, u, K)
     np.testing.assert_allclose(dx[6:], 0.0, atol=1e-10)
     assert out["phi"][0] == pytest.approx(0.0, abs=1e-14)
-    # vertical balance by hand: lift and the thrust's and drag's vertical parts
+    # vertical balance by hand: the normal force about the zero-lift line, and the
+    # thrust's and drag's vertical parts
     a = out["alpha"][0]
-    up = (K["kL"] * V ** 2 * np.sin(a) * np.cos(a) + out["thrust"][0] * np.sin(a)
+    normal = K["kL"] * V ** 2 * (np.sin(a) - np.cos(a) * np.tan(K["alpha_0"]))
+    up = (normal * np.cos(a) + out["thrust"][0] * np.sin(a)
           - K["kD"] * V ** 2 * np.cos(a) * np.sin(a))
     assert 0 < a < np.radians(15)
     assert up == pytest.approx(veh.mass * veh.g, rel=1e-12)
+    # level trim in closed form: kL V^2 (tan(alpha) - tan(alpha_0)) = m g
+    assert np.tan(a) == pytest.approx(np.tan(K["alpha_0"]) + veh.mass * veh.g
+                                      / (K["kL"] * V ** 2), rel=1e-12)
+
+
+def test_no_lift_at_the_zero_lift_angle():
+    # at alpha = alpha_0 the wing carries nothing: the body-z force vanishes
+    V, a0 = 20.0, K["alpha_0"]
+    x = np.zeros(12)
+    x[5] = -a0  # pitch nose up by alpha_0 along a level velocity: alpha = alpha_0
+    x[6] = V
+    dx = state_derivative(x, [0.0, 0.0, 0.0], K)
+    from uas_codesign_mdao.flight.dynamics import rotation
+    R = np.array(rotation(*x[3:6]))
+    fb = R.T @ (Vehicle().mass * (dx[6:9] + [0.0, 0.0, Vehicle().g]))
+    assert fb[2] == pytest.approx(0.0, abs=1e-12)
+    assert fb[0] == pytest.approx(-K["kD"] * V * V * np.cos(a0), rel=1e-12)
+
+
+def test_five_coefficients_mean_the_papers_eq_6a():
+    from uas_codesign_mdao.flight import coefficient_vector
+
+    five = {n: K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n")}
+    np.testing.assert_array_equal(coefficient_vector(five), KV[:5] + [0.0])
+    np.testing.assert_array_equal(coefficient_vector(KV[:5]), KV[:5] + [0.0])
+    with pytest.raises(ValueError, match=r"alpha_0 .* must lie in \[-20, 20\] deg; got 30"):
+        coefficient_vector(dict(K, alpha_0=np.radians(30.0)))
 
 
 def test_flat_map_inverts_the_force_equations_at_random_states():

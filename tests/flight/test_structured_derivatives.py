@@ -8,7 +8,8 @@ from uas_codesign_mdao.flight import flatness
 from uas_codesign_mdao.flight.mission import load_mission
 from uas_codesign_mdao.flight.trajectory import TrajectoryOptimizer
 
-AERO = np.array([0.5178, 0.02527, 0.1257, 0.0855, 0.00613])
+# with a zero-lift angle, so that its terms of the flat map are differentiated too
+AERO = np.array([0.5178, 0.02527, 0.1257, 0.0855, 0.00613, 0.0154])
 
 
 def _rugged_mission():

@@ -8,6 +8,7 @@ flight time only, so the derivatives are assembled from one compiled grid-point 
 import casadi as ca
 import numpy as np
 
+from .dynamics import NUM_COEFFICIENTS
 from .flatness import INDEX, JET_SIZE, compiled, flat_map
 
 
@@ -23,7 +24,7 @@ class _StructuredDerivatives:
         """
         source = np.array(self._row_source, dtype=float).reshape(-1, 3)
         used = sorted({int(r) for r in source[:, 0] if r >= 0})
-        y, Tf, k = ca.SX.sym("y", JET_SIZE), ca.SX.sym("Tf"), ca.SX.sym("k", 5)
+        y, Tf, k = ca.SX.sym("y", JET_SIZE), ca.SX.sym("Tf"), ca.SX.sym("k", NUM_COEFFICIENTS)
         s = self.basis.tau_end / Tf
         out = flat_map(self.vehicle)(y, s, k)
         iT, iY = self._n_c, self._n_c + 1 + self._nt
@@ -73,7 +74,8 @@ class _StructuredDerivatives:
 
         x, p = ca.MX.sym("x", nz), ca.MX.sym("p", params.numel())
         lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
-        D, J0, gscale = p[5:5 + nz], p[5 + nz], p[6 + nz:]
+        nk = NUM_COEFFICIENTS  # the parameters: k, then D, J0, gscale
+        D, J0, gscale = p[nk:nk + nz], p[nk + nz], p[nk + 1 + nz:]
         z = D * x
         jets = ca.reshape(z[G["iY"]:], JET_SIZE, N)
         Dl = lambda idx: D[np.asarray(idx, dtype=int).tolist()]  # noqa: E731
@@ -107,7 +109,7 @@ class _StructuredDerivatives:
         pick = ca.DM(ca.Sparsity.triplet(len(e_src), ne_j * N, list(range(len(e_src))),
                                          e_src.tolist()), 1.0)
         weight = source[:, 2]  # 1 / the row's scale
-        Jb = ca.vec(jac_block.map(N)(jets, z[G["iT"]], p[:5]))
+        Jb = ca.vec(jac_block.map(N)(jets, z[G["iT"]], p[:nk]))
         values = ca.mtimes(ca.mtimes(gather, pick), Jb) * weight[sr] / gscale[sr.tolist()] \
             * Dl(sc)
         g_fun = ca.Function("g", [zhat, params], [g_scaled])
@@ -129,7 +131,7 @@ class _StructuredDerivatives:
         mu_index = [slot[int(source[r, 0])] + n_mu * int(source[r, 1]) for r in out_rows]
         gather_mu = ca.DM(ca.Sparsity.triplet(n_mu * N, ng, mu_index, out_rows.tolist()),
                           source[out_rows, 2])
-        Hb = hess_block.map(N)(jets, z[G["iT"]], p[:5],
+        Hb = hess_block.map(N)(jets, z[G["iT"]], p[:nk],
                                ca.reshape(ca.mtimes(gather_mu, lam_g / gscale), n_mu, N),
                                lam_f / J0 * ca.DM(trap).T)
         values = ca.mtimes(gather, ca.vec(Hb)) * Dl(sr) * Dl(sc)

@@ -7,8 +7,11 @@ Pure numpy/CasADi/SciPy. Conventions (``docs/modelling.md``):
   body to world (theta > 0 is nose down);
 * state ``x = [p (3), psi, phi, theta, v (world, 3), omega_b (3)]``, input
   ``u = [omega (rotor speed), delta1, delta2]``, thrust ``T = kT omega^2``;
-* ``m p'' = R f_b - m g e_z`` with ``f_b = (T - kD V v_bx) e_x - kL V v_bz e_z``
-  (the lift sign that makes it lift; the paper prints +kL);
+* ``m p'' = R f_b - m g e_z`` with
+  ``f_b = (T - kD V v_bx) e_x - kL V (v_bz + tan(alpha_0) v_bx) e_z``: the normal force
+  taken about the zero-lift line, so that the wing lifts ``kL V^2 sin(alpha - alpha_0) /
+  cos(alpha_0)`` (the lift sign that makes it lift; the paper prints +kL and has no
+  zero-lift angle, ``alpha_0 = 0``);
 * ``tau_b = V v_bx [k_l (d1 - d2), k_m (d1 + d2), k_n (d1 - d2)] + [0, 0, r_z]``, with
   ``r_z`` the virtual yaw torque of ``yaw_model='augmented'`` (zero otherwise);
 * ``I omega_b' = tau_b - omega_b x I omega_b``.
@@ -20,7 +23,13 @@ import casadi as ca
 import numpy as np
 from scipy.integrate import solve_ivp
 
-COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n")
+#: The flat-model coefficients, in the order of the coefficient vector ``k``: kL, kD
+#: [kg/m], k_l, k_m, k_n [kg] (paper eq. 6) and the zero-lift angle of attack alpha_0
+#: [rad] (0 in the paper's eq. 6a: no lift at zero body angle of attack).
+COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0")
+NUM_COEFFICIENTS = len(COEFFICIENT_NAMES)
+#: |alpha_0| accepted [rad]: beyond it the wing is no longer a wing at cruise
+ALPHA_0_MAX = np.radians(20.0)
 STATE_NAMES = ("x", "y", "z", "psi", "phi", "theta", "vx", "vy", "vz", "wx", "wy", "wz")
 
 
@@ -125,21 +134,33 @@ class Vehicle:
 
 
 def coefficient_vector(coefficients):
-    """(kL, kD, k_l, k_m, k_n) from a mapping or a sequence, validated."""
+    """(kL, kD, k_l, k_m, k_n, alpha_0) from a mapping or a sequence, validated.
+
+    ``alpha_0`` [rad] may be left out (a mapping without it, or a sequence of the five
+    coefficients of eq. 6): it is then 0, the paper's eq. 6a.
+    """
     if isinstance(coefficients, dict):
-        missing = [n for n in COEFFICIENT_NAMES if n not in coefficients]
+        missing = [n for n in COEFFICIENT_NAMES[:5] if n not in coefficients]
         if missing:
-            raise ValueError(f"coefficients are missing {missing}; need {COEFFICIENT_NAMES}")
-        vec = np.array([float(np.real(coefficients[n])) for n in COEFFICIENT_NAMES])
+            raise ValueError(f"coefficients are missing {missing}; need {COEFFICIENT_NAMES} "
+                             "(alpha_0 [rad] may be left out: 0)")
+        vec = np.array([float(np.real(coefficients.get(n, 0.0))) for n in COEFFICIENT_NAMES])
     else:
         vec = np.asarray(coefficients, dtype=float).ravel()
-        if vec.size != 5:
-            raise ValueError(f"coefficients need 5 values {COEFFICIENT_NAMES}; got {vec.size}")
+        if vec.size == NUM_COEFFICIENTS - 1:
+            vec = np.append(vec, 0.0)
+        if vec.size != NUM_COEFFICIENTS:
+            raise ValueError(f"coefficients need {NUM_COEFFICIENTS} values {COEFFICIENT_NAMES} "
+                             f"(or the first 5, alpha_0 = 0); got {vec.size}")
     if not np.all(np.isfinite(vec)):
         raise ValueError(f"coefficients must be finite; got {dict(zip(COEFFICIENT_NAMES, vec))}")
     for name, value in zip(COEFFICIENT_NAMES[:4], vec[:4]):
         if value <= 0:
             raise ValueError(f"coefficient {name} must be positive; got {value!r}")
+    if abs(vec[5]) > ALPHA_0_MAX:
+        raise ValueError(f"coefficient alpha_0 (zero-lift angle of attack) must lie in "
+                         f"[-{np.degrees(ALPHA_0_MAX):g}, {np.degrees(ALPHA_0_MAX):g}] deg; "
+                         f"got {np.degrees(vec[5]):.6g} deg")
     return vec
 
 
@@ -180,9 +201,10 @@ def _rhs(x, u, r_z, k, veh, lib):
     R = rotation(psi, phi, theta, lib)
     vb = [R[0][i] * v[0] + R[1][i] * v[1] + R[2][i] * v[2] for i in range(3)]
     speed = lib.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
-    kL, kD, k_l, k_m, k_n = k
+    kL, kD, k_l, k_m, k_n, alpha_0 = k
     thrust = veh.kT * u[0] ** 2
-    fb = (thrust - kD * speed * vb[0], 0.0, -kL * speed * vb[2])
+    # normal force about the zero-lift line (alpha_0 = 0: the paper's eq. 6a)
+    fb = (thrust - kD * speed * vb[0], 0.0, -kL * speed * (vb[2] + lib.tan(alpha_0) * vb[0]))
     acc = [(R[i][0] * fb[0] + R[i][2] * fb[2]) / veh.mass for i in range(3)]
     acc[2] = acc[2] - veh.g
     q = speed * vb[0]
@@ -205,7 +227,7 @@ def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0):
     u : array_like (3,) or (3, n)
         Input ``[omega, delta1, delta2]`` (rotor speed rad/s, deflections rad).
     coefficients : mapping or sequence
-        kL, kD [kg/m]; k_l, k_m, k_n [kg].
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad] (optional, 0).
     vehicle : Vehicle, optional
     r_z : float or array
         Virtual yaw torque [N m].
@@ -222,13 +244,13 @@ def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0):
 
 
 def casadi_dynamics(vehicle=None):
-    """CasADi function ``f(x[12], u[3], r_z, k[5]) -> dx/dt`` of the forward model."""
+    """CasADi function ``f(x[12], u[3], r_z, k[6]) -> dx/dt`` of the forward model."""
     veh = vehicle or Vehicle()
     x = ca.SX.sym("x", 12)
     u = ca.SX.sym("u", 3)
     r_z = ca.SX.sym("r_z")
-    k = ca.SX.sym("k", 5)
-    rhs = _rhs(x, u, r_z, [k[i] for i in range(5)], veh, ca)
+    k = ca.SX.sym("k", NUM_COEFFICIENTS)
+    rhs = _rhs(x, u, r_z, [k[i] for i in range(NUM_COEFFICIENTS)], veh, ca)
     return ca.Function("uas_dynamics", [x, u, r_z, k], [ca.vertcat(*rhs)],
                        ["x", "u", "r_z", "k"], ["xdot"])
 
@@ -246,7 +268,7 @@ def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_ev
     t_span : (float, float)
         Start and end time [s].
     coefficients : mapping or sequence
-        kL, kD, k_l, k_m, k_n.
+        kL, kD, k_l, k_m, k_n, alpha_0 (see :func:`coefficient_vector`).
     vehicle : Vehicle, optional
     r_z_of_t : callable, optional
         Virtual yaw torque ``r_z_of_t(t)`` [N m]; none (zero) if omitted.

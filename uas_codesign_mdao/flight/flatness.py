@@ -5,9 +5,11 @@ outputs (velocity to snap of p, and psi with two derivatives):
 
 * ``f_w = m (p'' + g e_z)``, ``f_psi = Rz(-psi) f_w``; roll
   ``phi = atan2(-f_psi_y, f_psi_z)`` (upright branch);
-* ``f_phi = Rx(-phi) f_psi``, ``v_phi = Rx(-phi) Rz(-psi) v``;
-  ``A = f_phi_x + kL V v_phi_x``, ``B = f_phi_z + kL V v_phi_z``; pitch
-  ``theta = atan2(-B, A)`` and thrust
+* ``f_phi = Rx(-phi) f_psi``, ``v_phi = Rx(-phi) Rz(-psi) v``; with
+  ``t0 = tan(alpha_0)`` (the zero-lift angle: the body-normal force is
+  ``-kL V (v_bz + t0 v_bx)``), ``A = f_phi_x + kL V (v_phi_x - t0 v_phi_z)``,
+  ``B = f_phi_z + kL V (v_phi_z + t0 v_phi_x)``; pitch ``theta = atan2(-B, A)`` (the
+  body-z force balance, linear in cos and sin theta) and thrust
   ``T = cos(theta) f_phi_x - sin(theta) f_phi_z + kD V (cos(theta) v_phi_x - sin(theta) v_phi_z)``;
 * body rates and their derivatives by automatic differentiation along the jet
   (CasADi ``jtimes``), torque ``tau = I omega' + omega x I omega``, elevons from the
@@ -38,7 +40,7 @@ import tempfile
 import casadi as ca
 import numpy as np
 
-from .dynamics import Vehicle, body_rates
+from .dynamics import NUM_COEFFICIENTS, Vehicle, body_rates, coefficient_vector
 
 YAW_MODELS = ("augmented", "paper")
 
@@ -72,10 +74,10 @@ def _shift(jet):
 def flat_map(vehicle=None):
     """CasADi function of the flat map at one point.
 
-    Signature ``F(jet_tau[15], s, k[5]) -> out[len(FLAT_OUTPUTS)]``: ``jet_tau`` holds
+    Signature ``F(jet_tau[15], s, k[6]) -> out[len(FLAT_OUTPUTS)]``: ``jet_tau`` holds
     the derivatives of p (orders 1-4) and psi (orders 0-2) with respect to tau,
     ``s = tau_end / T_f`` converts them to time derivatives, ``k = (kL, kD, k_l, k_m,
-    k_n)``.
+    k_n, alpha_0)`` (alpha_0 in rad).
 
     Parameters
     ----------
@@ -88,8 +90,9 @@ def flat_map(vehicle=None):
     veh = vehicle or Vehicle()
     jt = ca.SX.sym("jet_tau", JET_SIZE)
     s = ca.SX.sym("s")
-    k = ca.SX.sym("k", 5)
-    kL, kD, k_l, k_m, k_n = (k[i] for i in range(5))
+    k = ca.SX.sym("k", NUM_COEFFICIENTS)
+    kL, kD, k_l, k_m, k_n, alpha_0 = (k[i] for i in range(NUM_COEFFICIENTS))
+    t0 = ca.tan(alpha_0)
     # time derivatives: order d scales with s^d
     jet = ca.vertcat(jt[0:3] * s, jt[3:6] * s ** 2, jt[6:9] * s ** 3, jt[9:12] * s ** 4,
                      jt[12], jt[13] * s, jt[14] * s ** 2)
@@ -108,8 +111,9 @@ def flat_map(vehicle=None):
     # Rx(-phi) applied to the yaw-frame vectors
     fphi = ca.vertcat(fpsi[0], cph * fpsi[1] + sph * fpsi[2], -sph * fpsi[1] + cph * fpsi[2])
     vphi = ca.vertcat(vpsi[0], cph * vpsi[1] + sph * vpsi[2], -sph * vpsi[1] + cph * vpsi[2])
-    A = fphi[0] + kL * speed * vphi[0]
-    B = fphi[2] + kL * speed * vphi[2]
+    # the body-z balance s f_x + c f_z = -kL V (v_bz + t0 v_bx) with v_b = Ry(theta)^T v_phi
+    A = fphi[0] + kL * speed * (vphi[0] - t0 * vphi[2])
+    B = fphi[2] + kL * speed * (vphi[2] + t0 * vphi[0])
     theta = ca.atan2(-B, A)
     cth, sth = ca.cos(theta), ca.sin(theta)
     vbx = cth * vphi[0] - sth * vphi[2]
@@ -206,7 +210,9 @@ def evaluate(jet_tau, s, coefficients, vehicle=None):
         Jets in tau-derivatives.
     s : float
         tau_end / T_f.
-    coefficients : sequence of 5 floats
+    coefficients : sequence of 6 floats
+        (kL, kD, k_l, k_m, k_n, alpha_0), see
+        :func:`~uas_codesign_mdao.flight.dynamics.coefficient_vector`.
 
     Returns
     -------
@@ -214,5 +220,5 @@ def evaluate(jet_tau, s, coefficients, vehicle=None):
     """
     F = numeric_flat_map(vehicle)
     jet_tau = np.atleast_2d(np.asarray(jet_tau, dtype=float))
-    out = np.array(F.map(jet_tau.shape[0])(jet_tau.T, s, np.asarray(coefficients, float)))
+    out = np.array(F.map(jet_tau.shape[0])(jet_tau.T, s, coefficient_vector(coefficients)))
     return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}

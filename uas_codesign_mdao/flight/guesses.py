@@ -33,7 +33,7 @@ class _InitialGuesses:
         Times at the waypoints follow the chord length; the series is a straight
         line plus as many sine terms as there are targets, which interpolates them
         exactly. The flight time assumes the speed at which lift balances weight at
-        6 deg angle of attack.
+        6 deg angle of attack (clipped to 8-40 m/s).
         """
         k = coefficient_vector(coefficients)
         wps = self.mission.waypoints
@@ -75,7 +75,10 @@ class _InitialGuesses:
         dP = np.gradient(P, t, axis=0)
         psi = np.unwrap(np.arctan2(dP[:, 1], dP[:, 0]))
         length = np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1))
-        speed = np.sqrt(self.vehicle.mass * self.vehicle.g / (k[0] * np.sin(np.radians(6.0))))
+        # lift of eq. 6a at 6 deg (about the zero-lift line) against the weight
+        cruise = np.radians(6.0)
+        lift = k[0] * (np.sin(cruise) - np.cos(cruise) * np.tan(k[5]))
+        speed = np.sqrt(self.vehicle.mass * self.vehicle.g / max(lift, 1e-6))
         speed = float(np.clip(speed, 8.0, 40.0))
         C = b.fit(t, np.column_stack([P, psi]))
         C[0, :3] = self.mission.inlet

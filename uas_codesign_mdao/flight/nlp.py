@@ -12,6 +12,7 @@ import time
 import casadi as ca
 import numpy as np
 
+from .dynamics import NUM_COEFFICIENTS, coefficient_vector
 from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, flat_map, numeric_flat_map
 from .mission import altitude_span
 
@@ -90,7 +91,7 @@ class _NLP:
         Tf = ca.SX.sym("Tf")
         taus = ca.SX.sym("tau_t", nt)
         Ysym = ca.SX.sym("Y", JET_SIZE, N)  # lifted jet (tau derivatives)
-        k = ca.SX.sym("k", 5)
+        k = ca.SX.sym("k", NUM_COEFFICIENTS)
         s = b.tau_end / Tf
 
         # jet from the coefficients: rows v, a, j, snap of p (3 each), psi, psi', psi''
@@ -283,6 +284,7 @@ class _NLP:
         return np.hstack(rows)  # (n, 15)
 
     def _evaluate_grid(self, C, Tf, k, tau=None):
+        k = coefficient_vector(k)
         mats = self._mats if tau is None else self.basis.matrices(tau, 4)
         jet = self._jet_numeric(C, mats)
         F = numeric_flat_map(self.vehicle)
@@ -325,6 +327,7 @@ class _NLP:
             ``J0``, ``gscale``.
         """
         # a scalar, or one margin per constraint row (after local refinements)
+        k = coefficient_vector(k)
         margin = self.margin if margin is None else np.asarray(margin, dtype=float)
         z0 = guess.x if guess.x is not None else self._primal(guess)
         D, gscale = self._scales(self._primal(guess) if guess.x is None else z0)

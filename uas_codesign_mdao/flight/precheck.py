@@ -26,17 +26,19 @@ severities:
     below the least thrust of level flight; a ridge too narrow for the grid; a target
     inside the grid's altitude margin.
 
-Relations (the model of :mod:`.dynamics`: body force ``(T - kD V v_bx, 0, -kL V v_bz)``,
+Relations (the model of :mod:`.dynamics`: body force
+``(T - kD V v_bx, 0, -kL V (v_bz + t0 v_bx))`` with ``t0 = tan(alpha_0)``,
 ``alpha = atan2(-v_bz, v_bx)``, ``beta = asin(v_by / V)``, weight ``W = m g``), with
 beta = 0, along and normal to the velocity in the symmetry plane::
 
-    F_t = T cos(a) - V^2 (kD cos(a)^2 + kL sin(a)^2)
-    F_n = T sin(a) + (kL - kD) V^2 sin(a) cos(a)
+    F_t = T cos(a) - V^2 A(a),  A = kD cos(a)^2 + kL sin(a)^2 - kL t0 sin(a) cos(a)
+    F_n = T sin(a) + V^2 B(a),  B = (kL - kD) sin(a) cos(a) - kL t0 cos(a)^2
 
-* steady level flight (``F_t = 0``, ``F_n = W``): ``kL V^2 tan(a) = W`` and
-  ``T = V^2 (kD cos(a) + kL sin(a)^2 / cos(a))``; slowest at alpha_max,
-  ``V_min = sqrt(W / (kL tan(alpha_max)))``;
-* level turn at bank ``phi``: load factor ``n = 1 / cos(phi)``, ``kL V^2 tan(a) = n W``,
+* steady level flight (``F_t = 0``, ``F_n = W``): ``kL V^2 (tan(a) - t0) = W`` and
+  ``T = V^2 A(a) / cos(a)``; slowest at alpha_max,
+  ``V_min = sqrt(W / (kL (tan(alpha_max) - t0)))``;
+* level turn at bank ``phi``: load factor ``n = 1 / cos(phi)``,
+  ``kL V^2 (tan(a) - t0) = n W``,
   radius ``R = V^2 / (g tan(phi))``. At bank_max and alpha_max (the tightest steady
   level turn those two limits allow, thrust_max aside): ``V_b = V_min / sqrt(cos(bank_max))``,
   ``R_b = V_b^2 / (g tan(bank_max))``. Sustained: alpha also limited by
@@ -44,8 +46,10 @@ beta = 0, along and normal to the velocity in the symmetry plane::
 * steady climb at flight-path angle ``gamma``: ``F_t = W sin(gamma)``,
   ``F_n = W cos(gamma)``; the steepest over ``thrust_min <= T <= thrust_max``,
   ``0 <= a <= alpha_max`` and ``V >= V_min``;
-* energy: ``d/dt (m V^2 / 2 + m g z) = T v_bx - kD V v_bx^2 - kL V v_bz^2
-  <= T_max V - c V^3`` with ``c = min(kD, kL) cos(beta)^2``. With equal end speeds,
+* energy: ``d/dt (m V^2 / 2 + m g z) = T v_bx - V (kD v_bx^2 + kL v_bz^2 +
+  kL t0 v_bx v_bz) <= T_max V - c V^3`` with ``c = lambda cos(beta)^2`` and ``lambda``
+  the smaller eigenvalue of that quadratic form (``min(kD, kL)`` when t0 = 0). With
+  equal end speeds,
   over the flight time ``T_f`` and the path length ``S`` (Hoelder:
   ``int V^3 dt >= S^3 / T_f^2``): ``m g (z_out - z_in) <= T_max S - c S^3 / T_f^2``.
   ``S`` is at least the straight legs through the waypoints (shortened by the target
@@ -176,27 +180,51 @@ class Envelope:
     v_climb: float
 
 
-def _level_thrust(V, kL, kD, W):
-    a = np.arctan(W / (kL * V ** 2))
-    return V ** 2 * (kD * np.cos(a) + kL * np.sin(a) ** 2 / np.cos(a))
+def _axial_normal(a, kL, kD, t0):
+    """A(a), B(a) of the module docstring: drag and lift of the airframe per V^2."""
+    c, s = np.cos(a), np.sin(a)
+    return kD * c * c + kL * s * s - kL * t0 * s * c, (kL - kD) * s * c - kL * t0 * c * c
 
 
-def _thrust_alpha(V, kL, kD, T):
-    # alpha at which the steady thrust V^2 (kD cos a + kL sin^2 a / cos a) equals T:
-    # (kD - kL) cos^2 a - (T / V^2) cos a + kL = 0; nan where kD V^2 > T (no steady flight)
-    q = T / V ** 2
-    with np.errstate(invalid="ignore", divide="ignore"):
-        c = (np.sqrt(q * q + 4.0 * (kL - kD) * kL) - q) / (2.0 * (kL - kD))
-    return np.where((kD * V ** 2 <= T) & (c > 0) & (c <= 1.0), np.arccos(np.clip(c, -1, 1)),
-                    np.nan)
+def _drag_floor(kL, kD, t0):
+    """Least ``(kD v_bx^2 + kL v_bz^2 + kL t0 v_bx v_bz) / (v_bx^2 + v_bz^2)``."""
+    mean, half = 0.5 * (kD + kL), 0.5 * (kL - kD)
+    return mean - math.hypot(half, 0.5 * kL * t0)
 
 
-def _steady_climb(V, a, kL, kD, W, thrust_min, thrust_max):
+def _level_alpha(V, kL, t0, W):
+    return np.arctan(t0 + W / (kL * V ** 2))
+
+
+def _level_thrust(V, kL, kD, t0, W):
+    a = _level_alpha(V, kL, t0, W)
+    return V ** 2 * _axial_normal(a, kL, kD, t0)[0] / np.cos(a)
+
+
+def _thrust_alpha(V, kL, kD, t0, T):
+    # alpha at which the steady thrust V^2 A(a) / cos(a) equals T, on a >= max(0, alpha_0)
+    # where it increases with a (kL > kD); nan where even there it exceeds T (no steady
+    # flight). Bisection, vectorized over V
+    V = np.asarray(V, dtype=float)
+    lo = np.full(V.shape, max(0.0, math.atan(t0)))
+    hi = np.full(V.shape, 0.5 * math.pi - 1e-6)
+
+    def excess(a):
+        return V ** 2 * _axial_normal(a, kL, kD, t0)[0] / np.cos(a) - T
+
+    possible = excess(lo) <= 0.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        up = excess(mid) <= 0.0
+        lo, hi = np.where(up, mid, lo), np.where(up, hi, mid)
+    return np.where(possible, 0.5 * (lo + hi), np.nan)
+
+
+def _steady_climb(V, a, kL, kD, t0, W, thrust_min, thrust_max):
     # flight-path angle of steady flight at (V, a): the thrust T with F_t^2 + F_n^2 = W^2
     # (a quadratic), gamma = atan2(F_t, F_n); the steeper root within the thrust limits
     u = V ** 2
-    A = kD * np.cos(a) ** 2 + kL * np.sin(a) ** 2
-    B = (kL - kD) * np.sin(a) * np.cos(a)
+    A, B = _axial_normal(a, kL, kD, t0)
     p = u * (B * np.sin(a) - A * np.cos(a))
     disc = p * p - u * u * (A * A + B * B) + W * W
     best = np.full(np.broadcast(V, a).shape, -np.inf)
@@ -209,17 +237,16 @@ def _steady_climb(V, a, kL, kD, W, thrust_min, thrust_max):
     return best
 
 
-def _full_thrust_climb(a, kL, kD, W, thrust, v_min):
+def _full_thrust_climb(a, kL, kD, t0, W, thrust, v_min):
     # steady climb at T = thrust and alpha a: F_t^2 + F_n^2 = W^2 is a quadratic in
     # u = V^2; the steepest root with V >= v_min, and its speed (-inf, nan if none)
     a = np.asarray(a, dtype=float)
-    A = kD * np.cos(a) ** 2 + kL * np.sin(a) ** 2
-    B = (kL - kD) * np.sin(a) * np.cos(a)
+    A, B = _axial_normal(a, kL, kD, t0)
     qa, qb, qc = A * A + B * B, 2.0 * thrust * (B * np.sin(a) - A * np.cos(a)), thrust ** 2 - W ** 2
     disc = qb * qb - 4.0 * qa * qc
     best, speed = np.full(a.shape, -np.inf), np.full(a.shape, np.nan)
     for sign in (1.0, -1.0):
-        with np.errstate(invalid="ignore"):
+        with np.errstate(invalid="ignore", divide="ignore"):
             u = (-qb + sign * np.sqrt(disc)) / (2.0 * qa)
         ok = (disc >= 0) & (u >= v_min ** 2)
         gam = np.arctan2(thrust * np.cos(a) - u * A, thrust * np.sin(a) + u * B)
@@ -235,7 +262,7 @@ def steady_envelope(coefficients, mission=None):
     Parameters
     ----------
     coefficients : mapping or sequence
-        kL, kD, k_l, k_m, k_n (only kL and kD matter).
+        kL, kD, k_l, k_m, k_n, alpha_0 (only kL, kD and alpha_0 matter).
     mission : Mission, path, dict or None
         Its vehicle and limits (default: the packaged survey's).
 
@@ -244,24 +271,25 @@ def steady_envelope(coefficients, mission=None):
     Envelope
     """
     m = load_mission(mission)
-    kL, kD = (float(v) for v in coefficient_vector(coefficients)[:2])
+    k = coefficient_vector(coefficients)
+    kL, kD, t0 = float(k[0]), float(k[1]), math.tan(float(k[5]))
     lim, veh = m.limits, m.vehicle
     W, g = veh.mass * veh.g, veh.g
     nan = float("nan")
-    if lim.alpha_max <= 0 or kL <= kD:
+    if math.tan(lim.alpha_max) <= t0 or lim.alpha_max <= 0 or kL <= kD:
         return Envelope(*([nan] * 11))
-    v_min = math.sqrt(W / (kL * math.tan(lim.alpha_max)))
+    v_min = math.sqrt(W / (kL * (math.tan(lim.alpha_max) - t0)))
     v_hi = 2.0 * math.sqrt(max(lim.thrust_max, W) / kD)
 
-    res = minimize_scalar(lambda V: _level_thrust(V, kL, kD, W), bounds=(v_min, v_hi),
+    res = minimize_scalar(lambda V: _level_thrust(V, kL, kD, t0, W), bounds=(v_min, v_hi),
                           method="bounded", options=dict(xatol=1e-6))
     t_level, v_tmin = float(res.fun), float(res.x)
-    if _level_thrust(v_min, kL, kD, W) < t_level:
-        t_level, v_tmin = float(_level_thrust(v_min, kL, kD, W)), v_min
+    if _level_thrust(v_min, kL, kD, t0, W) < t_level:
+        t_level, v_tmin = float(_level_thrust(v_min, kL, kD, t0, W)), v_min
     v_max = nan
     if t_level <= lim.thrust_max:
         grid = np.linspace(v_tmin, v_hi, 4001)
-        ok = grid[_level_thrust(grid, kL, kD, W) <= lim.thrust_max]
+        ok = grid[_level_thrust(grid, kL, kD, t0, W) <= lim.thrust_max]
         v_max = float(ok[-1])
 
     v_bank = v_min / math.sqrt(math.cos(lim.bank_max))
@@ -269,8 +297,8 @@ def steady_envelope(coefficients, mission=None):
 
     def sustained(V):
         V = np.asarray(V, dtype=float)
-        a = np.fmin(lim.alpha_max, _thrust_alpha(V, kL, kD, lim.thrust_max))
-        n = np.fmin(1.0 / math.cos(lim.bank_max), kL * V ** 2 * np.tan(a) / W)
+        a = np.fmin(lim.alpha_max, _thrust_alpha(V, kL, kD, t0, lim.thrust_max))
+        n = np.fmin(1.0 / math.cos(lim.bank_max), kL * V ** 2 * (np.tan(a) - t0) / W)
         with np.errstate(invalid="ignore", divide="ignore"):
             r = V ** 2 / (g * np.sqrt(n * n - 1.0))
         return np.where(n > 1.0 + 1e-12, r, np.inf), n
@@ -290,8 +318,8 @@ def steady_envelope(coefficients, mission=None):
     # steepest steady climb: on the full-thrust curve at V >= v_min, or at v_min itself
     # with less thrust; on a fine alpha grid, then refined around the best
     def climb_at(a):
-        full, speed = _full_thrust_climb(a, kL, kD, W, lim.thrust_max, v_min)
-        slow = _steady_climb(v_min, a, kL, kD, W, lim.thrust_min, lim.thrust_max)
+        full, speed = _full_thrust_climb(a, kL, kD, t0, W, lim.thrust_max, v_min)
+        slow = _steady_climb(v_min, a, kL, kD, t0, W, lim.thrust_min, lim.thrust_max)
         return np.where(slow > full, slow, full), np.where(slow > full, v_min, speed)
 
     alphas = np.linspace(0.0, lim.alpha_max, 4001)
@@ -373,10 +401,10 @@ def _flight_time(m, k, max_flight_time):
     """Path or climb beyond what thrust_max can fly in max_flight_time (energy; certain)."""
     if not m.equal_end_speeds:
         return []  # the entry speed is free: kinetic energy can pay for anything
-    kL, kD = k[0], k[1]
     lim, veh = m.limits, m.vehicle
     thrust = 1.01 * lim.thrust_max
-    c = min(kD, kL) * math.cos(min(2.0 * lim.beta_max, math.pi / 2)) ** 2
+    c = (_drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])))
+         * math.cos(min(2.0 * lim.beta_max, math.pi / 2)) ** 2)
     work = veh.mass * veh.g * (m.outlet[2] - m.inlet[2])
     tf = float(max_flight_time)
     length = _path_length(m)
@@ -546,7 +574,7 @@ def precheck(mission, coefficients, num_points=101, hard=False, margin=0.01,
     mission : Mission, path, dict or None
         The mission (None: the packaged survey).
     coefficients : mapping or sequence
-        kL, kD, k_l, k_m, k_n of the aircraft.
+        kL, kD, k_l, k_m, k_n (and alpha_0) of the aircraft.
     num_points : int
         Grid points of the trajectory optimization (its ``num_points``).
     hard : bool

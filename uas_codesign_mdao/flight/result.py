@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dynamics import simulate
+from .dynamics import COEFFICIENT_NAMES, NUM_COEFFICIENTS, simulate
 from .guesses import Guess
 
 
@@ -153,7 +153,7 @@ class _Results:
         }
         # post-optimality: the optimal objective's sensitivity to the parameters k
         # (the scaled NLP's lam_p, times the objective scale)
-        sens = dict(zip(("kL", "kD", "k_l", "k_m", "k_n"), (-lam_p[:5] * J0).tolist()))
+        sens = dict(zip(COEFFICIENT_NAMES, (-lam_p[:NUM_COEFFICIENTS] * J0).tolist()))
         return TrajectoryResult(
             success=bool(ok), message=str(stats.get("return_status", "unknown")),
             iterations=_iterations(stats, self.max_iter), solve_time=elapsed,

@@ -33,7 +33,8 @@ class _SolveStrategy:
         Parameters
         ----------
         coefficients : mapping or sequence
-            kL, kD [kg/m]; k_l, k_m, k_n [kg].
+            kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad] (optional: 0, the paper's
+            eq. 6a).
         initial_guess : Guess or TrajectoryResult, optional
             Warm start (default: the checked Fourier guess).
 

@@ -228,7 +228,7 @@ def solve_trajectory(coefficients, mission=None, objective="efficiency", initial
     Parameters
     ----------
     coefficients : mapping or sequence
-        kL, kD [kg/m]; k_l, k_m, k_n [kg].
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad] (optional: 0, the paper's eq. 6a).
     mission : Mission, dict, path or None
         Default: the paper's survey mission.
     objective : {'efficiency', 'effectiveness'}
