@@ -23,15 +23,16 @@ import numpy as np
 from .aero import NAMED_DESIGNS, analyze_design
 from .aero.coefficients import (
     CALIBRATIONS,
+    CD0_RANGE,
     COEFFICIENT_MODELS,
     COEFFICIENT_NAMES,
-    calibration_factors,
-    flat_model_coefficients,
+    DRAG_MODELS,
+    ZERO_LIFT_ANGLES,
 )
-from .aero.geometry import DESIGN_BOUNDS, PlanformOptions, planform_properties
+from .aero.geometry import DESIGN_BOUNDS
 from .drivers.ledger import LedgerError
 from .flight.mission import MissionError
-from .study import BATCH_SIZE, StudyError, StudyWarning, usable_cores
+from .study import BATCH_SIZE, FlatModelWarning, StudyError, StudyWarning, usable_cores
 
 _TABLE_COLUMNS = [
     # key, header, format
@@ -69,16 +70,45 @@ def _lattice_args(parser, chordwise=12, spanwise=40):
                         help="tip-twist lofting: AVL's (default) or linear in angle")
 
 
-def _coefficients(design, aero, opts, model, calibration):
-    geo = planform_properties(design["taper"], design["sweep_le"],
-                              design["control_fraction"], opts)
-    k = flat_model_coefficients(aero, design["control_fraction"],
-                                float(geo.elevon_x_centroid), float(geo.elevon_y_centroid),
-                                opts.x_cg, coefficient_model=model)
-    if calibration:
-        scale = calibration_factors(model, opts)
-        k = {name: k[name] * scale[name] for name in COEFFICIENT_NAMES}
-    return {name: float(k[name]) for name in COEFFICIENT_NAMES}
+def _model_settings(args):
+    """The aircraft model's settings from the flags (codesign.AERO_SETTINGS' keywords)."""
+    lattice = None
+    if getattr(args, "chordwise", None) is not None:
+        lattice = (args.chordwise, args.spanwise)
+    return dict(coefficient_model=args.coefficient_model, calibration=args.calibration,
+                drag_model=args.drag_model, cd0=args.cd0, zero_lift_angle=args.zero_lift_angle,
+                lattice=lattice)
+
+
+def _aircraft(design, args, backend="builtin", x_cg=None):
+    """Name -> (value, units) of the co-design's aero chain (one path for every command)."""
+    from .codesign import analyze_aircraft
+
+    return analyze_aircraft(design, mission=getattr(args, "mission", None), x_cg=x_cg,
+                            backend=backend, twist_law=getattr(args, "twist_law", "avl"),
+                            **_model_settings(args))
+
+
+def _model_args(p):
+    """The aircraft model's flags, shared by aero, designs, run, trajectory, sequential."""
+    p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper",
+                   help="flat-model torque coefficients: 'paper', the paper's approximations "
+                        "(default), or 'vlm', the lattice's elevon derivatives")
+    p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None,
+                   help="'paper': scale kL, kD, k_l, k_m, k_n so that the default design gets "
+                        "the paper's published values (default: none, the computed ones)")
+    p.add_argument("--drag-model", choices=DRAG_MODELS, default="profile",
+                   help="kD of eq. 6a: 'profile', q CD0, the drag at zero lift (default), or "
+                        "'paper', the paper's q 2 CL CL_alpha / (pi e AR), which counts the "
+                        "lift-dependent drag twice (best L/D about 2)")
+    p.add_argument("--cd0", type=float, default=None,
+                   help=f"zero-lift drag coefficient in [{CD0_RANGE[0]:g}, {CD0_RANGE[1]:g}] "
+                        "instead of the build-up (skin friction, form factor, wetted area; "
+                        "0.0132 on the default design); --drag-model profile only")
+    p.add_argument("--zero-lift-angle", choices=ZERO_LIFT_ANGLES, default="lattice",
+                   help="'lattice': the lattice's zero-lift angle of attack in the flat model, "
+                        "so twist acts as on the aircraft (default); 'none': the paper's eq. "
+                        "6a, no lift at zero body angle of attack")
 
 
 def _format_table(rows, title):
@@ -96,6 +126,32 @@ def _format_table(rows, title):
     return "\n".join(out)
 
 
+def _values(aircraft, names):
+    return {name: aircraft[name][0] for name in names if name in aircraft}
+
+
+def _lattice_names(aircraft):
+    from .aero import VLM_OUTPUTS
+
+    return [name for name in list(VLM_OUTPUTS) + ["S", "b", "AR", "MAC", "x_le_mac"]
+            if name in aircraft]
+
+
+#: the flat model's level flight, as printed: name -> (label, format)
+_PERFORMANCE = {
+    "alpha_trim": ("trim angle of attack at {speed:g} m/s", "{:.3f}"),
+    "LD_cruise": ("L/D at {speed:g} m/s", "{:.3f}"),
+    "thrust_cruise": ("thrust at {speed:g} m/s", "{:.3f}"),
+    "LD_max": ("best L/D", "{:.3f}"),
+    "alpha_LD_max": ("angle of attack of the best L/D", "{:.3f}"),
+    "speed_LD_max": ("speed of the best L/D", "{:.2f}"),
+}
+
+
+def _unit(units):
+    return f" {units}" if units else ""
+
+
 def cmd_designs(args):
     """Analyse the paper's four named designs and print a table."""
     opts = dict(num_chordwise=args.chordwise, num_spanwise=args.spanwise,
@@ -104,14 +160,16 @@ def cmd_designs(args):
     for name, design in NAMED_DESIGNS.items():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # design3's -6.083 deg twist is the paper's
-            res = analyze_design(**design, **opts)
+            craft = _aircraft(design, args)
             if args.compare_avl:
                 avl_rows.append((name, design, analyze_design(**design, **opts,
                                                               backend="avl")))
+        res = _values(craft, _lattice_names(craft))
         rows.append((name, design, res))
-        k = _coefficients(design, res, PlanformOptions(**opts), args.coefficient_model,
-                          args.calibration)
-        payload[name] = {"design": design, "aero": res, "coefficients": k}
+        payload[name] = {"design": design, "aero": res,
+                         "coefficients": _values(craft, COEFFICIENT_NAMES),
+                         "performance": _values(craft, ["CD0", *_PERFORMANCE]),
+                         "units": {n: u for n, (_, u) in craft.items()}}
     if args.json:
         print(json.dumps(payload, indent=2))
         return 0
@@ -123,33 +181,55 @@ def cmd_designs(args):
         print(_format_table(avl_rows, "Same designs, real AVL (optvl), same lattice density"))
     print()
     print(f"Flat-model coefficients (coefficient_model={args.coefficient_model!r}, "
-          f"calibration={args.calibration!r})")
-    print(f"{'design':>8}  " + "  ".join(f"{n:>10}" for n in COEFFICIENT_NAMES)
+          f"drag_model={args.drag_model!r}, cd0={args.cd0!r}, zero_lift_angle="
+          f"{args.zero_lift_angle!r}, calibration={args.calibration!r}; kL, kD kg/m, k_l, "
+          "k_m, k_n kg, alpha_0 deg) and level flight at 22 m/s")
+    extra = ("CD0", "LD_cruise", "LD_max")
+    print(f"{'design':>8}  " + "  ".join(f"{n:>10}" for n in COEFFICIENT_NAMES + extra)
           + "  stable")
     for name, _, res in rows:
-        k = payload[name]["coefficients"]
+        k = {**payload[name]["coefficients"], **payload[name]["performance"]}
         stable = "yes" if res["Cm_alpha"] < 0 and res["Cn_beta"] > 0 else "no"
-        print(f"{name:>8}  " + "  ".join(f"{k[n]:10.4g}" for n in COEFFICIENT_NAMES)
+        print(f"{name:>8}  " + "  ".join(f"{k.get(n, float('nan')):10.4g}"
+                                         for n in COEFFICIENT_NAMES + extra)
               + f"  {stable:>6}")
     return 0
 
 
 def cmd_aero(args):
-    """Analyse one design."""
+    """Analyse one design: lattice, profile drag, flat-model coefficients, level flight."""
     design = {name: getattr(args, name) for name in DESIGN_BOUNDS}
-    opts = dict(num_chordwise=args.chordwise, num_spanwise=args.spanwise,
-                twist_law=args.twist_law, x_cg=args.x_cg)
-    res = analyze_design(**design, **opts, backend=args.backend)
-    k = _coefficients(design, res, PlanformOptions(**opts), args.coefficient_model,
-                      args.calibration)
+    craft = _aircraft(design, args, backend=args.backend, x_cg=args.x_cg)
+    lattice = _lattice_names(craft)
+    drag = [n for n in ("CD0", "S_wet", "Re_wing") if n in craft]
+    units = {n: u for n, (_, u) in craft.items()}
     if args.json:
-        print(json.dumps({"design": design, "aero": res, "coefficients": k}, indent=2))
+        print(json.dumps({"design": design, "aero": _values(craft, lattice),
+                          "drag": _values(craft, drag),
+                          "coefficients": _values(craft, COEFFICIENT_NAMES),
+                          "performance": _values(craft, _PERFORMANCE), "units": units},
+                         indent=2))
         return 0
     print("design: " + ", ".join(f"{n}={v:g}" for n, v in design.items()))
-    width = max(len(n) for n in list(res) + list(k))
-    for name, value in list(res.items()) + list(k.items()):
-        print(f"  {name:<{width}}  {value: .6g}")
-    stable = res["Cm_alpha"] < 0 and res["Cn_beta"] > 0
+    width = max(len(n) for n in craft)
+    print(f"lattice ({args.backend}, alpha 6 deg, x_cg {args.x_cg:g} m):")
+    for name in lattice:
+        print(f"  {name:<{width}}  {craft[name][0]: .6g}{_unit(units[name])}")
+    where = ("build-up: skin friction, form factor, wetted area" if "S_wet" in craft
+             else "given" if args.drag_model == "profile" else "not used by drag_model 'paper'")
+    print(f"profile drag ({where}):")
+    for name in drag:
+        print(f"  {name:<{width}}  {craft[name][0]: .6g}{_unit(units[name])}")
+    print(f"flat-model coefficients (coefficient_model {args.coefficient_model!r}, drag_model "
+          f"{args.drag_model!r}, zero_lift_angle {args.zero_lift_angle!r}, calibration "
+          f"{args.calibration!r}):")
+    for name in COEFFICIENT_NAMES:
+        print(f"  {name:<{width}}  {craft[name][0]: .6g}{_unit(units[name])}")
+    print("flat model in level flight (wings level, the airframe's lift and drag):")
+    for name, (label, fmt) in _PERFORMANCE.items():
+        print(f"  {label.format(speed=22.0):<40}  {fmt.format(craft[name][0])}"
+              f"{_unit(units[name])}")
+    stable = craft["Cm_alpha"][0] < 0 and craft["Cn_beta"][0] > 0
     print(f"  statically stable (Cm_alpha < 0 and Cn_beta > 0): {'yes' if stable else 'no'}")
     return 0
 
@@ -169,6 +249,10 @@ def _study_summary(summary, out):
     with open(f"{out}/table1.md") as fh:
         print(fh.read())
     print(f"default design: J_energy {d['J_energy']:.2f} N s, J_time {d['J_time']:.3f} s")
+    if "LD_max" in d:
+        print(f"  its flat model in level flight: L/D {d['LD_cruise']:.2f} at 22 m/s (alpha "
+              f"{d['alpha_trim']:.2f} deg, thrust {d['thrust_cruise']:.2f} N), best "
+              f"{d['LD_max']:.2f} at {d['speed_LD_max']:.1f} m/s")
     print(f"written to {out}: summary.json, table1.md, pareto.png, trajectories_*.png, "
           "planforms.png, hypervolume.png, cases*.sql, ledger.jsonl; the study's own copy "
           "of its mission (mission.yaml, mission.json) and versions.json")
@@ -182,8 +266,11 @@ def cmd_run(args):
     """
     from .study import run
 
+    settings = _model_settings(args)
     summary = run(args.out, n_initial=args.initial, max_infill=args.infill, seed=args.seed,
-                  coefficient_model=args.coefficient_model, calibration=args.calibration,
+                  coefficient_model=settings["coefficient_model"],
+                  calibration=settings["calibration"], drag_model=settings["drag_model"],
+                  cd0=settings["cd0"], zero_lift_angle=settings["zero_lift_angle"],
                   mission=args.mission, n_validate=args.validate, batch_size=args.batch,
                   progress=not args.quiet, figures=not args.no_figures,
                   workers=args.workers, procs_per_model=args.procs_per_model,
@@ -272,24 +359,12 @@ def _trajectory_settings(objective, args):
     return trajectory_settings(objective, flags)
 
 
-def _flat_coefficients(design, coefficient_model, calibration):
-    """kL, kD, k_l, k_m, k_n and the stability derivatives from the co-design's aero chain."""
-    import openmdao.api as om
-    from openmdao.utils.mpi import MPI
-
-    from .codesign import set_design
-    from .components import AeroGroup
-
-    prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
-    prob.model.add_subsystem("aero", AeroGroup(coefficient_model=coefficient_model,
-                                               calibration=calibration), promotes=["*"])
-    prob.setup()
-    set_design(prob, design)
-    prob.run_model()
-    units = {"kL": "kg/m", "kD": "kg/m", "k_l": "kg", "k_m": "kg", "k_n": "kg"}
-    k = {name: float(prob.get_val(name, units=u)[0]) for name, u in units.items()}
-    stability = {name: float(prob.get_val(name, units="1/rad")[0])
-                 for name in ("Cm_alpha", "Cn_beta")}
+def _flat_coefficients(design, args):
+    """The flat-model coefficients and the stability derivatives from the aero chain."""
+    craft = _aircraft(design, args)
+    k = _values(craft, COEFFICIENT_NAMES)
+    k["alpha_0"] = float(np.radians(k["alpha_0"]))  # the flight core's unit
+    stability = _values(craft, ("Cm_alpha", "Cn_beta"))
     return k, stability
 
 
@@ -320,7 +395,7 @@ def cmd_trajectory(args):
         raise ValueError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})"
                          ) from None
     design = {name: getattr(args, name) for name in DESIGN_BOUNDS}
-    k, stability = _flat_coefficients(design, args.coefficient_model, args.calibration)
+    k, stability = _flat_coefficients(design, args)
     if not (stability["Cm_alpha"] < 0 and stability["Cn_beta"] > 0):
         print(f"uas-codesign trajectory: note: this design is not statically stable "
               f"(Cm_alpha {stability['Cm_alpha']:+.4f}, Cn_beta {stability['Cn_beta']:+.5f} "
@@ -336,8 +411,7 @@ def cmd_trajectory(args):
         settings = {name: options.get(name, default) for name, default in defaults.items()
                     if name not in ("mission", "objective")}
         settings["num_basis"] = settings["num_breakpoints"] - 1 + settings["degree"]
-        extra = {"design": design, "coefficient_model": args.coefficient_model,
-                 "calibration": args.calibration, "stability": stability}
+        extra = {"design": design, **_model_settings(args), "stability": stability}
         stem = out / f"trajectory_{objective}"
         write_trajectory(result, stem, mission, args.num_samples, settings, extra)
         verdict = "" if result.success else f" FAILED ({result.message})"
@@ -364,20 +438,23 @@ def cmd_trajectory(args):
 def cmd_sequential(args):
     """The paper's Fig. 1 baseline, sequential design.
 
-    The airframe alone for maximum cruise L/D subject to stability (SLSQP), then that
-    design's two trajectory optimizations.
+    The airframe alone for the flat model's maximum L/D in level flight at 22 m/s, subject
+    to stability (SLSQP), then that design's two trajectory optimizations: the same
+    aircraft model (drag, zero-lift angle, coefficients) in both steps.
     """
     from .codesign import build_sequential_problem, design_of, evaluate_design
 
-    prob = build_sequential_problem(coefficient_model=args.coefficient_model,
-                                    calibration=args.calibration, cd0=args.cd0)
+    settings = _model_settings(args)
+    prob = build_sequential_problem(mission=args.mission, **settings)
     ok = prob.run_driver().success
     design = design_of(prob)
-    print(f"step 1 (airframe, max L/D): {'converged' if ok else 'NOT converged'}; L/D "
-          f"{prob.get_val('LD')[0]:.2f}; " + ", ".join(f"{k} {v:.4g}" for k, v in
-                                                     design.items()))
-    res = evaluate_design(design, coefficient_model=args.coefficient_model,
-                          calibration=args.calibration)
+    print(f"step 1 (airframe, max L/D at 22 m/s): {'converged' if ok else 'NOT converged'}; "
+          f"flat-model L/D {prob.get_val('LD_cruise')[0]:.3f} at alpha "
+          f"{prob.get_val('alpha_trim', units='deg')[0]:.2f} deg (best "
+          f"{prob.get_val('LD_max')[0]:.3f}); the lattice's CL / (CD0 + CDi) at 6 deg "
+          f"{prob.get_val('LD_lattice')[0]:.3f}; " + ", ".join(f"{k} {v:.4g}" for k, v in
+                                                                design.items()))
+    res = evaluate_design(design, mission=args.mission, **settings)
     if not res["success"]:
         print(f"step 2 (trajectories): {res['message']}")
         return 1
@@ -457,11 +534,7 @@ def build_parser():
     _lattice_args(p)
     p.add_argument("--compare-avl", action="store_true",
                    help="also run real AVL (needs the 'avl' extra: optvl)")
-    p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper",
-                   help="flat-model torque coefficients: the paper's approximations or "
-                        "the lattice's elevon derivatives")
-    p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None,
-                   help="scale coefficients onto the paper's published default values")
+    _model_args(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
     p.set_defaults(func=cmd_designs)
 
@@ -472,8 +545,7 @@ def build_parser():
                    help="centre of gravity aft of the root leading edge [m] (default 0.13)")
     p.add_argument("--backend", choices=("builtin", "avl"), default="builtin",
                    help="our vortex lattice (default) or real AVL through optvl")
-    p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper")
-    p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None)
+    _model_args(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=cmd_aero)
 
@@ -489,10 +561,7 @@ def build_parser():
                             "optimizations of a design on separate ranks (default 1)")
 
     def model_args(p):
-        p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper",
-                       help="torque coefficients: the paper's approximations (default) or "
-                            "the lattice's elevon derivatives")
-        p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None)
+        _model_args(p)
         p.add_argument("--mission", default=None,
                        help="mission YAML file (default: the paper's survey)")
 
@@ -535,10 +604,7 @@ def build_parser():
 
     p = sub.add_parser("sequential", help="the sequential baseline (paper Fig. 1)",
                        description=cmd_sequential.__doc__)
-    p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper")
-    p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None)
-    p.add_argument("--cd0", type=float, default=0.012,
-                   help="profile drag coefficient added to the induced drag (default 0.012)")
+    model_args(p)
     p.set_defaults(func=cmd_sequential)
 
     p = sub.add_parser("xdsm", help="write the XDSM diagrams", description=cmd_xdsm.__doc__)
@@ -558,7 +624,7 @@ def main(argv=None):
     show = warnings.showwarning
 
     def one_line(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, StudyWarning):
+        if issubclass(category, (StudyWarning, FlatModelWarning)):
             print(f"uas-codesign {args.command}: warning: {message}", file=sys.stderr)
         else:
             show(message, category, filename, lineno, file, line)

@@ -1,35 +1,56 @@
 """The paper's problems assembled from the components and the driver.
 
 * :func:`build_codesign_problem`: the nested multi-objective co-design of eq. 1 and
-  section IV: AeroGroup (geometry -> lattice -> coefficients -> stability), then a
-  ParallelGroup of two TrajectoryComps (efficiency and effectiveness), driven by the
-  MultiObjectiveBayesianDriver: minimize J_energy (efficiency run) and J_time
-  (effectiveness run) subject to Cm_alpha < 0 and Cn_beta > 0.
+  section IV: AeroGroup (geometry -> lattice and profile drag -> flat-model
+  coefficients -> level flight; the lattice's Cm_alpha and Cn_beta are the stability
+  constraints), then a ParallelGroup of two TrajectoryComps (efficiency and
+  effectiveness), driven by the MultiObjectiveBayesianDriver: minimize J_energy
+  (efficiency run) and J_time (effectiveness run) subject to Cm_alpha < 0 and
+  Cn_beta > 0.
 * :func:`build_sequential_problem`: the traditional sequential approach of the paper's
-  Fig. 1: the airframe optimized alone for a static objective (maximum L/D at the
-  cruise point, subject to the same stability constraints) by ScipyOptimizeDriver,
-  whose one design then gets its trajectory optimizations.
+  Fig. 1: the airframe optimized alone for a static objective (the flat model's L/D in
+  level flight at the cruise speed, the same aircraft the trajectories fly, subject to
+  the same stability constraints) by ScipyOptimizeDriver, whose one design then gets
+  its trajectory optimizations.
+
+The aircraft model's settings (``coefficient_model``, ``drag_model``, ``cd0``,
+``zero_lift_angle``, ``calibration``, ``lattice``) are the same keywords everywhere
+here (:data:`AERO_SETTINGS` holds their defaults).
 """
 
 import dataclasses
 import hashlib
 import json
+import warnings
 
 import numpy as np
 import openmdao.api as om
 
 from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
+from .aero.coefficients import check_model
 from .components import AeroGroup, TrajectoryComp
 from .drivers import MultiObjectiveBayesianDriver
+from .flight.dynamics import COEFFICIENT_NAMES
 from .flight.mission import load_mission
+from .flight.performance import CRUISE_SPEED, FlatPerformance, sanity_findings
 
 #: design variables: name -> units at the interface (paper's bounds in DESIGN_BOUNDS)
 DESIGN_UNITS = {"taper": None, "sweep_le": "deg", "twist_tip": "deg", "control_fraction": None}
 #: stability margins imposed as Cm_alpha <= -margin, Cn_beta >= margin [1/rad]
 STABILITY_MARGIN = 1e-3
 #: outputs recorded with every case (scalars only: the mesh stays out of the database)
-RECORDED = ["kL", "kD", "k_l", "k_m", "k_n", "Cm_alpha", "Cn_beta", "static_margin", "CL",
-            "CDi", "trajectories.*"]
+RECORDED = [*COEFFICIENT_NAMES, "Cm_alpha", "Cn_beta", "static_margin", "CL", "CDi", "CD0",
+            "LD_cruise", "LD_max", "alpha_trim", "thrust_cruise", "trajectories.*"]
+#: the aircraft model's settings and their defaults (keywords of every builder here)
+AERO_SETTINGS = {"coefficient_model": "paper", "calibration": None, "drag_model": "profile",
+                 "cd0": None, "zero_lift_angle": "lattice", "lattice": None}
+#: the flat model's level flight, reported per design (FlatPerformanceComp's outputs)
+PERFORMANCE = ("CD0", "alpha_trim", "LD_cruise", "thrust_cruise", "LD_max", "alpha_LD_max",
+               "speed_LD_max")
+
+
+class FlatModelWarning(UserWarning):
+    """A design's flat model is implausible (best L/D or trim alpha; see ``sanity``)."""
 #: not recorded: the trajectory solutions carried between designs (the ledger has them)
 NOT_RECORDED = ["*.optimum", "*.initial_guess"]
 #: the paper's surrogate kernel and acquisition seeding, which the co-design keeps
@@ -41,8 +62,15 @@ WARM_START = {f"trajectories.{objective}.initial_guess": f"trajectories.{objecti
               for objective in ("effectiveness", "efficiency")}
 
 
-def _aero(prob, coefficient_model, calibration, lattice):
-    options = dict(coefficient_model=coefficient_model, calibration=calibration)
+def _aero(prob, mission=None, coefficient_model="paper", calibration=None,
+          drag_model="profile", cd0=None, zero_lift_angle="lattice", lattice=None, **group):
+    """AeroGroup of these settings; the level-flight trim with the mission's vehicle."""
+    check_model(coefficient_model, calibration, drag_model, cd0, zero_lift_angle)
+    vehicle = load_mission(mission).vehicle
+    options = dict(coefficient_model=coefficient_model, calibration=calibration,
+                   drag_model=drag_model, cd0=None if cd0 is None else float(cd0),
+                   zero_lift_angle=zero_lift_angle, mass=float(vehicle.mass),
+                   g=float(vehicle.g), **group)
     if lattice is not None:
         options.update(num_chordwise=lattice[0], num_spanwise=lattice[1])
     return prob.model.add_subsystem("aero", AeroGroup(**options), promotes=["*"])
@@ -81,13 +109,13 @@ def trajectory_settings(objective, trajectory_options=None):
 
 def _trajectories(model, mission, trajectory_options):
     par = model.add_subsystem("trajectories", om.ParallelGroup(),
-                              promotes_inputs=["kL", "kD", "k_l", "k_m", "k_n"])
+                              promotes_inputs=list(COEFFICIENT_NAMES))
     # effectiveness first: the efficiency solve then starts from its optimum (cached)
     for objective in ("effectiveness", "efficiency"):
         options = trajectory_settings(objective, trajectory_options)
         par.add_subsystem(objective, TrajectoryComp(
             objective=objective, mission=mission, trajectory_options=options),
-            promotes_inputs=["kL", "kD", "k_l", "k_m", "k_n"])
+            promotes_inputs=list(COEFFICIENT_NAMES))
     model.promotes("trajectories", outputs=[("efficiency.J_energy", "J_energy"),
                                             ("effectiveness.J_time", "J_time")])
     return par
@@ -127,23 +155,27 @@ def _jsonable(value):
 
 
 def ledger_metadata(mission=None, coefficient_model="paper", calibration=None,
-                    trajectory_options=None, lattice=None):
+                    trajectory_options=None, lattice=None, drag_model="profile", cd0=None,
+                    zero_lift_angle="lattice"):
     """What a resumed co-design ledger must match beyond the driver's own settings.
 
-    The mission's content (hash of :func:`mission_record`), the coefficient model and
-    calibration, the trajectory options and the lattice: the driver folds it into its
-    ledger signature (option ``ledger_metadata``), so ``restart_from`` refuses a ledger
-    written for another mission or other model settings.
+    The mission's content (hash of :func:`mission_record`), the aircraft model's
+    settings (coefficient and drag models, CD0, zero-lift angle, calibration, lattice)
+    and the trajectory options: the driver folds it into its ledger signature (option
+    ``ledger_metadata``), so ``restart_from`` refuses a ledger written for another
+    mission or other model settings.
     """
     return {"mission_sha256": mission_record(mission)[1],
             "coefficient_model": coefficient_model, "calibration": calibration,
+            "drag_model": drag_model, "cd0": cd0, "zero_lift_angle": zero_lift_angle,
             "trajectory_options": _jsonable(dict(trajectory_options or {})),
             "lattice": list(lattice) if lattice is not None else None}
 
 
 def build_codesign_problem(mission=None, coefficient_model="paper", calibration=None,
                            driver_options=None, recorder=None, trajectory_options=None,
-                           lattice=None, warm_start=True):
+                           lattice=None, warm_start=True, drag_model="profile", cd0=None,
+                           zero_lift_angle="lattice"):
     """The nested multi-objective co-design problem (paper eq. 1, section IV).
 
     Parameters
@@ -153,6 +185,13 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     coefficient_model : {'paper', 'vlm'}
         How the torque coefficients are obtained (see ``AeroCoefficientsComp``).
     calibration : None or 'paper'
+    drag_model : {'profile', 'paper'}
+        ``'profile'``: kD = q CD0 with CD0 from ``ProfileDragComp`` (or ``cd0``);
+        ``'paper'``: the paper's written kD (see ``AeroCoefficientsComp``).
+    cd0 : float, optional
+        A given zero-lift drag coefficient instead of the build-up.
+    zero_lift_angle : {'lattice', 'none'}
+        The lattice's zero-lift angle in the flat model, or none (the paper's eq. 6a).
     driver_options : dict, optional
         MultiObjectiveBayesianDriver options (``n_initial``, ``max_infill``, ``seed``,
         ``ledger_file``, ...), over ``PAPER_DRIVER_OPTIONS`` (the paper's kernel and
@@ -177,7 +216,10 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
         Set up, the default design loaded.
     """
     prob = om.Problem(reports=False)
-    _aero(prob, coefficient_model, calibration, lattice)
+    aero = dict(coefficient_model=coefficient_model, calibration=calibration,
+                drag_model=drag_model, cd0=cd0, zero_lift_angle=zero_lift_angle,
+                lattice=lattice)
+    _aero(prob, mission, **aero)
     _trajectories(prob.model, mission, trajectory_options)
     _design_variables(prob.model)
     prob.model.add_objective("J_energy", units="N*s")
@@ -185,7 +227,7 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     _stability(prob.model)
     options = {**PAPER_DRIVER_OPTIONS, **(driver_options or {})}
     options["ledger_metadata"] = {
-        **ledger_metadata(mission, coefficient_model, calibration, trajectory_options, lattice),
+        **ledger_metadata(mission, trajectory_options=trajectory_options, **aero),
         **(options.get("ledger_metadata") or {})}
     if warm_start:
         options.setdefault("warm_start", dict(WARM_START))
@@ -197,31 +239,47 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
 
 
 def build_sequential_problem(coefficient_model="paper", calibration=None, recorder=None,
-                             lattice=None, cd0=0.012, maxiter=50):
+                             lattice=None, maxiter=50, drag_model="profile", cd0=None,
+                             zero_lift_angle="lattice", mission=None):
     """The sequential baseline (paper Fig. 1), first step: the airframe alone.
 
-    Maximizes the cruise lift-to-drag ratio ``L/D = CL / (CD0 + CDi)`` at the
-    cruise angle of attack (6 deg) over the same design variables and bounds, subject
-    to the same stability constraints, with SLSQP (analytic / complex-step partials).
-    ``CD0`` (profile and body drag) is an assumption: the lattice gives induced drag
-    only. The elevon fraction is not a design variable of this step: at zero
-    deflection it changes neither L/D nor the stability derivatives, so it stays at the
-    default design's 0.7 (a static airframe study has no way to size the elevon). The
-    trajectories of the resulting design are then optimized with
-    :func:`trajectories_of` (the second step).
+    Maximizes the flat model's lift-to-drag ratio in level flight at the cruise speed
+    (``LD_cruise`` of ``FlatPerformanceComp``, 22 m/s, the mission's vehicle mass) over
+    the same design variables and bounds, subject to the same stability constraints,
+    with SLSQP (analytic / complex-step partials). It is the aircraft the trajectories
+    then fly (the same drag model, CD0 and zero-lift angle), so the sequential and the
+    nested approach are compared on one aircraft. ``LD_lattice``, the lattice's own
+    ``CL / (CD0 + CDi)`` at alpha 6 deg (the same CD0; with ``drag_model='paper'`` the
+    build-up's, which that model does not use), is reported beside it. The elevon
+    fraction is not a design variable of this step: at zero deflection it changes
+    neither L/D nor the stability derivatives, so it stays at the default design's 0.7
+    (a static airframe study has no way to size the elevon). The trajectories of the
+    resulting design are then optimized with :func:`evaluate_design` (the second step).
 
     Returns
     -------
     om.Problem
         Set up, starting from the default design.
     """
+    from .components.profile_drag import ProfileDragComp
+
     prob = om.Problem(reports=False)
-    _aero(prob, coefficient_model, calibration, lattice)
-    prob.model.add_subsystem("cruise", om.ExecComp("LD = CL / (CD0 + CDi)", CD0=cd0),
-                             promotes=["*"])
+    aero = _aero(prob, mission, coefficient_model, calibration, drag_model, cd0,
+                 zero_lift_angle, lattice)
+    if drag_model == "profile":
+        cd0_name = "CD0"
+    else:  # the lattice's L/D still needs a profile drag: the build-up's
+        prob.model.add_subsystem("static_drag", ProfileDragComp(
+            num_chordwise=aero.options["num_chordwise"],
+            num_spanwise=aero.options["num_spanwise"]),
+            promotes_inputs=["taper", "sweep_le"], promotes_outputs=[("CD0", "CD0_static")])
+        cd0_name = "CD0_static"
+    prob.model.add_subsystem("static", om.ExecComp("LD_lattice = CL / (CD0 + CDi)"),
+                             promotes_inputs=["CL", "CDi", ("CD0", cd0_name)],
+                             promotes_outputs=["LD_lattice"])
     # control_fraction has no effect on L/D or stability (no deflection at cruise)
     _design_variables(prob.model, ("taper", "sweep_le", "twist_tip"))
-    prob.model.add_objective("LD", scaler=-1.0)
+    prob.model.add_objective("LD_cruise", scaler=-1.0)
     _stability(prob.model)
     prob.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=1e-8,
                                          disp=False)
@@ -270,27 +328,100 @@ def design_of(prob):
             DESIGN_UNITS.items()}
 
 
+def analyze_aircraft(design, mission=None, x_cg=None, backend="builtin", twist_law="avl",
+                     **aero):
+    """Every scalar of the aero chain for one design (the co-design's AeroGroup).
+
+    Parameters
+    ----------
+    design : mapping
+        taper, sweep_le [deg], twist_tip [deg], control_fraction (and optionally x_cg).
+    mission : None, path, dict or Mission
+        Its vehicle's mass sets the level-flight trim (default: the paper's survey).
+    x_cg : float, optional
+        Centre of gravity [m] (default 0.13, the CG rule).
+    backend : {'builtin', 'avl'}
+    twist_law : {'avl', 'linear'}
+    **aero
+        The aircraft model's settings (:data:`AERO_SETTINGS`).
+
+    Returns
+    -------
+    dict
+        name -> (value, units) for every scalar output: the geometry, the lattice, the
+        build-up (CD0, S_wet, Re_wing), the coefficients and the level flight.
+    """
+    from openmdao.utils.mpi import MPI
+
+    prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
+    _aero(prob, mission, **aero, backend=backend, twist_law=twist_law)
+    prob.setup()
+    set_design(prob, design)
+    if x_cg is not None:
+        prob.set_val("x_cg", float(x_cg), units="m")
+    prob.run_model()
+    out = {}
+    for name, meta in prob.model.get_io_metadata(("output",), ["units", "shape"],
+                                                 return_rel_names=False).items():
+        if meta["shape"] in ((1,), ()) and not name.startswith("_auto_ivc."):
+            out[meta["prom_name"]] = (float(prob.get_val(meta["prom_name"])[0]), meta["units"])
+    return out
+
+
+def sanity(values, alpha_max, name="design"):
+    """The flat model's sanity findings for one design's values (one line each).
+
+    ``values`` holds ``LD_max``, ``alpha_LD_max`` and ``alpha_trim`` (deg, as
+    :func:`evaluate_design` returns them); ``alpha_max`` the mission's alpha limit
+    [rad]. Best L/D outside 4-25, or a trim angle of attack at the cruise speed beyond
+    the alpha limit (:func:`~uas_codesign_mdao.flight.performance.sanity_findings`).
+    """
+    p = FlatPerformance(speed=CRUISE_SPEED, alpha_trim=np.radians(values["alpha_trim"]),
+                        LD_cruise=values.get("LD_cruise", np.nan),
+                        thrust_cruise=values.get("thrust_cruise", np.nan),
+                        LD_max=values["LD_max"], alpha_LD_max=np.radians(values["alpha_LD_max"]),
+                        speed_LD_max=values.get("speed_LD_max", np.nan))
+    return sanity_findings(p, alpha_max, name)
+
+
+def design_name(design):
+    """A design as one short text: ``taper 0.47, sweep 37.5 deg, twist -4.5 deg, f_C 0.7``."""
+    return (f"taper {design['taper']:.4g}, sweep {design['sweep_le']:.4g} deg, twist "
+            f"{design['twist_tip']:.4g} deg, f_C {design['control_fraction']:.4g}")
+
+
 def evaluate_design(design, mission=None, coefficient_model="paper", calibration=None,
-                    trajectory_options=None, lattice=None, initial_guess=None):
+                    trajectory_options=None, lattice=None, initial_guess=None,
+                    drag_model="profile", cd0=None, zero_lift_angle="lattice"):
     """Aero chain and both trajectory optimizations of one design.
 
     ``initial_guess`` maps 'efficiency' and 'effectiveness' to a trajectory
     component's ``optimum`` (e.g. this design's, from a study's ledger) to start from;
-    the cold start otherwise.
+    the cold start otherwise. The aircraft model's settings are
+    :func:`build_codesign_problem`'s.
+
+    A flat model that is not an aircraft's (best L/D outside 4-25, or level flight at
+    the cruise speed beyond the mission's alpha limit) is warned about, once per
+    design, with a :class:`FlatModelWarning` naming it; the findings are also in the
+    result (``'findings'``).
 
     Returns
     -------
     dict
         The design, J_energy [N s], J_time [s], Cm_alpha, Cn_beta [1/rad], the
-        coefficients, and the two TrajectoryResult objects (``'efficiency_result'``,
-        ``'effectiveness_result'``); ``success`` False (with ``message``) when a
-        trajectory optimization failed.
+        coefficients (alpha_0 in deg), the flat model's level flight (``PERFORMANCE``:
+        CD0 (NaN under ``drag_model='paper'``), alpha_trim [deg], LD_cruise,
+        thrust_cruise [N], LD_max, alpha_LD_max [deg], speed_LD_max [m/s]), the
+        sanity ``findings``, and the two TrajectoryResult objects
+        (``'efficiency_result'``, ``'effectiveness_result'``); ``success`` False (with
+        ``message``) when a trajectory optimization failed.
     """
     # one process's problem even under mpirun (a report runs on rank 0 alone)
     from openmdao.utils.mpi import MPI
 
     prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
-    _aero(prob, coefficient_model, calibration, lattice)
+    _aero(prob, mission, coefficient_model, calibration, drag_model, cd0, zero_lift_angle,
+          lattice)
     par = _trajectories(prob.model, mission, trajectory_options)
     prob.setup()
     set_design(prob, design)
@@ -301,8 +432,14 @@ def evaluate_design(design, mission=None, coefficient_model="paper", calibration
         prob.run_model()
     except om.AnalysisError as exc:
         out.update(success=False, message=str(exc))
-    for name in ("Cm_alpha", "Cn_beta", "kL", "kD", "k_l", "k_m", "k_n"):
+    for name in ("Cm_alpha", "Cn_beta", *COEFFICIENT_NAMES, *PERFORMANCE):
+        if name == "CD0" and drag_model == "paper":
+            out[name] = float("nan")
+            continue
         out[name] = float(prob.get_val(name)[0])
+    out["findings"] = sanity(out, load_mission(mission).limits.alpha_max, design_name(design))
+    for finding in out["findings"]:
+        warnings.warn(finding, FlatModelWarning, stacklevel=2)
     if out["success"]:
         out["J_energy"] = float(prob.get_val("J_energy")[0])
         out["J_time"] = float(prob.get_val("J_time")[0])

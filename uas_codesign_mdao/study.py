@@ -45,13 +45,18 @@ import numpy as np
 import yaml
 
 from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
-from .aero.coefficients import CALIBRATIONS, COEFFICIENT_MODELS
+from .aero.coefficients import CALIBRATIONS, COEFFICIENT_MODELS, check_model
 from .codesign import (
     DESIGN_UNITS,
+    PERFORMANCE,
+    FlatModelWarning,
+    analyze_aircraft,
     attach_recorder,
     build_codesign_problem,
+    design_name,
     evaluate_design,
     mission_record,
+    sanity,
 )
 from .drivers import MultiObjectiveBayesianDriver
 from .drivers.evaluators import root_first, world_comm
@@ -163,6 +168,13 @@ def check_settings(settings, workers=1, procs_per_model=1):
     if s["calibration"] not in CALIBRATIONS:
         raise ValueError(f"calibration (--calibration) must be one of {list(CALIBRATIONS)}; "
                          f"got {s['calibration']!r}")
+    model = _aircraft_settings(s)
+    try:
+        check_model(s["coefficient_model"], s["calibration"], model["drag_model"],
+                    model["cd0"], model["zero_lift_angle"])
+    except ValueError as exc:
+        flag = str(exc).split(" ", 1)[0].replace("_", "-")
+        raise ValueError(f"{exc} (--{flag})") from None
     lattice = s.get("lattice")
     if lattice is not None and (len(lattice) != 2 or not all(
             isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in lattice)):
@@ -321,7 +333,8 @@ def _workers(workers):
 def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
         calibration=None, mission=None, n_validate=5, batch_size=BATCH_SIZE,
         driver_options=None, trajectory_options=None, lattice=None, progress=True,
-        figures=True, workers=None, procs_per_model=1, warm_start=True):
+        figures=True, workers=None, procs_per_model=1, warm_start=True,
+        drag_model="profile", cd0=None, zero_lift_angle="lattice"):
     """Run a co-design study into folder ``out`` (created; must not hold a study).
 
     ``mission`` is None (the paper's survey), a YAML file or a dict; the folder keeps
@@ -338,6 +351,7 @@ def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
     workers = _workers(workers)
     settings = dict(format=FORMAT, n_initial=n_initial, max_infill=max_infill, seed=seed,
                     coefficient_model=coefficient_model, calibration=calibration,
+                    drag_model=drag_model, cd0=cd0, zero_lift_angle=zero_lift_angle,
                     n_validate=n_validate, batch_size=batch_size, warm_start=warm_start,
                     driver_options=dict(driver_options or {}),
                     trajectory_options=dict(trajectory_options or {}),
@@ -499,10 +513,20 @@ def _resume_part(out):
     return 1 + max(parts, default=0)
 
 
+#: the aircraft model of a study written before the drag model and the zero-lift angle
+#: were settings: the paper's flat model, which it ran with
+_FORMER_AIRCRAFT = {"drag_model": "paper", "cd0": None, "zero_lift_angle": "none"}
+
+
+def _aircraft_settings(settings):
+    """The study's drag model, CD0 and zero-lift angle (a former study's: the paper's)."""
+    return {name: settings.get(name, default) for name, default in _FORMER_AIRCRAFT.items()}
+
+
 def _model_kwargs(settings, mission):
     """What builds this study's model (and re-solves its designs for the report)."""
     return dict(mission=mission, coefficient_model=settings["coefficient_model"],
-                calibration=settings["calibration"],
+                calibration=settings["calibration"], **_aircraft_settings(settings),
                 trajectory_options=settings["trajectory_options"] or None,
                 lattice=tuple(settings["lattice"]) if settings["lattice"] else None)
 
@@ -646,11 +670,21 @@ def _report(out, figures):
     ref = np.asarray(results["ref_point"], dtype=float)
     pareto = [dict(zip(DESIGN_NAMES, e["x"]), J_energy=e["F"][0], J_time=e["F"][1],
                    index=e["index"]) for e in front]
+    findings = list(default["findings"])
+    alpha_max = load_mission(mission).limits.alpha_max
+    for p in pareto:  # the flat model's level flight of every Pareto design (no solve)
+        craft = analyze_aircraft({k: p[k] for k in DESIGN_NAMES}, **kwargs)
+        p.update({name: craft[name][0] for name in PERFORMANCE if name in craft})
+        for finding in sanity(p, alpha_max, f"Pareto design {p['index']} ({design_name(p)})"):
+            warnings.warn(finding, FlatModelWarning, stacklevel=2)
+            findings.append(finding)
     chosen = choose_designs([[p["J_energy"], p["J_time"]] for p in pareto]) if pareto else {}
     summary = {
         "default": {**{k: NAMED_DESIGNS["default"][k] for k in DESIGN_NAMES},
                     "J_energy": default["J_energy"], "J_time": default["J_time"],
-                    "Cm_alpha": default["Cm_alpha"], "Cn_beta": default["Cn_beta"]},
+                    "Cm_alpha": default["Cm_alpha"], "Cn_beta": default["Cn_beta"],
+                    **{name: default[name] for name in PERFORMANCE}},
+        "flat_model_findings": findings,
         "pareto": pareto,
         "chosen": {name: pareto[i] for name, i in chosen.items()},
         "n_evaluations": len(evals),
@@ -661,6 +695,8 @@ def _report(out, figures):
         "ref_point": ref.tolist(),
         "seed": settings["seed"],
         "coefficient_model": settings["coefficient_model"],
+        "calibration": settings["calibration"],
+        **_aircraft_settings(settings),
         "mission_sha256": (_load_json(out / "mission.json") or {}).get("sha256"),
         "versions": _load_json(out / "versions.json"),
         "wall_time_s": results["wall_time_s"],
@@ -677,18 +713,24 @@ def _report(out, figures):
 
 
 def table1(summary):
-    """The paper's Table I for the default design and the chosen Pareto designs."""
+    """The paper's Table I for the default design and the chosen Pareto designs.
+
+    With the flat model's lift-to-drag ratios beside the objectives (level flight at
+    22 m/s, and the best), where the study reports them.
+    """
     d = summary["default"]
     rows = [("default", d)] + list(summary["chosen"].items())
     lines = ["| design | taper | sweep_le [deg] | twist_tip [deg] | f_C | J1 = J_energy [N s] "
-             "| J2 = J_time [s] | J1 vs default | J2 vs default |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| J2 = J_time [s] | J1 vs default | J2 vs default | L/D at 22 m/s | best L/D |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name, r in rows:
         dj1 = (r["J_energy"] / d["J_energy"] - 1) if d["J_energy"] == d["J_energy"] else np.nan
         dj2 = (r["J_time"] / d["J_time"] - 1) if d["J_time"] == d["J_time"] else np.nan
+        ld = [f"{r[k]:.2f}" if k in r else "-" for k in ("LD_cruise", "LD_max")]
         lines.append(f"| {name} | {r['taper']:.3f} | {r['sweep_le']:.2f} | "
                      f"{r['twist_tip']:.2f} | {r['control_fraction']:.3f} | "
-                     f"{r['J_energy']:.2f} | {r['J_time']:.3f} | {dj1:+.1%} | {dj2:+.1%} |")
+                     f"{r['J_energy']:.2f} | {r['J_time']:.3f} | {dj1:+.1%} | {dj2:+.1%} | "
+                     f"{ld[0]} | {ld[1]} |")
     return "\n".join(lines) + "\n"
 
 

@@ -2,19 +2,30 @@
 
 Pure numpy. With q = rho S / 2 (``docs/modelling.md`` section 4):
 
-* ``kL = q CL_alpha`` and ``kD = q 2 CL CL_alpha / (pi e AR)`` [kg/m] (the paper's
-  approximations of dCL/dv and dCD/dv);
+* ``kL = q CL_alpha`` [kg/m] (the paper's approximation of dCL/dv);
+* ``drag_model='profile'`` (default): ``kD = q CD0`` [kg/m], the zero-lift drag
+  coefficient (``aero/drag.py``'s build-up, or a given CD0). In eq. 6a the axial force
+  at zero angle of attack is ``kD V^2``, and the lift-dependent drag already comes from
+  the tilt of the ``kL`` normal force; ``'paper'`` keeps the paper's written
+  ``kD = q 2 CL CL_alpha / (pi e AR)``, the slope dCDi/dalpha, which counts the
+  lift-dependent drag a second time (best L/D about 2 on the default design);
+* ``zero_lift_angle='lattice'`` (default): ``alpha_0 = alpha - CL / CL_alpha`` [rad],
+  the zero-lift angle of attack of the lattice's lift line through the cruise point
+  (twist and the planform's incidence act in the flat model through it); ``'none'``:
+  0, the paper's eq. 6a (no lift at zero body angle of attack);
 * ``coefficient_model='paper'`` (the paper's method): ``k_l = q b f_C CL_alpha``,
   ``k_m = q c f_C CL_alpha``, ``k_n = q b f_C dCD/dv`` [kg], with b and c the
-  spanwise and chordwise lever arms from the CG to the elevon centroid;
+  spanwise and chordwise lever arms from the CG to the elevon centroid and dCD/dv the
+  paper's slope ``2 CL CL_alpha / (pi e AR)`` whatever the drag model (an elevon's
+  deflection changes the lift, and its drag follows the lift-dependent slope);
 * ``coefficient_model='vlm'``: the torque coefficients from the lattice's own
   elevon derivatives in body axes, ``k_l = q b |Cl_da|/2``, ``k_m = q MAC |Cm_de|/2``,
   ``k_n = q b Cn_da/2`` with the sign taken relative to the roll authority (the
   factor 1/2 because eq. 6b drives them with d1 -/+ d2 = 2 delta). AVL shows the
   paper's approximation overstates roll authority about 22x and gets the sign of
   the adverse yaw wrong;
-* ``calibration='paper'``: every coefficient scaled by the ratio that maps the
-  default design at the CG rule (x_cg = 0.13 m) onto the paper's published values
+* ``calibration='paper'``: every coefficient but alpha_0 scaled by the ratio that maps
+  the default design at the CG rule (x_cg = 0.13 m) onto the paper's published values
   (constant factors: a calibrated k_m follows a moved CG as the uncalibrated one).
 """
 
@@ -25,8 +36,13 @@ import numpy as np
 
 COEFFICIENT_MODELS = ("paper", "vlm")
 CALIBRATIONS = (None, "paper")
-COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n")
-COEFFICIENT_UNITS = {"kL": "kg/m", "kD": "kg/m", "k_l": "kg", "k_m": "kg", "k_n": "kg"}
+DRAG_MODELS = ("profile", "paper")
+ZERO_LIFT_ANGLES = ("lattice", "none")
+#: the flight core's coefficient vector, in its order (alpha_0 in rad there)
+COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0")
+#: units at the OpenMDAO interface (angles in degrees)
+COEFFICIENT_UNITS = {"kL": "kg/m", "kD": "kg/m", "k_l": "kg", "k_m": "kg", "k_n": "kg",
+                     "alpha_0": "deg"}
 
 #: The paper's published coefficients of its default design (section IV.B).
 PAPER_REFERENCE_COEFFICIENTS = {
@@ -34,13 +50,38 @@ PAPER_REFERENCE_COEFFICIENTS = {
 }
 
 
-def check_model(coefficient_model, calibration):
-    """Raise a clear ValueError for unknown model or calibration names."""
+def check_model(coefficient_model, calibration, drag_model="profile", cd0=None,
+                zero_lift_angle="lattice"):
+    """Raise a clear ValueError for unknown model names or a CD0 out of its range."""
     if coefficient_model not in COEFFICIENT_MODELS:
         raise ValueError(
             f"coefficient_model must be one of {COEFFICIENT_MODELS}; got {coefficient_model!r}")
     if calibration not in CALIBRATIONS:
         raise ValueError(f"calibration must be one of {CALIBRATIONS}; got {calibration!r}")
+    if drag_model not in DRAG_MODELS:
+        raise ValueError(f"drag_model must be one of {DRAG_MODELS}; got {drag_model!r}")
+    if zero_lift_angle not in ZERO_LIFT_ANGLES:
+        raise ValueError(f"zero_lift_angle must be one of {ZERO_LIFT_ANGLES}; got "
+                         f"{zero_lift_angle!r}")
+    check_cd0(cd0, drag_model)
+
+
+#: a given zero-lift drag coefficient must lie in this range [-]
+CD0_RANGE = (1e-4, 0.2)
+
+
+def check_cd0(cd0, drag_model="profile"):
+    """``cd0`` is None (the build-up) or a number in :data:`CD0_RANGE`, for 'profile' only."""
+    if cd0 is None:
+        return
+    if drag_model != "profile":
+        raise ValueError(f"cd0 applies to drag_model='profile' only (drag_model "
+                         f"{drag_model!r} takes kD from the paper's formula); got cd0={cd0!r}")
+    low, high = CD0_RANGE
+    if (isinstance(cd0, bool) or not isinstance(cd0, (int, float, np.floating))
+            or not low <= cd0 <= high):
+        raise ValueError(f"cd0 (zero-lift drag coefficient) must be a number in [{low:g}, "
+                         f"{high:g}]; got {cd0!r}")
 
 
 def _sign(x):
@@ -52,8 +93,9 @@ def _abs(x):
 
 
 def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_centroid,
-                            x_cg, rho=1.225, coefficient_model="paper"):
-    """Uncalibrated kL, kD, k_l, k_m, k_n of one design.
+                            x_cg, rho=1.225, coefficient_model="paper", drag_model="profile",
+                            cd0=None, zero_lift_angle="lattice", alpha=6.0):
+    """Uncalibrated kL, kD, k_l, k_m, k_n and alpha_0 of one design.
 
     Parameters
     ----------
@@ -69,17 +111,31 @@ def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_
     rho : float
         Air density [kg/m^3].
     coefficient_model : {'paper', 'vlm'}
+    drag_model : {'profile', 'paper'}
+        ``'profile'``: ``kD = q cd0``; ``'paper'``: the paper's ``q dCDi/dalpha``.
+    cd0 : float
+        Zero-lift drag coefficient [-]; required by ``'profile'`` (e.g. the
+        ``CD0`` of :func:`~uas_codesign_mdao.aero.drag.profile_drag`).
+    zero_lift_angle : {'lattice', 'none'}
+    alpha : float
+        Angle of attack of the lattice's cruise point [deg] (where ``CL`` was taken).
 
     Returns
     -------
     dict
-        kL, kD [kg/m]; k_l, k_m, k_n [kg].
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad].
     """
-    check_model(coefficient_model, None)
+    check_model(coefficient_model, None, drag_model, None, zero_lift_angle)
     q = 0.5 * rho * aero["S"]
     cla = aero["CL_alpha"]
     dcd_dv = 2.0 * aero["CL"] * cla / (np.pi * aero["e"] * aero["AR"])
-    out = {"kL": q * cla, "kD": q * dcd_dv}
+    if drag_model == "profile":
+        if cd0 is None:
+            raise ValueError("drag_model='profile' needs cd0 (the zero-lift drag coefficient)")
+        kD = q * cd0
+    else:
+        kD = q * dcd_dv
+    out = {"kL": q * cla, "kD": kD}
     if coefficient_model == "paper":
         b_lever = elevon_y_centroid
         c_lever = elevon_x_centroid - x_cg
@@ -92,15 +148,21 @@ def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_
         out["k_m"] = q * aero["mac"] * _abs(aero["Cm_de"]) / 2.0
         # yaw per unit of the same d1 - d2 that rolls with k_l > 0
         out["k_n"] = -q * aero["b"] * aero["Cn_da_body"] * _sign(cl_da) / 2.0
+    out["alpha_0"] = (alpha * np.pi / 180.0 - aero["CL"] / cla
+                      if zero_lift_angle == "lattice" else 0.0 * cla)
     return out
 
 
-def calibration_factors(coefficient_model, options, rho=1.225):
+def calibration_factors(coefficient_model, options, rho=1.225, drag_model="profile",
+                        cd0=None, drag_options=None):
     """Ratios paper / ours of the default design's coefficients, per coefficient.
 
     The default design is taken at the CG rule (``DEFAULT_X_CG``, the paper's
     vehicle) whatever ``options.x_cg`` says, so the factors are constants: with the
-    CG moved, a calibrated ``k_m`` moves as the uncalibrated one does.
+    CG moved, a calibrated ``k_m`` moves as the uncalibrated one does. ``kD``'s factor
+    follows the drag model (and ``cd0``, or the build-up's ``drag_options``), so that
+    the calibrated default design gets the published kD under either; alpha_0 (which
+    the paper does not publish) keeps its factor 1.
 
     Parameters
     ----------
@@ -108,6 +170,11 @@ def calibration_factors(coefficient_model, options, rho=1.225):
     options : PlanformOptions
         Lattice and planform settings (the factors depend on them).
     rho : float
+    drag_model : {'profile', 'paper'}
+    cd0 : float, optional
+        A given zero-lift drag coefficient (None: the build-up of the default design).
+    drag_options : ProfileDragOptions, optional
+        The build-up's assumptions.
 
     Returns
     -------
@@ -116,19 +183,24 @@ def calibration_factors(coefficient_model, options, rho=1.225):
     from .designs import DEFAULT_X_CG
 
     return _calibration_factors(coefficient_model, dataclasses.replace(options, x_cg=DEFAULT_X_CG),
-                                rho)
+                                rho, drag_model, cd0, drag_options)
 
 
 @functools.lru_cache(maxsize=32)
-def _calibration_factors(coefficient_model, options, rho):
+def _calibration_factors(coefficient_model, options, rho, drag_model, cd0, drag_options):
     from .designs import NAMED_DESIGNS
+    from .drag import profile_drag
     from .geometry import planform_properties
     from .vlm import solve_vlm
 
     d = NAMED_DESIGNS["default"]
     aero = solve_vlm(options=options, **d)
     geo = planform_properties(d["taper"], d["sweep_le"], d["control_fraction"], options)
+    if drag_model == "profile" and cd0 is None:
+        cd0 = profile_drag(d["taper"], d["sweep_le"], options, drag_options)["CD0"]
     k = flat_model_coefficients(aero, d["control_fraction"], geo.elevon_x_centroid,
-                                geo.elevon_y_centroid, options.x_cg, rho, coefficient_model)
-    return {name: float(PAPER_REFERENCE_COEFFICIENTS[name] / np.real(k[name]))
-            for name in COEFFICIENT_NAMES}
+                                geo.elevon_y_centroid, options.x_cg, rho, coefficient_model,
+                                drag_model, cd0)
+    factors = {name: float(PAPER_REFERENCE_COEFFICIENTS[name] / np.real(k[name]))
+               for name in PAPER_REFERENCE_COEFFICIENTS}
+    return {**factors, "alpha_0": 1.0}

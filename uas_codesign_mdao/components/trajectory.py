@@ -3,8 +3,21 @@
 import numpy as np
 import openmdao.api as om
 
+from ..flight.dynamics import COEFFICIENT_NAMES
 from ..flight.guesses import Guess
 from ..flight.trajectory import OBJECTIVES, get_optimizer
+
+#: the inputs, in the flight core's coefficient order, and their interface units
+_COEFFICIENTS = {
+    "kL": ("kg/m", 0.518, "lift coefficient of eq. 6a (normal force per V v_z)"),
+    "kD": ("kg/m", 0.00191, "zero-lift drag coefficient of eq. 6a"),
+    "k_l": ("kg", 0.126, "roll torque coefficient (eq. 6b)"),
+    "k_m": ("kg", 0.0855, "pitch torque coefficient"),
+    "k_n": ("kg", 0.0061, "yaw torque coefficient"),
+    "alpha_0": ("deg", 0.887, "zero-lift angle of attack (0: the paper's eq. 6a)"),
+}
+assert tuple(_COEFFICIENTS) == COEFFICIENT_NAMES
+_DEG = np.pi / 180.0
 
 _OUTPUTS = {
     # name: (units, description)
@@ -32,6 +45,8 @@ class TrajectoryComp(om.ExplicitComponent):
     ------
     kL, kD : kg/m
     k_l, k_m, k_n : kg
+    alpha_0 : deg
+        Zero-lift angle of attack (0 gives the paper's eq. 6a).
 
     Outputs
     -------
@@ -60,10 +75,11 @@ class TrajectoryComp(om.ExplicitComponent):
     dJ*/dk = -lambda_p of the NLP; ``J_energy``, ``J_time`` and the ``max_*`` outputs
     by central finite differences of re-solves, each warm-started from the solution at
     the unperturbed point so that every perturbed solve stays on the same local
-    optimum (relative step 1e-3: the solves converge to about 1e-7, the difference
-    error is then about 1e-4 relative). ``iterations`` and ``success`` are piecewise
-    constant: their derivative is zero. ``max_*`` are maxima over the flight: where
-    the maximum switches between points their derivative is one-sided.
+    optimum (relative step 1e-3, for alpha_0 an absolute 1e-3 deg: the solves converge
+    to about 1e-7, the difference error is then about 1e-4 relative). ``iterations``
+    and ``success`` are piecewise constant: their derivative is zero. ``max_*`` are
+    maxima over the flight: where the maximum switches between points their derivative
+    is one-sided.
     """
 
     def initialize(self):
@@ -80,11 +96,8 @@ class TrajectoryComp(om.ExplicitComponent):
 
     def setup(self):
         """Declare inputs and outputs; build (or fetch) the NLP."""
-        self.add_input("kL", val=0.518, units="kg/m", desc="lift coefficient of eq. 6a")
-        self.add_input("kD", val=0.0253, units="kg/m", desc="drag coefficient of eq. 6a")
-        self.add_input("k_l", val=0.126, units="kg", desc="roll torque coefficient (eq. 6b)")
-        self.add_input("k_m", val=0.0855, units="kg", desc="pitch torque coefficient")
-        self.add_input("k_n", val=0.0061, units="kg", desc="yaw torque coefficient")
+        for name, (units, val, desc) in _COEFFICIENTS.items():
+            self.add_input(name, val=val, units=units, desc=desc)
         for name, (units, desc) in _OUTPUTS.items():
             self.add_output(name, val=0.0, units=units, desc=desc)
         self.add_discrete_input("initial_guess", val=None,
@@ -95,15 +108,18 @@ class TrajectoryComp(om.ExplicitComponent):
                                         **(self.options["trajectory_options"] or {}))
         self._last = None
         self._base = None
-        inputs = ["kL", "kD", "k_l", "k_m", "k_n"]
+        inputs = list(_COEFFICIENTS)
         self.declare_partials("objective_value", inputs)
-        self.declare_partials(["J_energy", "J_time", *_MAXIMA], inputs, method="fd",
+        self.declare_partials(["J_energy", "J_time", *_MAXIMA], inputs[:-1], method="fd",
                               form="central", step=1e-3, step_calc="rel_element",
                               minimum_step=1e-7)
+        # alpha_0 is 0 in the paper's model: an absolute step (1e-3 deg)
+        self.declare_partials(["J_energy", "J_time", *_MAXIMA], "alpha_0", method="fd",
+                              form="central", step=1e-3, step_calc="abs")
 
     def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
         """Solve the trajectory optimization."""
-        k = {name: float(inputs[name][0]) for name in ("kL", "kD", "k_l", "k_m", "k_n")}
+        k = _coefficients(inputs)
         perturbed = self.under_approx and self._base is not None
         given = None
         if perturbed:
@@ -128,7 +144,7 @@ class TrajectoryComp(om.ExplicitComponent):
             raise om.AnalysisError(
                 f"{self.msginfo}: {self.options['objective']} trajectory did not converge "
                 f"({result.message}, {result.iterations} iterations) for "
-                + ", ".join(f"{n}={v:.4g}" for n, v in k.items()))
+                + ", ".join(f"{n}={float(inputs[n][0]):.4g}" for n in _COEFFICIENTS))
         self._last = result
         if not perturbed:
             self._base = result
@@ -177,9 +193,17 @@ class TrajectoryComp(om.ExplicitComponent):
     def compute_partials(self, inputs, partials, discrete_inputs=None):
         """Exact sensitivity of the optimal objective (post-optimality, -lambda_p)."""
         base = self._base
-        k = np.array([float(inputs[name][0]) for name in ("kL", "kD", "k_l", "k_m", "k_n")])
+        k = np.array(list(_coefficients(inputs).values()))
         if base is None or not np.array_equal(base.design_coefficients, k):
             raise om.AnalysisError(f"{self.msginfo}: no converged trajectory at these "
                                    "inputs to differentiate (run the model first)")
         for name, value in base.objective_sensitivity.items():
-            partials["objective_value", name] = value
+            # the core's alpha_0 is in rad, the input in deg
+            partials["objective_value", name] = value * (_DEG if name == "alpha_0" else 1.0)
+
+
+def _coefficients(inputs):
+    """The flight core's coefficients (alpha_0 in rad) from the component's inputs."""
+    k = {name: float(inputs[name][0]) for name in _COEFFICIENTS}
+    k["alpha_0"] *= _DEG
+    return k
