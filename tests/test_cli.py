@@ -41,9 +41,19 @@ def test_aero_one_design(capsys):
 def test_bad_input_is_one_clear_line(capsys):
     assert main(["aero", "--taper", "0"]) == 2
     err = capsys.readouterr().err
-    assert err.strip() == "uas-codesign aero: error: taper must lie in [0.05, 1.0]; got 0.0"
+    assert err.strip() == "uas-codesign aero: error: --taper must lie in [0.05, 1.0]; got 0"
     assert main(["aero", "--spanwise", "2"]) == 2
-    assert "num_spanwise must be an integer >= 4" in capsys.readouterr().err
+    assert capsys.readouterr().err.strip() == (
+        "uas-codesign aero: error: --spanwise must be an integer in [4, 400]; got 2")
+    for flags, message in ((["--cd0", "0.5"], "--cd0 (zero-lift drag coefficient) must be a "
+                                              "number in [0.0001, 0.2]; got 0.5"),
+                           (["--cd0", "0.01", "--drag-model", "paper"],
+                            "--cd0 applies to drag_model='profile' only")):
+        for command in ("aero", "designs", "sequential", "run", "trajectory"):
+            assert main([command, *flags]) == 2
+            err = capsys.readouterr().err
+            assert err.startswith(f"uas-codesign {command}: error: {message}"), err
+            assert len(err.strip().splitlines()) == 1
 
 
 def test_compare_avl(capsys):

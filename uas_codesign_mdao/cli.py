@@ -80,10 +80,27 @@ def _model_settings(args):
                 lattice=lattice)
 
 
+def _check_model_args(args):
+    """Check the aircraft model's and lattice's flags before any work, naming the flag."""
+    from .aero.coefficients import check_model
+
+    for flag, low, high in (("chordwise", 1, 400), ("spanwise", 4, 400)):
+        value = getattr(args, flag, None)
+        if value is not None and not low <= value <= high:
+            raise ValueError(f"--{flag} must be an integer in [{low}, {high}]; got {value}")
+    try:
+        check_model(args.coefficient_model, args.calibration, args.drag_model, args.cd0,
+                    args.zero_lift_angle)
+    except ValueError as exc:
+        field, rest = str(exc).split(" ", 1)
+        raise ValueError(f"--{field.replace('_', '-')} {rest}") from None
+
+
 def _aircraft(design, args, backend="builtin", x_cg=None):
     """Name -> (value, units) of the co-design's aero chain (one path for every command)."""
     from .codesign import analyze_aircraft
 
+    _check_model_args(args)
     return analyze_aircraft(design, mission=getattr(args, "mission", None), x_cg=x_cg,
                             backend=backend, twist_law=getattr(args, "twist_law", "avl"),
                             **_model_settings(args))
@@ -198,6 +215,7 @@ def cmd_designs(args):
 
 def cmd_aero(args):
     """Analyse one design: lattice, profile drag, flat-model coefficients, level flight."""
+    _check_design_args(args)
     design = {name: getattr(args, name) for name in DESIGN_BOUNDS}
     craft = _aircraft(design, args, backend=args.backend, x_cg=args.x_cg)
     lattice = _lattice_names(craft)
@@ -266,6 +284,7 @@ def cmd_run(args):
     """
     from .study import run
 
+    _check_model_args(args)
     settings = _model_settings(args)
     summary = run(args.out, n_initial=args.initial, max_infill=args.infill, seed=args.seed,
                   coefficient_model=settings["coefficient_model"],
@@ -330,13 +349,18 @@ def _optimizer_defaults():
     return {name: p.default for name, p in params.items() if name not in ("self",)}
 
 
-def _check_trajectory_args(args):
-    """Every ``trajectory`` flag checked before any work: one line naming flag and range."""
+def _check_design_args(args):
+    """The design flags checked before any work: one line naming flag and range."""
     for name, (low, high) in DESIGN_BOUNDS.items():
         value = getattr(args, name)
         if not (np.isfinite(value) and low <= value <= high):
             raise ValueError(f"--{name.replace('_', '-')} must lie in [{low}, {high}]; "
                              f"got {value:g}")
+
+
+def _check_trajectory_args(args):
+    """Every ``trajectory`` flag checked before any work: one line naming flag and range."""
+    _check_design_args(args)
     for name, (kind, low, high, _) in _TRAJECTORY_FLAGS.items():
         value = getattr(args, name)
         if value is None:
@@ -444,6 +468,7 @@ def cmd_sequential(args):
     """
     from .codesign import build_sequential_problem, design_of, evaluate_design
 
+    _check_model_args(args)
     settings = _model_settings(args)
     prob = build_sequential_problem(mission=args.mission, **settings)
     ok = prob.run_driver().success

@@ -673,7 +673,8 @@ def _report(out, figures):
     findings = list(default["findings"])
     alpha_max = load_mission(mission).limits.alpha_max
     for p in pareto:  # the flat model's level flight of every Pareto design (no solve)
-        craft = analyze_aircraft({k: p[k] for k in DESIGN_NAMES}, **kwargs)
+        craft = analyze_aircraft({k: p[k] for k in DESIGN_NAMES}, **{
+            k: v for k, v in kwargs.items() if k != "trajectory_options"})
         p.update({name: craft[name][0] for name in PERFORMANCE if name in craft})
         for finding in sanity(p, alpha_max, f"Pareto design {p['index']} ({design_name(p)})"):
             warnings.warn(finding, FlatModelWarning, stacklevel=2)

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .flight.dynamics import COEFFICIENT_NAMES
 from .flight.mission import load_mission
 
 #: JSON ``format`` tag and layout version
@@ -204,7 +205,8 @@ def result_metadata(result, mission=None, settings=None, extra=None, num_check_p
         "iterations": result.iterations,
         "solve_time": result.solve_time,
         "guess_source": result.guess_source,
-        "design_coefficients": dict(zip(("kL", "kD", "k_l", "k_m", "k_n"), k)),
+        # the flight core's coefficients: kL, kD [kg/m], k_l, k_m, k_n [kg], alpha_0 [rad]
+        "design_coefficients": dict(zip(COEFFICIENT_NAMES, k)),
         "target_times": np.asarray(result.target_times, dtype=float).ravel(),
         # the trajectory itself, not only its samples: s(tau) = B(tau) C with the
         # basis of settings (degree, num_breakpoints, tau_end), tau = tau_end t / T_f

@@ -19,10 +19,10 @@ from uas_codesign_mdao.codesign import (
 from uas_codesign_mdao.study import choose_designs
 from uas_codesign_mdao.xdsm import codesign_xdsm, model_graph, write_diagrams
 
-#: default design, paper coefficient model, co-design settings: a regression value
+#: default design, the co-design's default settings: a regression value
 #: (tests/regression/values.json holds its command, commit and versions)
 DEFAULT_ENERGY = json.loads((pathlib.Path(__file__).parents[1] / "regression" / "values.json")
-                            .read_text())["values"]["codesign.default.paper.J_energy"]
+                            .read_text())["values"]["codesign.default.J_energy"]
 
 
 def test_small_codesign_run_records_every_case(tmp_path):
@@ -67,15 +67,25 @@ def test_driver_options_override_the_paper_settings(tmp_path):
 def test_sequential_baseline_returns_a_stable_design():
     prob = build_sequential_problem()
     prob.run_model()
-    ld_default = prob.get_val("LD")[0]
+    ld_default = prob.get_val("LD_cruise")[0]
     assert prob.run_driver().success
     design = design_of(prob)
     assert prob.get_val("Cm_alpha")[0] <= -1e-3 + 1e-6
     assert prob.get_val("Cn_beta")[0] >= 1e-3 - 1e-6
-    assert prob.get_val("LD")[0] > ld_default
+    assert prob.get_val("LD_cruise")[0] > ld_default
+    # one aircraft: the static L/D it maximized is the flat model's that the trajectories
+    # fly, with the same CD0 (the build-up's) in the lattice's CL / (CD0 + CDi)
     res = evaluate_design(design)
     assert res["success"], res["message"]
     assert res["J_energy"] > 0 and res["J_time"] > 0
+    assert res["LD_cruise"] == pytest.approx(prob.get_val("LD_cruise")[0], rel=1e-10)
+    assert res["CD0"] == pytest.approx(prob.get_val("CD0")[0], rel=1e-12)
+    assert prob.get_val("LD_lattice")[0] == pytest.approx(
+        prob.get_val("CL")[0] / (prob.get_val("CD0")[0] + prob.get_val("CDi")[0]), rel=1e-12)
+    # the paper's drag model: the lattice's L/D still gets a CD0 (the build-up's)
+    paper = build_sequential_problem(drag_model="paper", zero_lift_angle="none")
+    paper.run_model()
+    assert paper.get_val("LD_cruise")[0] < 3 < 10 < paper.get_val("LD_lattice")[0]
 
 
 def test_choose_designs_extremes_and_knee():
@@ -88,8 +98,8 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
     x = codesign_xdsm(prob)
     components, edges = model_graph(prob)
     labels = {s.label for s in x.systems}
-    expected = {"aero.geometry", "aero.vlm", "aero.coefficients",
-                "trajectories.efficiency", "trajectories.effectiveness"}
+    expected = {"aero.geometry", "aero.vlm", "aero.profile_drag", "aero.coefficients",
+                "aero.performance", "trajectories.efficiency", "trajectories.effectiveness"}
     assert {p for p, _ in components} == expected
     for path in expected:
         assert r"\text{" + path + "}" in labels
@@ -106,6 +116,9 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
                                                "twist_tip"]
     assert "J_energy" in edges["trajectories.efficiency", "driver"]
     assert "Cn_beta" in edges["aero.vlm", "driver"]
+    # the drag build-up feeds kD; the zero-lift angle reaches the trajectories
+    assert edges["aero.profile_drag", "aero.coefficients"] == ["CD0"]
+    assert "alpha_0" in edges["aero.coefficients", "trajectories.effectiveness"]
     written = write_diagrams(tmp_path / "xdsm", pdf=True)
     assert (tmp_path / "xdsm" / "codesign.tex").exists()
     assert (tmp_path / "xdsm" / "sequential.tex").exists()

@@ -19,6 +19,7 @@ from uas_codesign_mdao.aero import (
     planform_properties,
 )
 from uas_codesign_mdao.aero.coefficients import COEFFICIENT_NAMES, PAPER_REFERENCE_COEFFICIENTS
+from uas_codesign_mdao.aero.drag import profile_drag
 from uas_codesign_mdao.codesign import DESIGN_UNITS, set_design
 
 COARSE = dict(num_chordwise=4, num_spanwise=12)
@@ -95,12 +96,26 @@ def _aero_group(**kw):
 def test_aero_group_chains_the_pieces():
     prob = _aero_group(**COARSE)
     prob.run_model()
-    ref = analyze_design(**NAMED_DESIGNS["default"], **COARSE)
+    d = NAMED_DESIGNS["default"]
+    ref = analyze_design(**d, **COARSE)
     q = 0.5 * 1.225 * ref["S"]
     assert_near_equal(prob.get_val("kL"), q * ref["CL_alpha"], 1e-12)
-    assert_near_equal(prob.get_val("kD"),
+    # kD is the zero-lift drag: q CD0 with the build-up's CD0
+    cd0 = profile_drag(d["taper"], d["sweep_le"], PlanformOptions(**COARSE))["CD0"]
+    assert_near_equal(prob.get_val("CD0"), cd0, 1e-14)
+    assert_near_equal(prob.get_val("kD"), q * cd0, 1e-12)
+    # the zero-lift angle of the lattice's lift line through the cruise point
+    assert_near_equal(prob.get_val("alpha_0", units="rad"),
+                      np.radians(6.0) - ref["CL"] / ref["CL_alpha"], 1e-12)
+    # the paper's written formula, and no zero-lift angle, on request
+    paper = _aero_group(drag_model="paper", zero_lift_angle="none", **COARSE)
+    paper.run_model()
+    assert_near_equal(paper.get_val("kD"),
                       q * 2 * ref["CL"] * ref["CL_alpha"] / (np.pi * ref["e"] * ref["AR"]),
                       1e-12)
+    assert paper.get_val("alpha_0")[0] == 0.0
+    with pytest.raises(KeyError):
+        paper.get_val("CD0")  # that model has no CD0: nothing pretends it has
     # at the default CG, the constraints equal the lattice's own derivatives
     assert_near_equal(prob.get_val("Cm_alpha"), ref["Cm_alpha"], 1e-12)
     assert_near_equal(prob.get_val("Cn_beta"), ref["Cn_beta"], 1e-12)
@@ -108,10 +123,13 @@ def test_aero_group_chains_the_pieces():
 
 
 def _coefficients_at(design, aero, x_cg, model):
+    """The core's coefficients of a design (the build-up's CD0), alpha_0 in deg."""
     geo = planform_properties(design["taper"], design["sweep_le"], design["control_fraction"],
                               PlanformOptions(**COARSE))
-    return flat_model_coefficients(aero, design["control_fraction"], geo.elevon_x_centroid,
-                                   geo.elevon_y_centroid, x_cg, coefficient_model=model)
+    cd0 = profile_drag(design["taper"], design["sweep_le"], PlanformOptions(**COARSE))["CD0"]
+    k = flat_model_coefficients(aero, design["control_fraction"], geo.elevon_x_centroid,
+                                geo.elevon_y_centroid, x_cg, coefficient_model=model, cd0=cd0)
+    return dict(k, alpha_0=np.degrees(k["alpha_0"]))
 
 
 @pytest.mark.parametrize("model", ["paper", "vlm"])

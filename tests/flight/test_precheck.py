@@ -9,11 +9,8 @@ from scipy.optimize import brentq, fsolve
 
 from uas_codesign_mdao.aero import (
     NAMED_DESIGNS,
-    PlanformOptions,
-    analyze_design,
-    flat_model_coefficients,
-    planform_properties,
 )
+from uas_codesign_mdao.codesign import analyze_aircraft
 from uas_codesign_mdao.flight import BSplineBasis, Mission, MissionError, Ridge, Target
 from uas_codesign_mdao.flight.precheck import (
     InfeasibleMissionError,
@@ -267,22 +264,18 @@ def test_bad_options_name_the_option():
 
 
 def _named_coefficients(design):
-    # what the co-design's AeroGroup computes by default: paper model, 12 x 40 lattice
+    # what the co-design's AeroGroup computes by default (alpha_0 in the core's rad)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")   # design3's -6.083 deg twist is the paper's
-        aero = analyze_design(**design)
-    opts = PlanformOptions()
-    geo = planform_properties(design["taper"], design["sweep_le"],
-                              design["control_fraction"], opts)
-    return flat_model_coefficients(aero, design["control_fraction"],
-                                   float(geo.elevon_x_centroid), float(geo.elevon_y_centroid),
-                                   opts.x_cg)
+        craft = analyze_aircraft(design)
+    k = {name: craft[name][0] for name in ("kL", "kD", "k_l", "k_m", "k_n")}
+    return dict(k, alpha_0=math.radians(craft["alpha_0"][0]))
 
 
 @pytest.mark.parametrize("design", sorted(NAMED_DESIGNS))
 def test_no_false_alarms_on_the_suite(design):
     k = _named_coefficients(NAMED_DESIGNS[design])
     env = steady_envelope(k)
-    assert 18.0 < env.r_bank < 22.0 and 19.0 < env.r_sustained < 23.5   # mission headers
+    assert 19.0 < env.r_bank < 22.5 and 19.0 < env.r_sustained < 22.5   # mission headers
     for name, path in suite_missions().items():
         assert precheck(path, k, hard=True) == [], name

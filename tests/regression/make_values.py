@@ -24,8 +24,11 @@ from uas_codesign_mdao.codesign import evaluate_design
 from uas_codesign_mdao.flight import get_optimizer
 
 HERE = pathlib.Path(__file__).parent
-#: the aero chain's default-design coefficients (paper model, 12 x 40 lattice)
-AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
+#: the aero chain's default-design coefficients (its defaults: profile drag, the lattice's
+#: zero-lift angle [rad], paper torque model, 12 x 40 lattice)
+AERO = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548)
+#: the same design in the paper's flat model (kD = q dCDi/dalpha, no zero-lift angle)
+PAPER_FLAT = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
 #: the research prototype's set: kL 0.49 with the paper's other published values
 PROTO = dict(kL=0.49, kD=2.66e-4, k_l=4.29e-2, k_m=1.46e-2, k_n=2.3e-3)
 PACKAGES = ("uas-codesign-mdao", "openmdao", "numpy", "scipy", "casadi", "smt", "pymoo")
@@ -46,7 +49,7 @@ def measure():
     """Every regression value, by name."""
     values = {}
     for objective in ("efficiency", "effectiveness"):
-        for name, k in (("aero", AERO), ("proto", PROTO)):
+        for name, k in (("aero", AERO), ("paper_flat", PAPER_FLAT), ("proto", PROTO)):
             for ends, level in (("level", True), ("free", False)):
                 res = get_optimizer(objective=objective, level_ends=level).solve(k)
                 if not res.success:
@@ -55,8 +58,12 @@ def measure():
                 values[f"{key}.J_energy"] = res.J_energy
                 values[f"{key}.flight_time"] = res.flight_time
     default = evaluate_design(NAMED_DESIGNS["default"])
-    values["codesign.default.paper.J_energy"] = default["J_energy"]
-    values["codesign.default.paper.J_time"] = default["J_time"]
+    values["codesign.default.J_energy"] = default["J_energy"]
+    values["codesign.default.J_time"] = default["J_time"]
+    paper = evaluate_design(NAMED_DESIGNS["default"], drag_model="paper",
+                            zero_lift_angle="none")
+    values["codesign.default.paper_flat.J_energy"] = paper["J_energy"]
+    values["codesign.default.paper_flat.J_time"] = paper["J_time"]
     return values
 
 
@@ -71,7 +78,9 @@ def main():
             "versions": {p: metadata.version(p) for p in PACKAGES},
             "settings": "TrajectoryOptimizer defaults (survey mission, paper inertias); "
                         "codesign.*: evaluate_design with the co-design's trajectory "
-                        "settings, paper coefficient model, 12 x 40 lattice",
+                        "settings, paper coefficient model, 12 x 40 lattice, profile "
+                        "drag and the lattice's zero-lift angle (paper_flat: the "
+                        "paper's drag formula, no zero-lift angle)",
         },
         "values": values,
     }
