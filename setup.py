@@ -19,8 +19,8 @@ EXTRAS = {
 EXTRAS["all"] = sorted({req for reqs in EXTRAS.values() for req in reqs})
 
 COMPONENTS = [
-    "GeometryComp", "VortexLatticeComp", "AeroCoefficientsComp", "StabilityComp",
-    "TrajectoryComp",
+    "GeometryComp", "VortexLatticeComp", "ProfileDragComp", "AeroCoefficientsComp",
+    "FlatPerformanceComp", "StabilityComp", "TrajectoryComp",
 ]
 GROUPS = ["AeroGroup"]
 

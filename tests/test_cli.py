@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -36,6 +37,32 @@ def test_aero_one_design(capsys):
     assert data["design"]["sweep_le"] == 20.0
     # 20 deg of sweep is not enough for pitch stability at the fixed CG
     assert data["aero"]["Cm_alpha"] > 0
+
+
+def test_aero_prints_the_drag_and_the_flat_models_level_flight(capsys):
+    assert main(["aero", "--chordwise", "4", "--spanwise", "12"]) == 0
+    out = capsys.readouterr().out
+    for label in ("CD0", "S_wet", "kD", "alpha_0", "L/D at 22 m/s", "best L/D",
+                  "trim angle of attack at 22 m/s", "thrust at 22 m/s"):
+        assert label in out, label
+    assert re.search(r"kD\s+0\.00\d+ kg/m", out) and re.search(r"alpha_0\s+0\.8\d+ deg", out)
+    assert re.search(r"best L/D\s+7\.\d+\n", out)
+    assert main(["aero", "--chordwise", "4", "--spanwise", "12", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["units"]["kD"] == "kg/m" and data["units"]["alpha_trim"] == "deg"
+    assert 4 < data["performance"]["LD_max"] < 25 and 0.01 < data["drag"]["CD0"] < 0.02
+    q = 0.5 * 1.225 * data["aero"]["S"]
+    assert data["coefficients"]["kD"] == pytest.approx(q * data["drag"]["CD0"], rel=1e-12)
+    # the paper's flat model, and a given CD0
+    assert main(["aero", "--chordwise", "4", "--spanwise", "12", "--json", "--drag-model",
+                 "paper", "--zero-lift-angle", "none"]) == 0
+    paper = json.loads(capsys.readouterr().out)
+    assert paper["drag"] == {} and paper["coefficients"]["alpha_0"] == 0.0
+    assert paper["performance"]["LD_max"] < 3
+    assert main(["aero", "--chordwise", "4", "--spanwise", "12", "--json", "--cd0",
+                 "0.02"]) == 0
+    given = json.loads(capsys.readouterr().out)
+    assert given["coefficients"]["kD"] == pytest.approx(q * 0.02, rel=1e-12)
 
 
 def test_bad_input_is_one_clear_line(capsys):

@@ -9,7 +9,8 @@ from importlib.metadata import entry_points
 import uas_codesign_mdao.api as uas
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-COMPONENTS = ["GeometryComp", "VortexLatticeComp", "AeroCoefficientsComp", "StabilityComp"]
+COMPONENTS = ["GeometryComp", "VortexLatticeComp", "ProfileDragComp", "AeroCoefficientsComp",
+              "FlatPerformanceComp", "StabilityComp"]
 
 
 def quick_start_blocks():

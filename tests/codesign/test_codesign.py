@@ -102,7 +102,7 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
                 "aero.performance", "trajectories.efficiency", "trajectories.effectiveness"}
     assert {p for p, _ in components} == expected
     for path in expected:
-        assert r"\text{" + path + "}" in labels
+        assert r"\text{" + path.replace("_", r"\_") + "}" in labels
     drawn = {(c.src, c.target): c.label for c in x.connections}
     for (src, tgt), names in edges.items():
         key = (src.replace(".", "_") if src != "driver" else "driver",

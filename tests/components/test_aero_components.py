@@ -76,8 +76,52 @@ def test_vlm_comp_partials_and_values():
 
 def test_coefficients_comp_partials_for_both_models():
     for model in ("paper", "vlm"):
-        prob = _problem(uas.AeroCoefficientsComp(coefficient_model=model, **COARSE))
-        check_component_partials(prob)
+        for drag, zero_lift in (("profile", "lattice"), ("paper", "none")):
+            prob = _problem(uas.AeroCoefficientsComp(coefficient_model=model, drag_model=drag,
+                                                     zero_lift_angle=zero_lift, **COARSE))
+            data = check_component_partials(prob)
+            # every declared dependence is there, none silently missing
+            pairs = {key for key in data["comp"]}
+            assert (("kD", "CD0") in pairs) == (drag == "profile")
+            assert (("alpha_0", "CL") in pairs) == (zero_lift == "lattice")
+
+
+def test_profile_drag_and_performance_partials():
+    prob = _problem(uas.ProfileDragComp(**COARSE))
+    prob.set_val("taper", 0.3)
+    prob.set_val("sweep_le", 20.0, units="deg")
+    check_component_partials(prob)
+    prob = _problem(uas.FlatPerformanceComp())
+    prob.set_val("alpha_0", 0.9, units="deg")
+    check_component_partials(prob)
+    # the chain's totals: kD and the level flight follow taper and sweep through CD0
+    chain = om.Problem(reports=False)
+    chain.model.add_subsystem("aero", uas.AeroGroup(**COARSE), promotes=["*"])
+    chain.setup(force_alloc_complex=True)
+    chain.run_model()
+    data = chain.check_totals(of=["kD", "alpha_0", "LD_cruise", "LD_max"],
+                              wrt=["taper", "sweep_le", "twist_tip"], method="fd",
+                              form="central", step=1e-6, out_stream=None)
+    assert_totals_match(data, rtol=1e-5, atol=1e-10)
+    tot = chain.compute_totals(of=["kD", "alpha_0"], wrt=["twist_tip"],
+                               return_format="flat_dict")
+    assert tot["kD", "twist_tip"][0, 0] == 0.0  # the profile drag is the planform's
+    assert tot["alpha_0", "twist_tip"][0, 0] < 0  # washout raises the zero-lift angle
+
+
+def test_a_given_cd0_is_an_input_of_the_group():
+    prob = _aero_group(cd0=0.02, **COARSE)
+    prob.run_model()
+    q = 0.5 * 1.225 * prob.get_val("S")[0]
+    assert prob.get_val("kD")[0] == pytest.approx(q * 0.02, rel=1e-12)
+    prob.set_val("CD0", 0.015)  # one quantity: set (or connect) it like any input
+    prob.run_model()
+    assert prob.get_val("kD")[0] == pytest.approx(q * 0.015, rel=1e-12)
+    with pytest.raises(ValueError, match=r"cd0 applies to drag_model='profile' only"):
+        _aero_group(cd0=0.02, drag_model="paper", **COARSE)
+    with pytest.raises(ValueError, match=r"cd0 \(zero-lift drag coefficient\) must be a "
+                                         r"number in \[0.0001, 0.2\]; got 0.5"):
+        _aero_group(cd0=0.5, **COARSE)
 
 
 def test_stability_comp_analytic_partials():

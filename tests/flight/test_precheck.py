@@ -97,6 +97,51 @@ def test_envelope_matches_the_steady_flight_relations():
     assert math.degrees(steady_climb(20.0, 25.0)[1]) == pytest.approx(32.1, abs=0.05)  # docs
 
 
+def _trim_by_the_forward_model(k, V):
+    """Level flight at V from the forward model (state_derivative), not the relations:
+    the thrust that zeroes the horizontal acceleration, and the alpha that zeroes the
+    vertical one."""
+    from uas_codesign_mdao.flight import state_derivative
+
+    def accelerations(a, thrust):
+        x = np.zeros(12)
+        x[5] = -a  # pitched nose up by a (theta > 0 is nose down) on a level velocity
+        x[6] = V
+        return state_derivative(x, [math.sqrt(thrust / 2.5e-5), 0.0, 0.0], k)[6:9]
+
+    def thrust_at(a):
+        return brentq(lambda t: accelerations(a, t)[0], 1e-9, 1e6)
+
+    a = brentq(lambda a: accelerations(a, thrust_at(a))[2], 1e-4, math.radians(40.0))
+    return a, thrust_at(a)
+
+
+def test_envelope_with_a_zero_lift_angle():
+    """The default design's coefficients (alpha_0 = 0.887 deg): every relation holds
+    against the forward model's own trim."""
+    k = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548)
+    t0 = math.tan(k["alpha_0"])
+    env = steady_envelope(k)
+    v_min = math.sqrt(W / (k["kL"] * (math.tan(ALPHA) - t0)))
+    assert env.v_level_min == pytest.approx(v_min, rel=1e-12)
+    a, _ = _trim_by_the_forward_model(k, v_min)
+    assert a == pytest.approx(ALPHA, rel=1e-7)
+    thrusts = {V: _trim_by_the_forward_model(k, V)[1] for V in np.linspace(20.0, 36.0, 33)}
+    v_best = min(thrusts, key=thrusts.get)
+    assert env.thrust_level_min == pytest.approx(thrusts[v_best], rel=2e-3)
+    assert env.v_thrust_min == pytest.approx(v_best, abs=0.5)
+    v_max = brentq(lambda V: _trim_by_the_forward_model(k, V)[1] - 25.0, 60.0, 200.0)
+    assert env.v_level_max == pytest.approx(v_max, rel=1e-3)
+    # the energy bound's drag floor is the least drag power over every direction of v_b
+    from uas_codesign_mdao.flight.precheck import _drag_floor
+    angles = np.linspace(0.0, 2 * math.pi, 200001)
+    vx, vz = np.cos(angles), np.sin(angles)
+    power = k["kD"] * vx ** 2 + k["kL"] * vz ** 2 + k["kL"] * t0 * vx * vz
+    floor = _drag_floor(k["kL"], k["kD"], t0)
+    assert floor <= power.min() + 1e-15 and floor == pytest.approx(power.min(), rel=1e-7)
+    assert floor < k["kD"]  # the zero-lift angle lowers it below kD
+
+
 def reversal_mission(leg, turn_deg=170.0):
     # north 80 m to targets[0], then `leg` m back at `turn_deg` off the heading
     d = math.radians(90.0 + turn_deg)

@@ -10,6 +10,7 @@ from .coefficients import (
     flat_model_coefficients,
 )
 from .designs import DEFAULT_X_CG, NAMED_DESIGNS
+from .drag import ProfileDragOptions, profile_drag
 from .geometry import (
     BOUND_TOLERANCE,
     DESIGN_BOUNDS,
@@ -87,5 +88,6 @@ __all__ = [
     "DESIGN_BOUNDS", "NAMED_DESIGNS",
     "PAPER_REFERENCE_COEFFICIENTS", "VLM_OUTPUTS", "DesignOutOfBoundsWarning",
     "PlanformOptions", "analyze_design", "build_lattice", "check_design",
-    "flat_model_coefficients", "planform_properties", "solve_vlm",
+    "flat_model_coefficients", "planform_properties", "solve_vlm", "ProfileDragOptions",
+    "profile_drag",
 ]

@@ -4,6 +4,8 @@ from .._om_compat import restore_after_failed_steps
 from .aero_coefficients import AeroCoefficientsComp
 from .aero_group import AeroGroup
 from .geometry import GeometryComp
+from .performance import FlatPerformanceComp
+from .profile_drag import ProfileDragComp
 from .stability import StabilityComp
 from .trajectory import TrajectoryComp
 from .vlm import VortexLatticeComp
@@ -12,5 +14,5 @@ from .vlm import VortexLatticeComp
 # value in the model
 restore_after_failed_steps()
 
-__all__ = ["AeroCoefficientsComp", "AeroGroup", "GeometryComp", "StabilityComp",
-           "TrajectoryComp", "VortexLatticeComp"]
+__all__ = ["AeroCoefficientsComp", "AeroGroup", "FlatPerformanceComp", "GeometryComp",
+           "ProfileDragComp", "StabilityComp", "TrajectoryComp", "VortexLatticeComp"]

@@ -14,6 +14,7 @@ from .dynamics import (
 )
 from .flatness import FLAT_OUTPUTS, YAW_MODELS, flat_map
 from .mission import Limits, Mission, MissionError, Ridge, Target, load_mission
+from .performance import FlatPerformance, flat_performance, sanity_findings
 from .precheck import (
     Envelope,
     Finding,
@@ -40,5 +41,5 @@ __all__ = [
     "MissionError", "OBJECTIVES", "PAPER_WEIGHTS", "Ridge", "Target", "TrajectoryOptimizer",
     "TrajectoryResult", "Vehicle", "YAW_MODELS", "casadi_dynamics", "coefficient_vector",
     "flat_map", "get_optimizer", "load_mission", "simulate", "solve_trajectory",
-    "state_derivative",
+    "state_derivative", "FlatPerformance", "flat_performance", "sanity_findings",
 ]
