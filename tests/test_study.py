@@ -166,6 +166,27 @@ def test_a_folder_of_the_earlier_format_is_refused(finished, tmp_path):
     assert sorted(p.name for p in folder.iterdir()) == before
 
 
+def test_a_study_of_the_papers_drag_formula_is_refused(finished, tmp_path):
+    """Format 2 flew the paper's drag formula without a setting for it: never resumed or
+    reported with today's aircraft (the folder stays as it was)."""
+    folder = _copy(finished, tmp_path)
+    (folder / "study.lock").unlink(missing_ok=True)
+    settings = json.loads((folder / "settings.json").read_text())
+    assert settings["format"] == 3 and settings["drag_model"] == "profile"
+    for name in ("drag_model", "cd0", "zero_lift_angle", "induced_drag"):
+        settings.pop(name)
+    settings["format"] = 2
+    (folder / "settings.json").write_text(json.dumps(settings))
+    before = sorted(p.name for p in folder.iterdir())
+    for call in (lambda: study.report(folder, figures=False),
+                 lambda: study.resume(folder, progress=False, figures=False)):
+        with pytest.raises(StudyError, match=r"folder format 2\), whose flat model took the "
+                                             r"paper's written drag formula .* run it again "
+                                             r"\(--drag-model paper --zero-lift-angle none"):
+            call()
+    assert sorted(p.name for p in folder.iterdir()) == before
+
+
 def test_a_mission_that_reads_differently_now_is_refused(finished, tmp_path):
     """The stored text resolved by today's code must be the stored resolved mission."""
     folder = _copy(finished, tmp_path)

@@ -46,6 +46,7 @@ import yaml
 
 from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
 from .aero.coefficients import CALIBRATIONS, COEFFICIENT_MODELS, check_model
+from .flight.dynamics import check_induced_drag
 from .codesign import (
     DESIGN_UNITS,
     PERFORMANCE,
@@ -67,7 +68,9 @@ from .flight.mission import load_mission
 DESIGN_NAMES = tuple(DESIGN_UNITS)
 OBJECTIVES = ("J_energy", "J_time")
 #: layout of the folder; 1 (no ``format`` key) kept the mission by path only
-FORMAT = 2
+#: folder format: 2 added mission.yaml; 3 the aircraft model's drag, zero-lift angle and
+#: induced-drag settings (a format-2 study flew the paper's drag formula)
+FORMAT = 3
 #: packages whose versions a study records (with Python's)
 PACKAGES = ("uas-codesign-mdao", "openmdao", "numpy", "scipy", "casadi", "smt", "pymoo")
 #: designs proposed per infill iteration (Kriging believer beyond the first): fixed,
@@ -168,10 +171,10 @@ def check_settings(settings, workers=1, procs_per_model=1):
     if s["calibration"] not in CALIBRATIONS:
         raise ValueError(f"calibration (--calibration) must be one of {list(CALIBRATIONS)}; "
                          f"got {s['calibration']!r}")
-    model = _aircraft_settings(s)
     try:
-        check_model(s["coefficient_model"], s["calibration"], model["drag_model"],
-                    model["cd0"], model["zero_lift_angle"])
+        check_model(s["coefficient_model"], s["calibration"], s["drag_model"], s["cd0"],
+                    s["zero_lift_angle"])
+        check_induced_drag(s["induced_drag"])
     except ValueError as exc:
         flag = str(exc).split(" ", 1)[0].replace("_", "-")
         raise ValueError(f"{exc} (--{flag})") from None
@@ -233,6 +236,13 @@ def _check_format(out, settings):
     if isinstance(version, int) and version > FORMAT:
         raise StudyError(f"{str(out)!r} was written by a newer version of uas-codesign-mdao "
                          f"(folder format {version}; this one reads {FORMAT}): use that one")
+    if version == 2 and (out / "mission.yaml").exists():
+        raise StudyError(
+            f"{str(out)!r} was written by an earlier version of uas-codesign-mdao (folder "
+            "format 2), whose flat model took the paper's written drag formula and no "
+            "zero-lift angle and has no settings for them: it can be neither reported nor "
+            "resumed; run it again (--drag-model paper --zero-lift-angle none gives that "
+            "model)")
     if version != FORMAT or not (out / "mission.yaml").exists():
         raise StudyError(
             f"{str(out)!r} was written by an earlier version of uas-codesign-mdao that kept "
@@ -334,7 +344,7 @@ def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
         calibration=None, mission=None, n_validate=5, batch_size=BATCH_SIZE,
         driver_options=None, trajectory_options=None, lattice=None, progress=True,
         figures=True, workers=None, procs_per_model=1, warm_start=True,
-        drag_model="profile", cd0=None, zero_lift_angle="lattice"):
+        drag_model="profile", cd0=None, zero_lift_angle="lattice", induced_drag="tilt"):
     """Run a co-design study into folder ``out`` (created; must not hold a study).
 
     ``mission`` is None (the paper's survey), a YAML file or a dict; the folder keeps
@@ -352,6 +362,7 @@ def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
     settings = dict(format=FORMAT, n_initial=n_initial, max_infill=max_infill, seed=seed,
                     coefficient_model=coefficient_model, calibration=calibration,
                     drag_model=drag_model, cd0=cd0, zero_lift_angle=zero_lift_angle,
+                    induced_drag=induced_drag,
                     n_validate=n_validate, batch_size=batch_size, warm_start=warm_start,
                     driver_options=dict(driver_options or {}),
                     trajectory_options=dict(trajectory_options or {}),
@@ -513,14 +524,13 @@ def _resume_part(out):
     return 1 + max(parts, default=0)
 
 
-#: the aircraft model of a study written before the drag model and the zero-lift angle
-#: were settings: the paper's flat model, which it ran with
-_FORMER_AIRCRAFT = {"drag_model": "paper", "cd0": None, "zero_lift_angle": "none"}
+#: the aircraft model's settings of a study beyond the coefficient model and calibration
+AIRCRAFT = ("drag_model", "cd0", "zero_lift_angle", "induced_drag")
 
 
 def _aircraft_settings(settings):
-    """The study's drag model, CD0 and zero-lift angle (a former study's: the paper's)."""
-    return {name: settings.get(name, default) for name, default in _FORMER_AIRCRAFT.items()}
+    """The study's drag model, CD0, zero-lift angle and induced-drag model."""
+    return {name: settings[name] for name in AIRCRAFT}
 
 
 def _model_kwargs(settings, mission):

@@ -94,6 +94,14 @@ def test_profile_drag_and_performance_partials():
     prob = _problem(uas.FlatPerformanceComp())
     prob.set_val("alpha_0", 0.9, units="deg")
     check_component_partials(prob)
+    # the polar's best L/D comes from a maximization (to about 1e-13 in tan(alpha)): a
+    # larger difference step keeps that noise out of the reference
+    prob = _problem(uas.FlatPerformanceComp(induced_drag="lattice"))
+    prob.set_val("alpha_0", 0.9, units="deg")
+    prob.run_model()
+    data = prob.check_partials(method="fd", form="central", step=1e-4,
+                               step_calc="rel_element", out_stream=None)
+    assert_check_partials(data, atol=1e-6, rtol=1e-5)
     # the chain's totals: kD and the level flight follow taper and sweep through CD0
     chain = om.Problem(reports=False)
     chain.model.add_subsystem("aero", uas.AeroGroup(**COARSE), promotes=["*"])

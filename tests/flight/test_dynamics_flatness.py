@@ -14,19 +14,50 @@ from uas_codesign_mdao.flight.flatness import FLAT_OUTPUTS, evaluate
 
 # a zero-lift angle of +0.88 deg (the default design's washout) exercises the lift
 # about the zero-lift line everywhere below
-K = dict(kL=0.5178, kD=0.00191, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.0154)
-KV = [K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0")]
+K = dict(kL=0.5178, kD=0.00191, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.0154,
+         kDi=0.528)
+KV = [K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi")]
+INDUCED = ("tilt", "lattice")
 
 
-def test_numpy_and_casadi_models_agree():
-    f = casadi_dynamics()
+@pytest.mark.parametrize("induced_drag", INDUCED)
+def test_numpy_and_casadi_models_agree(induced_drag):
+    f = casadi_dynamics(induced_drag=induced_drag)
     rng = np.random.default_rng(3)
     for _ in range(5):
         x = rng.normal(size=12)
         x[6] += 20.0
         u = [rng.uniform(300, 900), rng.normal(0, 0.1), rng.normal(0, 0.1)]
         np.testing.assert_allclose(np.array(f(x, u, 0.02, KV)).ravel(),
-                                   state_derivative(x, u, K, r_z=0.02), rtol=1e-13, atol=1e-12)
+                                   state_derivative(x, u, K, r_z=0.02,
+                                                    induced_drag=induced_drag),
+                                   rtol=1e-13, atol=1e-12)
+
+
+def test_the_lattice_polar_is_the_drag_along_the_velocity():
+    """induced_drag='lattice': drag kD V^2 + kDi N^2 / V^2 at any attitude and sideslip."""
+    from uas_codesign_mdao.flight.dynamics import rotation
+    rng = np.random.default_rng(8)
+    veh = Vehicle()
+    for _ in range(10):
+        x = np.zeros(12)
+        x[3:6] = rng.uniform(-np.pi, np.pi), rng.uniform(-1, 1), rng.uniform(-0.3, 0.3)
+        R = np.array(rotation(*x[3:6]))
+        vb = np.array([rng.uniform(15, 30), rng.normal(0, 1), -rng.uniform(-1, 3)])
+        x[6:9] = R @ vb
+        dx = state_derivative(x, [0.0, 0.0, 0.0], K, induced_drag="lattice")
+        aero = R.T @ (veh.mass * (dx[6:9] + [0.0, 0.0, veh.g]))   # body force, no thrust
+        V = np.linalg.norm(vb)
+        normal = -K["kL"] * V * (vb[2] + np.tan(K["alpha_0"]) * vb[0])
+        assert aero[2] == pytest.approx(normal, rel=1e-12) and abs(aero[1]) < 1e-12
+        drag = -aero @ vb / V
+        assert drag == pytest.approx(K["kD"] * V ** 2 + K["kDi"] * normal ** 2 / V ** 2,
+                                     rel=1e-12)
+        # eq. 6a's tilt: the same normal force, the drag includes its tilt
+        dx = state_derivative(x, [0.0, 0.0, 0.0], K)
+        tilt = R.T @ (veh.mass * (dx[6:9] + [0.0, 0.0, veh.g]))
+        assert tilt[0] == pytest.approx(-K["kD"] * V * vb[0], rel=1e-12)
+        assert tilt[2] == pytest.approx(normal, rel=1e-12)
 
 
 def test_level_trim_is_an_equilibrium():
@@ -75,13 +106,17 @@ def test_five_coefficients_mean_the_papers_eq_6a():
     from uas_codesign_mdao.flight import coefficient_vector
 
     five = {n: K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n")}
-    np.testing.assert_array_equal(coefficient_vector(five), KV[:5] + [0.0])
-    np.testing.assert_array_equal(coefficient_vector(KV[:5]), KV[:5] + [0.0])
+    np.testing.assert_array_equal(coefficient_vector(five), KV[:5] + [0.0, 0.0])
+    np.testing.assert_array_equal(coefficient_vector(KV[:5]), KV[:5] + [0.0, 0.0])
+    np.testing.assert_array_equal(coefficient_vector(KV[:6]), KV[:6] + [0.0])
+    with pytest.raises(ValueError, match=r"kDi \(induced-drag factor\) must be >= 0"):
+        coefficient_vector(dict(K, kDi=-1.0))
     with pytest.raises(ValueError, match=r"alpha_0 .* must lie in \[-20, 20\] deg; got 30"):
         coefficient_vector(dict(K, alpha_0=np.radians(30.0)))
 
 
-def test_flat_map_inverts_the_force_equations_at_random_states():
+@pytest.mark.parametrize("induced_drag", INDUCED)
+def test_flat_map_inverts_the_force_equations_at_random_states(induced_drag):
     veh = Vehicle()
     rng = np.random.default_rng(4)
     from uas_codesign_mdao.flight.dynamics import rotation
@@ -94,12 +129,12 @@ def test_flat_map_inverts_the_force_equations_at_random_states():
         x[3:6] = psi, phi, theta
         x[6:9] = R @ vb
         omega = rng.uniform(200, 900)
-        dx = state_derivative(x, [omega, 0.0, 0.0], K)
+        dx = state_derivative(x, [omega, 0.0, 0.0], K, induced_drag=induced_drag)
         jet = np.zeros((1, 15))
         jet[0, 0:3] = x[6:9]
         jet[0, 3:6] = dx[6:9]
         jet[0, 12] = psi
-        out = evaluate(jet, 1.0, KV)
+        out = evaluate(jet, 1.0, KV, induced_drag=induced_drag)
         assert out["phi"][0] == pytest.approx(phi, abs=1e-10)
         assert out["theta"][0] == pytest.approx(theta, abs=1e-10)
         assert out["thrust"][0] == pytest.approx(veh.kT * omega ** 2, rel=1e-10)

@@ -17,15 +17,18 @@ from uas_codesign_mdao.flight.performance import flat_performance, sanity_findin
 M, G, V = 2.5, 9.81, 22.0
 
 
-def _hand_level_flight(kL, kD, alpha_0, speed):
+def _hand_level_flight(kL, kD, alpha_0, speed, kDi=None):
     """Level flight by brute force: the body force of eq. 6a (about the zero-lift line)
     at angle of attack a, the thrust along the body x axis, and the two force balances
-    in world axes solved numerically (nothing of the closed forms)."""
+    in world axes solved numerically (nothing of the closed forms). ``kDi``: the axial
+    force that makes the drag kD V^2 + kDi N^2 / V^2 (the lattice's polar)."""
 
     def forces(a):
         vb = speed * np.array([math.cos(a), 0.0, -math.sin(a)])  # body axes, level path
-        aero = np.array([-kD * speed * vb[0], 0.0,
-                         -kL * speed * (vb[2] + math.tan(alpha_0) * vb[0])])
+        normal = -kL * speed * (vb[2] + math.tan(alpha_0) * vb[0])
+        axial = (-kD * speed * vb[0] if kDi is None else
+                 -(kD * speed ** 3 + normal * vb[2] + kDi * normal ** 2 / speed) / vb[0])
+        aero = np.array([axial, 0.0, normal])
         # body to world for a pitch-up of a (nose above the horizontal velocity)
         c, s = math.cos(a), math.sin(a)
         to_world = np.array([[c, 0, -s], [0, 1, 0], [s, 0, c]])
@@ -47,14 +50,14 @@ def _hand_level_flight(kL, kD, alpha_0, speed):
     return a, world[2] / -world[0], thrust_for_level(a)
 
 
-def _hand_best(kL, kD, alpha_0):
+def _hand_best(kL, kD, alpha_0, kDi=None):
     def ratio(a):
         c, s = math.cos(a), math.sin(a)
         normal = kL * (s - c * math.tan(alpha_0))
-        axial = -kD * c
+        axial = -kD * c if kDi is None else (normal * s - kD - kDi * normal ** 2) / c
         return (axial * s + normal * c) / (-axial * c + normal * s)
 
-    res = minimize_scalar(lambda a: -ratio(a), bounds=(alpha_0 + 1e-4, 0.6), method="bounded",
+    res = minimize_scalar(lambda a: -ratio(a), bounds=(alpha_0 + 1e-4, 0.69), method="bounded",
                           options=dict(xatol=1e-12))
     return res.x, -res.fun
 
@@ -64,20 +67,25 @@ def _hand_best(kL, kD, alpha_0):
     dict(kL=0.5178, kD=0.02527, alpha_0=0.0),        # its paper model
     dict(kL=0.40, kD=0.004, alpha_0=-0.03),          # twist up: lift at zero alpha
 ])
-def test_closed_forms_equal_an_independent_force_balance(k):
-    coefficients = dict(k, k_l=0.1, k_m=0.1, k_n=0.01)
-    p = flat_performance(coefficients, Vehicle(), V)
-    a, ld, thrust = _hand_level_flight(k["kL"], k["kD"], k["alpha_0"], V)
+@pytest.mark.parametrize("induced_drag", ["tilt", "lattice"])
+def test_closed_forms_equal_an_independent_force_balance(k, induced_drag):
+    coefficients = dict(k, k_l=0.1, k_m=0.1, k_n=0.01, kDi=0.528)
+    kDi = 0.528 if induced_drag == "lattice" else None
+    p = flat_performance(coefficients, Vehicle(), V, induced_drag)
+    a, ld, thrust = _hand_level_flight(k["kL"], k["kD"], k["alpha_0"], V, kDi)
     assert p.alpha_trim == pytest.approx(a, rel=1e-10)
     assert p.LD_cruise == pytest.approx(ld, rel=1e-10)
     assert p.thrust_cruise == pytest.approx(thrust, rel=1e-10)
-    a_best, best = _hand_best(k["kL"], k["kD"], k["alpha_0"])
+    a_best, best = _hand_best(k["kL"], k["kD"], k["alpha_0"], kDi)
     assert p.LD_max == pytest.approx(best, rel=1e-9)
     assert p.alpha_LD_max == pytest.approx(a_best, abs=1e-5)
     assert p.LD_max >= p.LD_cruise
     # the best-glide speed holds level flight at the best L/D's angle of attack
-    at_best = flat_performance(coefficients, Vehicle(), p.speed_LD_max)
+    at_best = flat_performance(coefficients, Vehicle(), p.speed_LD_max, induced_drag)
     assert at_best.alpha_trim == pytest.approx(p.alpha_LD_max, rel=1e-10)
+    if kDi:  # the lattice's polar: Prandtl's best L/D, 0.5 sqrt(pi e AR / CD0), near it
+        q = 0.5 * 1.225 * 0.2364
+        assert p.LD_max == pytest.approx(0.5 / math.sqrt(k["kD"] / q * kDi * q), rel=0.02)
 
 
 def test_the_flat_map_flies_the_same_trim():

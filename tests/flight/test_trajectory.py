@@ -74,6 +74,39 @@ def test_reproduces_the_prototype_optimum_with_the_papers_free_ends():
     assert fast.maxima["thrust"] == pytest.approx(25.0, rel=0.02)
 
 
+@pytest.mark.parametrize("objective", ["efficiency", "effectiveness"])
+def test_the_lattice_polar_trajectories_are_flyable_and_cheaper(solutions, objective):
+    """induced_drag='lattice' (leading-edge suction): the same checks, less energy."""
+    k = dict(AERO, kDi=0.528)
+    res = get_optimizer(objective=objective, induced_drag="lattice").solve(k)
+    assert res.success, res.message
+    viol = res.check(1001)
+    opt = get_optimizer(objective=objective, induced_drag="lattice")
+    for key in ("alpha", "beta", "thrust", "bank", "deflection", "yaw_torque", "altitude"):
+        assert opt.relative_violation({key: viol[key]}) <= 1e-3, (key, viol[key])
+    sim = res.simulate(num_points=101)
+    assert sim["position_error"] < 1e-3 and np.degrees(sim["attitude_error"]) < 1e-3
+    # the forward model of eq. 6a's tilt does not fly these inputs
+    from uas_codesign_mdao.flight import simulate
+
+    def at(t, key):
+        return res.sample([min(max(t, 0.0), res.flight_time)])[key][0]
+
+    start = res.sample([0.0])
+    x0 = np.concatenate([start["position"][0], start["attitude"][0], start["velocity"][0],
+                         start["body_rates"][0]])
+    end = simulate(x0, lambda t: [at(t, "omega"), at(t, "delta1"), at(t, "delta2")],
+                   (0.0, res.flight_time), k, r_z_of_t=lambda t: at(t, "yaw_torque"),
+                   t_eval=[res.flight_time], induced_drag="tilt").y[:3, -1]
+    assert np.linalg.norm(end - res.sample([res.flight_time])["position"][0]) > 1.0
+    # suction halves the drag at cruise: far less energy (measured 39.8 against 109.6 N s
+    # for the efficiency optimum)
+    assert res.J_energy < 0.6 * solutions[objective, "aero"].J_energy
+    with pytest.raises(ValueError, match=r"kDi \(induced-drag factor\) must be positive "
+                                         r"with induced_drag='lattice'"):
+        opt.solve(AERO)
+
+
 def test_efficiency_trades_time_for_energy(solutions):
     eff, fast = solutions["efficiency", "aero"], solutions["effectiveness", "aero"]
     # measured: 109.6 against 115.4 N s, 16.1 against 13.75 s (with the paper's drag

@@ -9,6 +9,8 @@ Pure numpy. With q = rho S / 2 (``docs/modelling.md`` section 4):
   the tilt of the ``kL`` normal force; ``'paper'`` keeps the paper's written
   ``kD = q 2 CL CL_alpha / (pi e AR)``, the slope dCDi/dalpha, which counts the
   lift-dependent drag a second time (best L/D about 2 on the default design);
+* ``kDi = 1 / (q pi e AR)`` [m/kg], the lattice's induced drag ``CDi = CL^2 / (pi e
+  AR)`` per normal force squared (used by the flight model's ``induced_drag='lattice'``);
 * ``zero_lift_angle='lattice'`` (default): ``alpha_0 = alpha - CL / CL_alpha`` [rad],
   the zero-lift angle of attack of the lattice's lift line through the cruise point
   (twist and the planform's incidence act in the flat model through it); ``'none'``:
@@ -24,9 +26,11 @@ Pure numpy. With q = rho S / 2 (``docs/modelling.md`` section 4):
   factor 1/2 because eq. 6b drives them with d1 -/+ d2 = 2 delta). AVL shows the
   paper's approximation overstates roll authority about 22x and gets the sign of
   the adverse yaw wrong;
-* ``calibration='paper'``: every coefficient but alpha_0 scaled by the ratio that maps
+* ``calibration='paper'``: every published coefficient scaled by the ratio that maps
   the default design at the CG rule (x_cg = 0.13 m) onto the paper's published values
-  (constant factors: a calibrated k_m follows a moved CG as the uncalibrated one).
+  (constant factors: a calibrated k_m follows a moved CG as the uncalibrated one);
+  alpha_0 keeps its value and kDi, a factor over q, the inverse of kL's (as if the
+  calibration changed q).
 """
 
 import dataclasses
@@ -39,10 +43,10 @@ CALIBRATIONS = (None, "paper")
 DRAG_MODELS = ("profile", "paper")
 ZERO_LIFT_ANGLES = ("lattice", "none")
 #: the flight core's coefficient vector, in its order (alpha_0 in rad there)
-COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0")
+COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi")
 #: units at the OpenMDAO interface (angles in degrees)
 COEFFICIENT_UNITS = {"kL": "kg/m", "kD": "kg/m", "k_l": "kg", "k_m": "kg", "k_n": "kg",
-                     "alpha_0": "deg"}
+                     "alpha_0": "deg", "kDi": "m/kg"}
 
 #: The paper's published coefficients of its default design (section IV.B).
 PAPER_REFERENCE_COEFFICIENTS = {
@@ -123,7 +127,7 @@ def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_
     Returns
     -------
     dict
-        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad].
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad]; kDi [m/kg].
     """
     check_model(coefficient_model, None, drag_model, None, zero_lift_angle)
     q = 0.5 * rho * aero["S"]
@@ -150,6 +154,7 @@ def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_
         out["k_n"] = -q * aero["b"] * aero["Cn_da_body"] * _sign(cl_da) / 2.0
     out["alpha_0"] = (alpha * np.pi / 180.0 - aero["CL"] / cla
                       if zero_lift_angle == "lattice" else 0.0 * cla)
+    out["kDi"] = 1.0 / (q * np.pi * aero["e"] * aero["AR"])
     return out
 
 
@@ -203,4 +208,4 @@ def _calibration_factors(coefficient_model, options, rho, drag_model, cd0, drag_
                                 drag_model, cd0)
     factors = {name: float(PAPER_REFERENCE_COEFFICIENTS[name] / np.real(k[name]))
                for name in PAPER_REFERENCE_COEFFICIENTS}
-    return {**factors, "alpha_0": 1.0}
+    return {**factors, "alpha_0": 1.0, "kDi": 1.0 / factors["kL"]}

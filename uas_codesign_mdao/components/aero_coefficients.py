@@ -72,6 +72,9 @@ class AeroCoefficientsComp(om.ExplicitComponent):
     alpha_0 : deg
         Zero-lift angle of attack of the flat model's lift (0 with
         ``zero_lift_angle='none'``).
+    kDi : m/kg
+        Induced-drag factor ``1 / (q pi e AR)`` (the flight model's
+        ``induced_drag='lattice'``).
 
     ``drag_model='profile'`` (default) takes ``kD = q CD0``, the drag at zero lift, which
     is what eq. 6a's kD is; ``'paper'`` the paper's written ``q 2 CL CL_alpha / (pi e
@@ -136,6 +139,7 @@ class AeroCoefficientsComp(om.ExplicitComponent):
             self.declare_partials(name, wrt, method="cs")
         if o["zero_lift_angle"] == "lattice":
             self.declare_partials("alpha_0", ["CL", "CL_alpha"], method="cs")
+        self.declare_partials("kDi", ["S", "e", "AR"], method="cs")
         self._scale = None
 
     def _factors(self):

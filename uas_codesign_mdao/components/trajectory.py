@@ -15,6 +15,7 @@ _COEFFICIENTS = {
     "k_m": ("kg", 0.0855, "pitch torque coefficient"),
     "k_n": ("kg", 0.0061, "yaw torque coefficient"),
     "alpha_0": ("deg", 0.887, "zero-lift angle of attack (0: the paper's eq. 6a)"),
+    "kDi": ("m/kg", 0.528, "induced-drag factor (trajectory option induced_drag='lattice')"),
 }
 assert tuple(_COEFFICIENTS) == COEFFICIENT_NAMES
 _DEG = np.pi / 180.0
@@ -47,6 +48,9 @@ class TrajectoryComp(om.ExplicitComponent):
     k_l, k_m, k_n : kg
     alpha_0 : deg
         Zero-lift angle of attack (0 gives the paper's eq. 6a).
+    kDi : m/kg
+        Induced-drag factor, used with the trajectory option ``induced_drag='lattice'``
+        (its derivative is zero otherwise: it does not enter).
 
     Outputs
     -------
@@ -108,9 +112,13 @@ class TrajectoryComp(om.ExplicitComponent):
                                         **(self.options["trajectory_options"] or {}))
         self._last = None
         self._base = None
-        inputs = list(_COEFFICIENTS)
+        # kDi enters only the lattice's polar (induced_drag='lattice'); with eq. 6a's
+        # tilt its derivatives are exactly zero
+        lattice = self._optimizer.induced_drag == "lattice"
+        inputs = [n for n in _COEFFICIENTS if n != "kDi" or lattice]
         self.declare_partials("objective_value", inputs)
-        self.declare_partials(["J_energy", "J_time", *_MAXIMA], inputs[:-1], method="fd",
+        relative = [n for n in inputs if n != "alpha_0"]
+        self.declare_partials(["J_energy", "J_time", *_MAXIMA], relative, method="fd",
                               form="central", step=1e-3, step_calc="rel_element",
                               minimum_step=1e-7)
         # alpha_0 is 0 in the paper's model: an absolute step (1e-3 deg)
@@ -198,6 +206,8 @@ class TrajectoryComp(om.ExplicitComponent):
             raise om.AnalysisError(f"{self.msginfo}: no converged trajectory at these "
                                    "inputs to differentiate (run the model first)")
         for name, value in base.objective_sensitivity.items():
+            if name == "kDi" and self._optimizer.induced_drag != "lattice":
+                continue  # not declared: it does not enter
             # the core's alpha_0 is in rad, the input in deg
             partials["objective_value", name] = value * (_DEG if name == "alpha_0" else 1.0)
 

@@ -7,11 +7,16 @@ Pure numpy/CasADi/SciPy. Conventions (``docs/modelling.md``):
   body to world (theta > 0 is nose down);
 * state ``x = [p (3), psi, phi, theta, v (world, 3), omega_b (3)]``, input
   ``u = [omega (rotor speed), delta1, delta2]``, thrust ``T = kT omega^2``;
-* ``m p'' = R f_b - m g e_z`` with
-  ``f_b = (T - kD V v_bx) e_x - kL V (v_bz + tan(alpha_0) v_bx) e_z``: the normal force
-  taken about the zero-lift line, so that the wing lifts ``kL V^2 sin(alpha - alpha_0) /
-  cos(alpha_0)`` (the lift sign that makes it lift; the paper prints +kL and has no
-  zero-lift angle, ``alpha_0 = 0``);
+* ``m p'' = R f_b - m g e_z`` with ``f_b = (T + X) e_x + N e_z``; the normal force
+  ``N = -kL V (v_bz + tan(alpha_0) v_bx)`` is taken about the zero-lift line, so that the
+  wing lifts ``kL V^2 sin(alpha - alpha_0) / cos(alpha_0)`` (the lift sign that makes it
+  lift; the paper prints +kL and has no zero-lift angle, ``alpha_0 = 0``). The axial
+  force ``X`` depends on ``induced_drag`` (:data:`INDUCED_DRAG_MODELS`): ``'tilt'``
+  (default, eq. 6a) ``X = -kD V v_bx``, so the lift-dependent drag is the tilt of N
+  (no leading-edge suction: ``CL^2 / CL_alpha`` and more); ``'lattice'``
+  ``X = -(kD V^3 + N v_bz + kDi N^2 / V) / v_bx``, the axial force that makes the drag
+  (along the velocity) exactly ``kD V^2 + kDi N^2 / V^2``: the lattice's polar
+  ``CD0 + CDi`` with ``kDi = 1 / (q pi e AR)``;
 * ``tau_b = V v_bx [k_l (d1 - d2), k_m (d1 + d2), k_n (d1 - d2)] + [0, 0, r_z]``, with
   ``r_z`` the virtual yaw torque of ``yaw_model='augmented'`` (zero otherwise);
 * ``I omega_b' = tau_b - omega_b x I omega_b``.
@@ -24,12 +29,23 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 #: The flat-model coefficients, in the order of the coefficient vector ``k``: kL, kD
-#: [kg/m], k_l, k_m, k_n [kg] (paper eq. 6) and the zero-lift angle of attack alpha_0
-#: [rad] (0 in the paper's eq. 6a: no lift at zero body angle of attack).
-COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0")
+#: [kg/m], k_l, k_m, k_n [kg] (paper eq. 6), the zero-lift angle of attack alpha_0
+#: [rad] (0 in the paper's eq. 6a: no lift at zero body angle of attack) and the
+#: induced-drag factor kDi [m/kg] (used by ``induced_drag='lattice'`` only).
+COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi")
 NUM_COEFFICIENTS = len(COEFFICIENT_NAMES)
 #: |alpha_0| accepted [rad]: beyond it the wing is no longer a wing at cruise
 ALPHA_0_MAX = np.radians(20.0)
+#: How the lift-dependent drag is modelled (the axial force of eq. 6a): the tilt of the
+#: normal force (the paper's), or the lattice's drag polar (leading-edge suction).
+INDUCED_DRAG_MODELS = ("tilt", "lattice")
+
+
+def check_induced_drag(induced_drag):
+    """Raise a clear ValueError for an unknown induced-drag model."""
+    if induced_drag not in INDUCED_DRAG_MODELS:
+        raise ValueError(f"induced_drag must be one of {INDUCED_DRAG_MODELS}; got "
+                         f"{induced_drag!r}")
 STATE_NAMES = ("x", "y", "z", "psi", "phi", "theta", "vx", "vy", "vz", "wx", "wy", "wz")
 
 
@@ -134,24 +150,26 @@ class Vehicle:
 
 
 def coefficient_vector(coefficients):
-    """(kL, kD, k_l, k_m, k_n, alpha_0) from a mapping or a sequence, validated.
+    """(kL, kD, k_l, k_m, k_n, alpha_0, kDi) from a mapping or a sequence, validated.
 
-    ``alpha_0`` [rad] may be left out (a mapping without it, or a sequence of the five
-    coefficients of eq. 6): it is then 0, the paper's eq. 6a.
+    ``alpha_0`` [rad] and ``kDi`` [m/kg] may be left out (a mapping without them, or a
+    sequence of the five coefficients of eq. 6, or of six with alpha_0): they are then 0,
+    the paper's eq. 6a (``kDi`` is used by ``induced_drag='lattice'`` only).
     """
+    optional = COEFFICIENT_NAMES[5:]
     if isinstance(coefficients, dict):
         missing = [n for n in COEFFICIENT_NAMES[:5] if n not in coefficients]
         if missing:
             raise ValueError(f"coefficients are missing {missing}; need {COEFFICIENT_NAMES} "
-                             "(alpha_0 [rad] may be left out: 0)")
+                             f"({', '.join(optional)} may be left out: 0)")
         vec = np.array([float(np.real(coefficients.get(n, 0.0))) for n in COEFFICIENT_NAMES])
     else:
         vec = np.asarray(coefficients, dtype=float).ravel()
-        if vec.size == NUM_COEFFICIENTS - 1:
-            vec = np.append(vec, 0.0)
+        if NUM_COEFFICIENTS - len(optional) <= vec.size < NUM_COEFFICIENTS:
+            vec = np.append(vec, np.zeros(NUM_COEFFICIENTS - vec.size))
         if vec.size != NUM_COEFFICIENTS:
             raise ValueError(f"coefficients need {NUM_COEFFICIENTS} values {COEFFICIENT_NAMES} "
-                             f"(or the first 5, alpha_0 = 0); got {vec.size}")
+                             f"(or the first 5 or 6, the rest 0); got {vec.size}")
     if not np.all(np.isfinite(vec)):
         raise ValueError(f"coefficients must be finite; got {dict(zip(COEFFICIENT_NAMES, vec))}")
     for name, value in zip(COEFFICIENT_NAMES[:4], vec[:4]):
@@ -161,7 +179,22 @@ def coefficient_vector(coefficients):
         raise ValueError(f"coefficient alpha_0 (zero-lift angle of attack) must lie in "
                          f"[-{np.degrees(ALPHA_0_MAX):g}, {np.degrees(ALPHA_0_MAX):g}] deg; "
                          f"got {np.degrees(vec[5]):.6g} deg")
+    if vec[6] < 0:
+        raise ValueError(f"coefficient kDi (induced-drag factor) must be >= 0 [m/kg]; got "
+                         f"{vec[6]!r}")
     return vec
+
+
+def axial_force(kL, kD, alpha_0, kDi, speed, vbx, vbz, induced_drag, lib=np):
+    """Body-x aerodynamic force X and body-z normal force N of eq. 6a (see the module).
+
+    One source of truth for the forward model, the flat map and the steady-flight
+    relations. ``lib`` is numpy or casadi.
+    """
+    normal = -kL * speed * (vbz + lib.tan(alpha_0) * vbx)
+    if induced_drag == "tilt":
+        return -kD * speed * vbx, normal
+    return -(kD * speed ** 3 + normal * vbz + kDi * normal * normal / speed) / vbx, normal
 
 
 def rotation(psi, phi, theta, lib=np):
@@ -194,17 +227,18 @@ def body_rates(phi, theta, dpsi, dphi, dtheta, lib=np):
     return (cth * dphi - sth * cph * dpsi, dtheta + sph * dpsi, sth * dphi + cth * cph * dpsi)
 
 
-def _rhs(x, u, r_z, k, veh, lib):
+def _rhs(x, u, r_z, k, veh, lib, induced_drag="tilt"):
     psi, phi, theta = x[3], x[4], x[5]
     v = (x[6], x[7], x[8])
     w = (x[9], x[10], x[11])
     R = rotation(psi, phi, theta, lib)
     vb = [R[0][i] * v[0] + R[1][i] * v[1] + R[2][i] * v[2] for i in range(3)]
     speed = lib.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
-    kL, kD, k_l, k_m, k_n, alpha_0 = k
+    kL, kD, k_l, k_m, k_n, alpha_0, kDi = k
     thrust = veh.kT * u[0] ** 2
     # normal force about the zero-lift line (alpha_0 = 0: the paper's eq. 6a)
-    fb = (thrust - kD * speed * vb[0], 0.0, -kL * speed * (vb[2] + lib.tan(alpha_0) * vb[0]))
+    axial, normal = axial_force(kL, kD, alpha_0, kDi, speed, vb[0], vb[2], induced_drag, lib)
+    fb = (thrust + axial, 0.0, normal)
     acc = [(R[i][0] * fb[0] + R[i][2] * fb[2]) / veh.mass for i in range(3)]
     acc[2] = acc[2] - veh.g
     q = speed * vb[0]
@@ -217,7 +251,7 @@ def _rhs(x, u, r_z, k, veh, lib):
     return list(v) + list(deul) + acc + dw
 
 
-def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0):
+def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0, induced_drag="tilt"):
     """dx/dt of the forward model (numpy; x may be (12,) or (12, n) columns).
 
     Parameters
@@ -227,36 +261,40 @@ def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0):
     u : array_like (3,) or (3, n)
         Input ``[omega, delta1, delta2]`` (rotor speed rad/s, deflections rad).
     coefficients : mapping or sequence
-        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad] (optional, 0).
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad], kDi [m/kg] (optional, 0).
     vehicle : Vehicle, optional
     r_z : float or array
         Virtual yaw torque [N m].
+    induced_drag : {'tilt', 'lattice'}
+        The axial force (module docstring).
 
     Returns
     -------
     ndarray shaped like x
     """
+    check_induced_drag(induced_drag)
     veh = vehicle or Vehicle()
     k = coefficient_vector(coefficients)
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
-    return np.array(_rhs(x, u, r_z, k, veh, np), dtype=float)
+    return np.array(_rhs(x, u, r_z, k, veh, np, induced_drag), dtype=float)
 
 
-def casadi_dynamics(vehicle=None):
-    """CasADi function ``f(x[12], u[3], r_z, k[6]) -> dx/dt`` of the forward model."""
+def casadi_dynamics(vehicle=None, induced_drag="tilt"):
+    """CasADi function ``f(x[12], u[3], r_z, k[7]) -> dx/dt`` of the forward model."""
+    check_induced_drag(induced_drag)
     veh = vehicle or Vehicle()
     x = ca.SX.sym("x", 12)
     u = ca.SX.sym("u", 3)
     r_z = ca.SX.sym("r_z")
     k = ca.SX.sym("k", NUM_COEFFICIENTS)
-    rhs = _rhs(x, u, r_z, [k[i] for i in range(NUM_COEFFICIENTS)], veh, ca)
+    rhs = _rhs(x, u, r_z, [k[i] for i in range(NUM_COEFFICIENTS)], veh, ca, induced_drag)
     return ca.Function("uas_dynamics", [x, u, r_z, k], [ca.vertcat(*rhs)],
                        ["x", "u", "r_z", "k"], ["xdot"])
 
 
 def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_eval=None,
-             rtol=1e-10, atol=1e-10, method="DOP853"):
+             rtol=1e-10, atol=1e-10, method="DOP853", induced_drag="tilt"):
     """Integrate the forward model with SciPy's solve_ivp.
 
     Parameters
@@ -268,7 +306,7 @@ def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_ev
     t_span : (float, float)
         Start and end time [s].
     coefficients : mapping or sequence
-        kL, kD, k_l, k_m, k_n, alpha_0 (see :func:`coefficient_vector`).
+        kL, kD, k_l, k_m, k_n, alpha_0, kDi (see :func:`coefficient_vector`).
     vehicle : Vehicle, optional
     r_z_of_t : callable, optional
         Virtual yaw torque ``r_z_of_t(t)`` [N m]; none (zero) if omitted.
@@ -278,18 +316,22 @@ def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_ev
         Integrator tolerances (the flyability check uses 1e-10).
     method : str
         solve_ivp method (DOP853: 8th-order Runge-Kutta).
+    induced_drag : {'tilt', 'lattice'}
+        The axial force (module docstring).
 
     Returns
     -------
     scipy.integrate.OdeResult
         ``t`` and ``y`` (12, len(t)).
     """
+    check_induced_drag(induced_drag)
     veh = vehicle or Vehicle()
     k = coefficient_vector(coefficients)
 
     def rhs(t, x):
         r_z = r_z_of_t(t) if r_z_of_t is not None else 0.0
-        return np.array(_rhs(x, np.asarray(u_of_t(t), dtype=float), r_z, k, veh, np))
+        return np.array(_rhs(x, np.asarray(u_of_t(t), dtype=float), r_z, k, veh, np,
+                             induced_drag))
 
     return solve_ivp(rhs, t_span, np.asarray(x0, dtype=float), method=method, rtol=rtol,
                      atol=atol, t_eval=t_eval, dense_output=False)
