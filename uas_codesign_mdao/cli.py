@@ -30,8 +30,8 @@ from .aero.coefficients import (
     ZERO_LIFT_ANGLES,
 )
 from .aero.geometry import DESIGN_BOUNDS
-from .flight.dynamics import INDUCED_DRAG_MODELS, check_induced_drag
 from .drivers.ledger import LedgerError
+from .flight.dynamics import INDUCED_DRAG_MODELS, check_induced_drag
 from .flight.mission import MissionError
 from .study import BATCH_SIZE, FlatModelWarning, StudyError, StudyWarning, usable_cores
 
@@ -384,9 +384,7 @@ def _check_trajectory_args(args):
 
 def _trajectory_settings(objective, args):
     """TrajectoryOptimizer options of one objective: the co-design's, where no flag is set."""
-    from .codesign import trajectory_settings
-
-    from .codesign import with_induced_drag
+    from .codesign import trajectory_settings, with_induced_drag
 
     flags = {name: getattr(args, name) for name in _TRAJECTORY_FLAGS
              if getattr(args, name) is not None}

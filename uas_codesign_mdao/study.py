@@ -46,7 +46,6 @@ import yaml
 
 from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
 from .aero.coefficients import CALIBRATIONS, COEFFICIENT_MODELS, check_model
-from .flight.dynamics import check_induced_drag
 from .codesign import (
     DESIGN_UNITS,
     PERFORMANCE,
@@ -63,6 +62,7 @@ from .drivers import MultiObjectiveBayesianDriver
 from .drivers.evaluators import root_first, world_comm
 from .drivers.ledger import decode_value, write_checkpoint
 from .drivers.pareto import hypervolume, non_dominated
+from .flight.dynamics import check_induced_drag
 from .flight.mission import load_mission
 
 DESIGN_NAMES = tuple(DESIGN_UNITS)
