@@ -4,11 +4,14 @@ For the paper's Table I designs (default, design1-3) and a fixed sample of rando
 designs (a Latin hypercube over the design bounds, ``--sample`` designs, ``--seed``),
 under each aircraft model (:data:`MODELS`):
 
-* ``profile``: the package's default, kD = q CD0 with CD0 from the profile-drag
-  build-up, and the lattice's zero-lift angle in eq. 6a;
-* ``paper``: the paper's flat model as written, kD = q 2 CL CL_alpha / (pi e AR) and no
-  zero-lift angle;
-* with ``--attribution`` also ``profile, no alpha_0`` and ``paper + alpha_0`` (each
+* ``polar``: the package's default, kD = q CD0 with CD0 from the profile-drag
+  build-up, the lattice's zero-lift angle, and the lattice's drag polar
+  (``induced_drag='lattice'``: leading-edge suction);
+* ``tilt``: the same with eq. 6a's axial force (the lift-dependent drag is the tilt of
+  the normal force);
+* ``paper``: the paper's flat model as written, kD = q 2 CL CL_alpha / (pi e AR), no
+  zero-lift angle, eq. 6a's tilt;
+* with ``--attribution`` also ``tilt, no alpha_0`` and ``paper + alpha_0`` (each
   change alone);
 
 it prints per design kD, CD0, alpha_0, the flat model's level flight at 22 m/s (trim
@@ -18,8 +21,10 @@ Spearman rank correlation of J1 and J2 over the sample (all converged designs, a
 statically stable ones), of J1 and of J2 with kD, the spread of J1 and J2 over the
 stable designs, the stable designs that no other stable design dominates (the sample's
 Pareto set), and the Table I designs' J1 and J2 against the default design's, beside the
-paper's percentages. The baseline of every ratio is the paper model, measured in the
-same run. ``--study DIR`` (repeatable) adds the Pareto front of finished
+paper's percentages; and washout against wash-in (twist -5 and +5 deg) on the untapered
+45 deg planform and on the default one (what the zero-lift angle does to J1 and J2 in
+each model). The baseline of every ratio is the default design in the same model,
+measured in the same run. ``--study DIR`` (repeatable) adds the Pareto front of finished
 ``uas-codesign run`` folders (designs, J1, J2, their spread).
 
 Run from the repository root: ``PYTHONPATH=. python3 benchmarks/bench_fidelity.py
@@ -44,13 +49,19 @@ from uas_codesign_mdao.aero import DESIGN_BOUNDS, NAMED_DESIGNS
 from uas_codesign_mdao.codesign import FlatModelWarning, evaluate_design
 
 MODELS = {
-    "profile": dict(drag_model="profile", zero_lift_angle="lattice"),
-    "paper": dict(drag_model="paper", zero_lift_angle="none"),
+    "polar": dict(drag_model="profile", zero_lift_angle="lattice", induced_drag="lattice"),
+    "tilt": dict(drag_model="profile", zero_lift_angle="lattice", induced_drag="tilt"),
+    "paper": dict(drag_model="paper", zero_lift_angle="none", induced_drag="tilt"),
 }
 ATTRIBUTION = {
-    "profile, no alpha_0": dict(drag_model="profile", zero_lift_angle="none"),
-    "paper + alpha_0": dict(drag_model="paper", zero_lift_angle="lattice"),
+    "tilt, no alpha_0": dict(drag_model="profile", zero_lift_angle="none",
+                             induced_drag="tilt"),
+    "paper + alpha_0": dict(drag_model="paper", zero_lift_angle="lattice",
+                            induced_drag="tilt"),
 }
+#: washout against wash-in on two planforms (the zero-lift angle's effect alone)
+TWIST_PAIRS = {"untapered": dict(taper=1.0, sweep_le=45.0, control_fraction=0.7),
+               "default": dict(taper=0.47, sweep_le=37.499, control_fraction=0.7)}
 #: the paper's Table I (J1 in its "kNt", J2 in s)
 PAPER_TABLE1 = {"default": (21.917, 25.262), "design1": (17.557, 23.044),
                 "design2": (18.211, 22.986), "design3": (18.239, 22.852)}
@@ -106,6 +117,7 @@ def summarize(rows):
     for label in dict.fromkeys(r["label"] for r in rows):
         mine = [r for r in rows if r["label"] == label]
         sample = [r for r in mine if r["name"].startswith("sample") and r["success"]]
+        pairs = {r["name"]: r for r in mine if r["name"][:-2] in TWIST_PAIRS}
         stable = [r for r in sample if r["stable"]]
 
         def rho(a, b, group):
@@ -133,6 +145,13 @@ def summarize(rows):
             "table1": {name: {"J1_vs_default": r["J_energy"] / d["J_energy"] - 1,
                               "J2_vs_default": r["J_time"] / d["J_time"] - 1}
                        for name, r in table.items() if d and r["success"] and d["success"]},
+            # wash-in (+5 deg) against washout (-5 deg): J1, J2 ratios and alpha_0 change
+            "twist": {plan: {"J1": pairs[f"{plan}+5"]["J_energy"] / pairs[f"{plan}-5"][
+                "J_energy"] - 1, "J2": pairs[f"{plan}+5"]["J_time"] / pairs[f"{plan}-5"][
+                "J_time"] - 1, "alpha_0": [pairs[f"{plan}-5"]["alpha_0"],
+                                           pairs[f"{plan}+5"]["alpha_0"]]}
+                      for plan in TWIST_PAIRS
+                      if pairs[f"{plan}-5"]["success"] and pairs[f"{plan}+5"]["success"]},
         }
     return out
 
@@ -159,6 +178,8 @@ def main():
     args = parser.parse_args()
     models = dict(MODELS, **(ATTRIBUTION if args.attribution else {}))
     designs = [(name, NAMED_DESIGNS[name]) for name in PAPER_TABLE1]
+    designs += [(f"{plan}{twist:+.0f}", dict(d, twist_tip=twist))
+                for plan, d in TWIST_PAIRS.items() for twist in (-5.0, 5.0)]
     designs += [(f"sample{i:02d}", d) for i, d in enumerate(sample_designs(args.sample,
                                                                           args.seed))]
     jobs = [(label, name, d, s) for label, s in models.items() for name, d in designs]
@@ -201,6 +222,14 @@ def main():
             cells += (f"{t['J1_vs_default']:>+12.1%}{t['J2_vs_default']:>+12.1%}" if t
                       else f"{'failed':>24s}")
         print(f"{name:>8} {pj1:>+9.1%}{pj2:>+9.1%}{cells}")
+    print("\nwash-in (twist +5 deg) against washout (-5 deg), the rest of the planform kept")
+    print(f"{'planform':>10}" + "".join(f"{m:>24s}" for m in models))
+    for plan in TWIST_PAIRS:
+        cells = ""
+        for m in models:
+            t = summary[m]["twist"].get(plan)
+            cells += (f"{t['J1']:>+12.1%}{t['J2']:>+12.2%}" if t else f"{'failed':>24s}")
+        print(f"{plan:>10}{cells}")
     for m in models:
         front = summary[m]["sample_front"]
         print(f"\n{m}: the sample's stable Pareto set, {len(front)} designs")

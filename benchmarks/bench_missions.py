@@ -53,14 +53,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import uas_codesign_mdao
-from uas_codesign_mdao.aero import (
-    NAMED_DESIGNS,
-    PlanformOptions,
-    analyze_design,
-    flat_model_coefficients,
-    planform_properties,
-)
-from uas_codesign_mdao.codesign import trajectory_settings
+from uas_codesign_mdao.aero import NAMED_DESIGNS
+from uas_codesign_mdao.codesign import analyze_aircraft, trajectory_settings
 from uas_codesign_mdao.flight import Guess, TrajectoryOptimizer, get_optimizer, solve_trajectory
 from uas_codesign_mdao.flight import trajectory as _trajectory
 from uas_codesign_mdao.flight.precheck import SUITE_SURVEY, suite_missions
@@ -157,19 +151,15 @@ def _full(options):
 # ---------------------------------------------------------------- designs
 
 def design_coefficients(name):
-    """Flat-model k of a named design, as the co-design's aero chain computes them."""
-    design = NAMED_DESIGNS[name]
-    opts = PlanformOptions()  # the AeroGroup's defaults (lattice size, x_cg)
+    """Flat-model k of a named design, as the co-design's aero chain computes them (its
+    defaults: profile drag, the lattice's zero-lift angle, the 'paper' torque model;
+    alpha_0 in the flight core's rad)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # design3's -6.083 deg twist is the paper's
-        aero = analyze_design(**design, num_chordwise=opts.num_chordwise,
-                              num_spanwise=opts.num_spanwise, x_cg=opts.x_cg)
-    geo = planform_properties(design["taper"], design["sweep_le"],
-                              design["control_fraction"], opts)
-    k = flat_model_coefficients(aero, design["control_fraction"],
-                                float(geo.elevon_x_centroid), float(geo.elevon_y_centroid),
-                                opts.x_cg, coefficient_model="paper")
-    return {n: float(k[n]) for n in ("kL", "kD", "k_l", "k_m", "k_n")}
+        craft = analyze_aircraft(NAMED_DESIGNS[name])
+    k = {n: float(craft[n][0]) for n in ("kL", "kD", "k_l", "k_m", "k_n", "kDi")}
+    k["alpha_0"] = float(np.radians(craft["alpha_0"][0]))
+    return k
 
 
 # ---------------------------------------------------------------- caches

@@ -11,8 +11,13 @@ the relations of ``flight/precheck.py`` (lift and drag per V^2, ``A(a)`` and ``B
 by brute force over the angle of attack. The ranges over the designs are what the
 suite's headers state.
 
+With ``--survey`` it also solves the default design's two survey optima (the
+co-design's trajectory settings) and prints what they fly: the speed range, the
+tightest horizontal turn radius and the largest bank, the largest virtual yaw torque
+r_z, and how far a forward simulation of their inputs ends without r_z.
+
 Run from the repository root: ``PYTHONPATH=. python3 benchmarks/steady_envelope.py
-[--drag-model profile] [--zero-lift-angle lattice] [--induced-drag tilt]``
+[--drag-model profile] [--zero-lift-angle lattice] [--induced-drag tilt] [--survey]``
 """
 
 import argparse
@@ -101,6 +106,7 @@ def main():
     parser.add_argument("--drag-model", default="profile")
     parser.add_argument("--zero-lift-angle", default="lattice")
     parser.add_argument("--induced-drag", default="tilt")
+    parser.add_argument("--survey", action="store_true")
     args = parser.parse_args()
     mission = load_mission(None)
     polar = args.induced_drag == "lattice"
@@ -135,6 +141,37 @@ def main():
     print(f"{'V':>6} {'R bank':>7} {'R sust':>7} {'bank':>6} {'limit':>7} {'climb':>6}")
     for V, r_bank, radius, bank, limit, climb in tables(k, polar, mission):
         print(f"{V:6.1f} {r_bank:7.1f} {radius:7.1f} {bank:6.1f} {limit:>7} {climb:6.1f}")
+    if args.survey:
+        survey(k, args)
+
+
+def survey(k, args):
+    """What the default design's survey optima fly (the co-design's settings)."""
+    from uas_codesign_mdao.codesign import trajectory_settings, with_induced_drag
+    from uas_codesign_mdao.flight import get_optimizer
+
+    print("\ndefault design, survey optima (co-design trajectory settings)")
+    for objective in ("effectiveness", "efficiency"):
+        options = trajectory_settings(objective, with_induced_drag({}, args.induced_drag))
+        res = get_optimizer(None, objective, **options).solve(k)
+        t = np.linspace(0.0, res.flight_time, 4001)
+        smp = res.sample(t)
+        vel = smp["velocity"]
+        acc = np.gradient(vel, t, axis=0)
+        horizontal = np.hypot(vel[:, 0], vel[:, 1])
+        curvature = np.abs(vel[:, 0] * acc[:, 1] - vel[:, 1] * acc[:, 0]) / horizontal ** 3
+        miss = res.simulate(num_points=101, with_yaw_torque=False)["position_error"]
+        print(f"  {objective}: {'converged' if res.success else 'FAILED'}, J_energy "
+              f"{res.J_energy:.2f} N s, T_f {res.flight_time:.3f} s; speed "
+              f"{smp['speed'].min():.1f}-{smp['speed'].max():.1f} m/s; tightest turn "
+              f"{1.0 / curvature.max():.1f} m; bank up to "
+              f"{np.degrees(res.maxima['bank']):.1f} deg; thrust "
+              f"{smp['thrust'].min():.2f}-{res.maxima['thrust']:.2f} N; alpha up to "
+              f"{np.degrees(res.maxima['alpha']):.1f} deg; |beta| up to "
+              f"{np.degrees(res.maxima['beta']):.2f} deg; elevons up to "
+              f"{np.degrees(res.maxima['deflection']):.3f} deg; r_z up to "
+              f"{res.maxima['yaw_torque']:.4f} N m; simulated without r_z it ends "
+              f"{miss:.0f} m away")
 
 
 if __name__ == "__main__":
