@@ -5,8 +5,8 @@ designs (a Latin hypercube over the design bounds, ``--sample`` designs, ``--see
 under each aircraft model (:data:`MODELS`):
 
 * ``polar``: the package's default, kD = q CD0 with CD0 from the profile-drag
-  build-up, the lattice's zero-lift angle, and the lattice's drag polar
-  (``induced_drag='lattice'``: leading-edge suction);
+  build-up, the lattice's zero-lift angle, and the lattice's drag polar (full
+  leading-edge suction, ``leading_edge_suction=1``);
 * ``tilt``: the same with eq. 6a's axial force (the lift-dependent drag is the tilt of
   the normal force);
 * ``paper``: the paper's flat model as written, kD = q 2 CL CL_alpha / (pi e AR), no
@@ -49,15 +49,15 @@ from uas_codesign_mdao.aero import DESIGN_BOUNDS, NAMED_DESIGNS
 from uas_codesign_mdao.codesign import FlatModelWarning, evaluate_design
 
 MODELS = {
-    "polar": dict(drag_model="profile", zero_lift_angle="lattice", induced_drag="lattice"),
-    "tilt": dict(drag_model="profile", zero_lift_angle="lattice", induced_drag="tilt"),
-    "paper": dict(drag_model="paper", zero_lift_angle="none", induced_drag="tilt"),
+    "polar": dict(drag_model="profile", zero_lift_angle="lattice", leading_edge_suction=1.0),
+    "tilt": dict(drag_model="profile", zero_lift_angle="lattice", leading_edge_suction=0.0),
+    "paper": dict(drag_model="paper", zero_lift_angle="none", leading_edge_suction=0.0),
 }
 ATTRIBUTION = {
     "tilt, no alpha_0": dict(drag_model="profile", zero_lift_angle="none",
-                             induced_drag="tilt"),
+                             leading_edge_suction=0.0),
     "paper + alpha_0": dict(drag_model="paper", zero_lift_angle="lattice",
-                            induced_drag="tilt"),
+                            leading_edge_suction=0.0),
 }
 #: washout against wash-in on two planforms (the zero-lift angle's effect alone)
 TWIST_PAIRS = {"untapered": dict(taper=1.0, sweep_le=45.0, control_fraction=0.7),

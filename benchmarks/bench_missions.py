@@ -152,12 +152,12 @@ def _full(options):
 
 def design_coefficients(name):
     """Flat-model k of a named design, as the co-design's aero chain computes them (its
-    defaults: profile drag, the lattice's zero-lift angle, the 'paper' torque model;
-    alpha_0 in the flight core's rad)."""
+    defaults: profile drag, the lattice's zero-lift angle and polar, the 'paper' torque
+    model; alpha_0 in the flight core's rad)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # design3's -6.083 deg twist is the paper's
         craft = analyze_aircraft(NAMED_DESIGNS[name])
-    k = {n: float(craft[n][0]) for n in ("kL", "kD", "k_l", "k_m", "k_n", "kDi")}
+    k = {n: float(craft[n][0]) for n in ("kL", "kD", "k_l", "k_m", "k_n", "kDi", "suction")}
     k["alpha_0"] = float(np.radians(craft["alpha_0"][0]))
     return k
 

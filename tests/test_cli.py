@@ -46,7 +46,7 @@ def test_aero_prints_the_drag_and_the_flat_models_level_flight(capsys):
                   "trim angle of attack at 22 m/s", "thrust at 22 m/s"):
         assert label in out, label
     assert re.search(r"kD\s+0\.00\d+ kg/m", out) and re.search(r"alpha_0\s+0\.8\d+ deg", out)
-    assert re.search(r"best L/D\s+7\.\d+\n", out)
+    assert re.search(r"best L/D\s+15\.\d+\n", out)
     assert main(["aero", "--chordwise", "4", "--spanwise", "12", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["units"]["kD"] == "kg/m" and data["units"]["alpha_trim"] == "deg"
@@ -55,7 +55,7 @@ def test_aero_prints_the_drag_and_the_flat_models_level_flight(capsys):
     assert data["coefficients"]["kD"] == pytest.approx(q * data["drag"]["CD0"], rel=1e-12)
     # the paper's flat model, and a given CD0
     assert main(["aero", "--chordwise", "4", "--spanwise", "12", "--json", "--drag-model",
-                 "paper", "--zero-lift-angle", "none"]) == 0
+                 "paper", "--zero-lift-angle", "none", "--leading-edge-suction", "0"]) == 0
     paper = json.loads(capsys.readouterr().out)
     assert paper["drag"] == {} and paper["coefficients"]["alpha_0"] == 0.0
     assert paper["performance"]["LD_max"] < 3
@@ -75,7 +75,9 @@ def test_bad_input_is_one_clear_line(capsys):
     for flags, message in ((["--cd0", "0.5"], "--cd0 (zero-lift drag coefficient) must be a "
                                               "number in [0.0001, 0.2]; got 0.5"),
                            (["--cd0", "0.01", "--drag-model", "paper"],
-                            "--cd0 applies to drag_model='profile' only")):
+                            "--cd0 applies to drag_model='profile' only"),
+                           (["--leading-edge-suction", "1.5"],
+                            "--leading-edge-suction must be a number in [0, 1]")):
         for command in ("aero", "designs", "sequential", "run", "trajectory"):
             assert main([command, *flags]) == 2
             err = capsys.readouterr().err

@@ -173,7 +173,7 @@ def test_a_study_of_the_papers_drag_formula_is_refused(finished, tmp_path):
     (folder / "study.lock").unlink(missing_ok=True)
     settings = json.loads((folder / "settings.json").read_text())
     assert settings["format"] == 3 and settings["drag_model"] == "profile"
-    for name in ("drag_model", "cd0", "zero_lift_angle", "induced_drag"):
+    for name in ("drag_model", "cd0", "zero_lift_angle", "leading_edge_suction"):
         settings.pop(name)
     settings["format"] = 2
     (folder / "settings.json").write_text(json.dumps(settings))

@@ -31,7 +31,6 @@ from .aero.coefficients import (
 )
 from .aero.geometry import DESIGN_BOUNDS
 from .drivers.ledger import LedgerError
-from .flight.dynamics import INDUCED_DRAG_MODELS, check_induced_drag
 from .flight.mission import MissionError
 from .study import BATCH_SIZE, FlatModelWarning, StudyError, StudyWarning, usable_cores
 
@@ -78,7 +77,7 @@ def _model_settings(args):
         lattice = (args.chordwise, args.spanwise)
     return dict(coefficient_model=args.coefficient_model, calibration=args.calibration,
                 drag_model=args.drag_model, cd0=args.cd0, zero_lift_angle=args.zero_lift_angle,
-                induced_drag=args.induced_drag, lattice=lattice)
+                leading_edge_suction=args.leading_edge_suction, lattice=lattice)
 
 
 def _check_model_args(args):
@@ -91,8 +90,7 @@ def _check_model_args(args):
             raise ValueError(f"--{flag} must be an integer in [{low}, {high}]; got {value}")
     try:
         check_model(args.coefficient_model, args.calibration, args.drag_model, args.cd0,
-                    args.zero_lift_angle)
-        check_induced_drag(args.induced_drag)
+                    args.zero_lift_angle, args.leading_edge_suction)
     except ValueError as exc:
         field, rest = str(exc).split(" ", 1)
         raise ValueError(f"--{field.replace('_', '-')} {rest}") from None
@@ -128,10 +126,10 @@ def _model_args(p):
                    help="'lattice': the lattice's zero-lift angle of attack in the flat model, "
                         "so twist acts as on the aircraft (default); 'none': the paper's eq. "
                         "6a, no lift at zero body angle of attack")
-    p.add_argument("--induced-drag", choices=INDUCED_DRAG_MODELS, default="tilt",
-                   help="the flat model's lift-dependent drag: 'tilt', the tilt of eq. 6a's "
-                        "normal force, no leading-edge suction (default, the paper's), or "
-                        "'lattice', the lattice's polar CD0 + CL^2 / (pi e AR)")
+    p.add_argument("--leading-edge-suction", type=float, default=1.0,
+                   help="the flat model's lift-dependent drag, in [0, 1]: 1, the lattice's "
+                        "polar CD0 + CL^2 / (pi e AR) (default); 0, the tilt of eq. 6a's "
+                        "normal force, no suction (the paper's)")
 
 
 def _format_table(rows, title):
@@ -250,7 +248,7 @@ def cmd_aero(args):
     for name in COEFFICIENT_NAMES:
         print(f"  {name:<{width}}  {craft[name][0]: .6g}{_unit(units[name])}")
     print(f"flat model in level flight (wings level, the airframe's lift and drag; "
-          f"induced_drag {args.induced_drag!r}):")
+          f"leading_edge_suction {args.leading_edge_suction:g}):")
     for name, (label, fmt) in _PERFORMANCE.items():
         print(f"  {label.format(speed=22.0):<40}  {fmt.format(craft[name][0])}"
               f"{_unit(units[name])}")
@@ -297,7 +295,7 @@ def cmd_run(args):
                   coefficient_model=settings["coefficient_model"],
                   calibration=settings["calibration"], drag_model=settings["drag_model"],
                   cd0=settings["cd0"], zero_lift_angle=settings["zero_lift_angle"],
-                  induced_drag=settings["induced_drag"],
+                  leading_edge_suction=settings["leading_edge_suction"],
                   mission=args.mission, n_validate=args.validate, batch_size=args.batch,
                   progress=not args.quiet, figures=not args.no_figures,
                   workers=args.workers, procs_per_model=args.procs_per_model,
@@ -384,11 +382,11 @@ def _check_trajectory_args(args):
 
 def _trajectory_settings(objective, args):
     """TrajectoryOptimizer options of one objective: the co-design's, where no flag is set."""
-    from .codesign import trajectory_settings, with_induced_drag
+    from .codesign import trajectory_settings
 
     flags = {name: getattr(args, name) for name in _TRAJECTORY_FLAGS
              if getattr(args, name) is not None}
-    return trajectory_settings(objective, with_induced_drag(flags, args.induced_drag))
+    return trajectory_settings(objective, flags)
 
 
 def _flat_coefficients(design, args):

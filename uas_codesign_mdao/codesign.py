@@ -14,9 +14,10 @@
   its trajectory optimizations.
 
 The aircraft model's settings (``coefficient_model``, ``drag_model``, ``cd0``,
-``zero_lift_angle``, ``induced_drag``, ``calibration``, ``lattice``) are the same
-keywords everywhere here (:data:`AERO_SETTINGS` holds their defaults); ``induced_drag``
-reaches the trajectories through their options (one setting for both).
+``zero_lift_angle``, ``leading_edge_suction``, ``calibration``, ``lattice``) are the
+same keywords everywhere here (:data:`AERO_SETTINGS` holds their defaults); the aero
+chain's outputs carry them to the trajectories (the coefficients, ``suction`` among
+them), so both fly one aircraft.
 """
 
 import dataclasses
@@ -31,7 +32,7 @@ from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
 from .aero.coefficients import check_model
 from .components import AeroGroup, TrajectoryComp
 from .drivers import MultiObjectiveBayesianDriver
-from .flight.dynamics import COEFFICIENT_NAMES, check_induced_drag
+from .flight.dynamics import COEFFICIENT_NAMES
 from .flight.mission import load_mission
 from .flight.performance import CRUISE_SPEED, FlatPerformance, sanity_findings
 
@@ -44,7 +45,7 @@ RECORDED = [*COEFFICIENT_NAMES, "Cm_alpha", "Cn_beta", "static_margin", "CL", "C
             "LD_cruise", "LD_max", "alpha_trim", "thrust_cruise", "trajectories.*"]
 #: the aircraft model's settings and their defaults (keywords of every builder here)
 AERO_SETTINGS = {"coefficient_model": "paper", "calibration": None, "drag_model": "profile",
-                 "cd0": None, "zero_lift_angle": "lattice", "induced_drag": "tilt",
+                 "cd0": None, "zero_lift_angle": "lattice", "leading_edge_suction": 1.0,
                  "lattice": None}
 #: the flat model's level flight, reported per design (FlatPerformanceComp's outputs)
 PERFORMANCE = ("CD0", "alpha_trim", "LD_cruise", "thrust_cruise", "LD_max", "alpha_LD_max",
@@ -66,14 +67,15 @@ WARM_START = {f"trajectories.{objective}.initial_guess": f"trajectories.{objecti
 
 def _aero(prob, mission=None, coefficient_model="paper", calibration=None,
           drag_model="profile", cd0=None, zero_lift_angle="lattice", lattice=None,
-          induced_drag="tilt", **group):
+          leading_edge_suction=1.0, **group):
     """AeroGroup of these settings; the level-flight trim with the mission's vehicle."""
-    check_model(coefficient_model, calibration, drag_model, cd0, zero_lift_angle)
-    check_induced_drag(induced_drag)
+    check_model(coefficient_model, calibration, drag_model, cd0, zero_lift_angle,
+                leading_edge_suction)
     vehicle = load_mission(mission).vehicle
     options = dict(coefficient_model=coefficient_model, calibration=calibration,
                    drag_model=drag_model, cd0=None if cd0 is None else float(cd0),
-                   zero_lift_angle=zero_lift_angle, induced_drag=induced_drag,
+                   zero_lift_angle=zero_lift_angle,
+                   leading_edge_suction=float(leading_edge_suction),
                    mass=float(vehicle.mass), g=float(vehicle.g), **group)
     if lattice is not None:
         options.update(num_chordwise=lattice[0], num_spanwise=lattice[1])
@@ -90,23 +92,6 @@ def _design_variables(model, names=tuple(DESIGN_UNITS)):
 def _stability(model):
     model.add_constraint("Cm_alpha", upper=-STABILITY_MARGIN, units="1/rad")
     model.add_constraint("Cn_beta", lower=STABILITY_MARGIN, units="1/rad")
-
-
-def with_induced_drag(trajectory_options, induced_drag="tilt"):
-    """The trajectory options with the aircraft's ``induced_drag`` (one setting for both).
-
-    Raises ValueError when ``trajectory_options`` says otherwise: the level-flight
-    outputs and the trajectories must fly one aircraft.
-    """
-    options = dict(trajectory_options or {})
-    given = options.setdefault("induced_drag", induced_drag)
-    if given != induced_drag:
-        raise ValueError(f"trajectory_options induced_drag={given!r} contradicts the "
-                         f"aircraft's induced_drag={induced_drag!r}: set it once, as the "
-                         "aircraft model's setting")
-    if induced_drag == "tilt":
-        del options["induced_drag"]  # the optimizer's default: the same NLP as before
-    return options
 
 
 def trajectory_settings(objective, trajectory_options=None):
@@ -177,7 +162,7 @@ def _jsonable(value):
 
 def ledger_metadata(mission=None, coefficient_model="paper", calibration=None,
                     trajectory_options=None, lattice=None, drag_model="profile", cd0=None,
-                    zero_lift_angle="lattice", induced_drag="tilt"):
+                    zero_lift_angle="lattice", leading_edge_suction=1.0):
     """What a resumed co-design ledger must match beyond the driver's own settings.
 
     The mission's content (hash of :func:`mission_record`), the aircraft model's
@@ -189,7 +174,7 @@ def ledger_metadata(mission=None, coefficient_model="paper", calibration=None,
     return {"mission_sha256": mission_record(mission)[1],
             "coefficient_model": coefficient_model, "calibration": calibration,
             "drag_model": drag_model, "cd0": cd0, "zero_lift_angle": zero_lift_angle,
-            "induced_drag": induced_drag,
+            "leading_edge_suction": leading_edge_suction,
             "trajectory_options": _jsonable(dict(trajectory_options or {})),
             "lattice": list(lattice) if lattice is not None else None}
 
@@ -197,7 +182,7 @@ def ledger_metadata(mission=None, coefficient_model="paper", calibration=None,
 def build_codesign_problem(mission=None, coefficient_model="paper", calibration=None,
                            driver_options=None, recorder=None, trajectory_options=None,
                            lattice=None, warm_start=True, drag_model="profile", cd0=None,
-                           zero_lift_angle="lattice", induced_drag="tilt"):
+                           zero_lift_angle="lattice", leading_edge_suction=1.0):
     """The nested multi-objective co-design problem (paper eq. 1, section IV).
 
     Parameters
@@ -214,10 +199,10 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
         A given zero-lift drag coefficient instead of the build-up.
     zero_lift_angle : {'lattice', 'none'}
         The lattice's zero-lift angle in the flat model, or none (the paper's eq. 6a).
-    induced_drag : {'tilt', 'lattice'}
-        The flat model's lift-dependent drag: the tilt of the normal force (eq. 6a), or
-        the lattice's polar CD0 + CDi (leading-edge suction); aero chain and
-        trajectories alike.
+    leading_edge_suction : float
+        The flat model's lift-dependent drag, in [0, 1]: 1 (default) the lattice's polar
+        CD0 + CDi (full leading-edge suction), 0 the tilt of eq. 6a's normal force (the
+        paper's); level flight and trajectories alike.
     driver_options : dict, optional
         MultiObjectiveBayesianDriver options (``n_initial``, ``max_infill``, ``seed``,
         ``ledger_file``, ...), over ``PAPER_DRIVER_OPTIONS`` (the paper's kernel and
@@ -244,9 +229,8 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
     prob = om.Problem(reports=False)
     aero = dict(coefficient_model=coefficient_model, calibration=calibration,
                 drag_model=drag_model, cd0=cd0, zero_lift_angle=zero_lift_angle,
-                induced_drag=induced_drag, lattice=lattice)
+                leading_edge_suction=leading_edge_suction, lattice=lattice)
     _aero(prob, mission, **aero)
-    trajectory_options = with_induced_drag(trajectory_options, induced_drag)
     _trajectories(prob.model, mission, trajectory_options)
     _design_variables(prob.model)
     prob.model.add_objective("J_energy", units="N*s")
@@ -267,7 +251,8 @@ def build_codesign_problem(mission=None, coefficient_model="paper", calibration=
 
 def build_sequential_problem(coefficient_model="paper", calibration=None, recorder=None,
                              lattice=None, maxiter=50, drag_model="profile", cd0=None,
-                             zero_lift_angle="lattice", mission=None, induced_drag="tilt"):
+                             zero_lift_angle="lattice", mission=None,
+                             leading_edge_suction=1.0):
     """The sequential baseline (paper Fig. 1), first step: the airframe alone.
 
     Maximizes the flat model's lift-to-drag ratio in level flight at the cruise speed
@@ -292,7 +277,7 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
 
     prob = om.Problem(reports=False)
     aero = _aero(prob, mission, coefficient_model, calibration, drag_model, cd0,
-                 zero_lift_angle, lattice, induced_drag)
+                 zero_lift_angle, lattice, leading_edge_suction)
     if drag_model == "profile":
         cd0_name = "CD0"
     else:  # the lattice's L/D still needs a profile drag: the build-up's
@@ -420,7 +405,7 @@ def design_name(design):
 def evaluate_design(design, mission=None, coefficient_model="paper", calibration=None,
                     trajectory_options=None, lattice=None, initial_guess=None,
                     drag_model="profile", cd0=None, zero_lift_angle="lattice",
-                    induced_drag="tilt"):
+                    leading_edge_suction=1.0):
     """Aero chain and both trajectory optimizations of one design.
 
     ``initial_guess`` maps 'efficiency' and 'effectiveness' to a trajectory
@@ -449,9 +434,8 @@ def evaluate_design(design, mission=None, coefficient_model="paper", calibration
 
     prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
     _aero(prob, mission, coefficient_model, calibration, drag_model, cd0, zero_lift_angle,
-          lattice, induced_drag)
-    par = _trajectories(prob.model, mission, with_induced_drag(trajectory_options,
-                                                               induced_drag))
+          lattice, leading_edge_suction)
+    par = _trajectories(prob.model, mission, trajectory_options)
     prob.setup()
     set_design(prob, design)
     for objective, state in (initial_guess or {}).items():

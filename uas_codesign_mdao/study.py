@@ -62,14 +62,13 @@ from .drivers import MultiObjectiveBayesianDriver
 from .drivers.evaluators import root_first, world_comm
 from .drivers.ledger import decode_value, write_checkpoint
 from .drivers.pareto import hypervolume, non_dominated
-from .flight.dynamics import check_induced_drag
 from .flight.mission import load_mission
 
 DESIGN_NAMES = tuple(DESIGN_UNITS)
 OBJECTIVES = ("J_energy", "J_time")
 #: layout of the folder; 1 (no ``format`` key) kept the mission by path only
 #: folder format: 2 added mission.yaml; 3 the aircraft model's drag, zero-lift angle and
-#: induced-drag settings (a format-2 study flew the paper's drag formula)
+#: leading-edge suction settings (a format-2 study flew the paper's drag formula)
 FORMAT = 3
 #: packages whose versions a study records (with Python's)
 PACKAGES = ("uas-codesign-mdao", "openmdao", "numpy", "scipy", "casadi", "smt", "pymoo")
@@ -173,8 +172,7 @@ def check_settings(settings, workers=1, procs_per_model=1):
                          f"got {s['calibration']!r}")
     try:
         check_model(s["coefficient_model"], s["calibration"], s["drag_model"], s["cd0"],
-                    s["zero_lift_angle"])
-        check_induced_drag(s["induced_drag"])
+                    s["zero_lift_angle"], s["leading_edge_suction"])
     except ValueError as exc:
         flag = str(exc).split(" ", 1)[0].replace("_", "-")
         raise ValueError(f"{exc} (--{flag})") from None
@@ -344,7 +342,7 @@ def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
         calibration=None, mission=None, n_validate=5, batch_size=BATCH_SIZE,
         driver_options=None, trajectory_options=None, lattice=None, progress=True,
         figures=True, workers=None, procs_per_model=1, warm_start=True,
-        drag_model="profile", cd0=None, zero_lift_angle="lattice", induced_drag="tilt"):
+        drag_model="profile", cd0=None, zero_lift_angle="lattice", leading_edge_suction=1.0):
     """Run a co-design study into folder ``out`` (created; must not hold a study).
 
     ``mission`` is None (the paper's survey), a YAML file or a dict; the folder keeps
@@ -362,7 +360,7 @@ def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
     settings = dict(format=FORMAT, n_initial=n_initial, max_infill=max_infill, seed=seed,
                     coefficient_model=coefficient_model, calibration=calibration,
                     drag_model=drag_model, cd0=cd0, zero_lift_angle=zero_lift_angle,
-                    induced_drag=induced_drag,
+                    leading_edge_suction=leading_edge_suction,
                     n_validate=n_validate, batch_size=batch_size, warm_start=warm_start,
                     driver_options=dict(driver_options or {}),
                     trajectory_options=dict(trajectory_options or {}),
@@ -525,11 +523,11 @@ def _resume_part(out):
 
 
 #: the aircraft model's settings of a study beyond the coefficient model and calibration
-AIRCRAFT = ("drag_model", "cd0", "zero_lift_angle", "induced_drag")
+AIRCRAFT = ("drag_model", "cd0", "zero_lift_angle", "leading_edge_suction")
 
 
 def _aircraft_settings(settings):
-    """The study's drag model, CD0, zero-lift angle and induced-drag model."""
+    """The study's drag model, CD0, zero-lift angle and leading-edge suction."""
     return {name: settings[name] for name in AIRCRAFT}
 
 

@@ -83,7 +83,8 @@ def test_sequential_baseline_returns_a_stable_design():
     assert prob.get_val("LD_lattice")[0] == pytest.approx(
         prob.get_val("CL")[0] / (prob.get_val("CD0")[0] + prob.get_val("CDi")[0]), rel=1e-12)
     # the paper's drag model: the lattice's L/D still gets a CD0 (the build-up's)
-    paper = build_sequential_problem(drag_model="paper", zero_lift_angle="none")
+    paper = build_sequential_problem(drag_model="paper", zero_lift_angle="none",
+                                     leading_edge_suction=0.0)
     paper.run_model()
     assert paper.get_val("LD_cruise")[0] < 3 < 10 < paper.get_val("LD_lattice")[0]
 

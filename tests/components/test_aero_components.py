@@ -93,11 +93,13 @@ def test_profile_drag_and_performance_partials():
     check_component_partials(prob)
     prob = _problem(uas.FlatPerformanceComp())
     prob.set_val("alpha_0", 0.9, units="deg")
+    prob.set_val("suction", 0.0)  # eq. 6a's tilt, closed forms (complex steps in suction)
     check_component_partials(prob)
     # the polar's best L/D comes from a maximization (to about 1e-13 in tan(alpha)): a
     # larger difference step keeps that noise out of the reference
-    prob = _problem(uas.FlatPerformanceComp(induced_drag="lattice"))
+    prob = _problem(uas.FlatPerformanceComp())
     prob.set_val("alpha_0", 0.9, units="deg")
+    prob.set_val("suction", 0.8)
     prob.run_model()
     data = prob.check_partials(method="fd", form="central", step=1e-4,
                                step_calc="rel_element", out_stream=None)

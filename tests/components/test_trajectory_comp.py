@@ -9,7 +9,8 @@ from uas_codesign_mdao.flight import get_optimizer
 from uas_codesign_mdao.flight.trajectory import TrajectoryOptimizer
 
 #: the default design's coefficients (alpha_0 in rad, the flight core's unit)
-AERO = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548)
+AERO = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548,
+            kDi=0.528, suction=1.0)
 
 
 def _problem(**kw):

@@ -15,27 +15,29 @@ from uas_codesign_mdao.flight.flatness import FLAT_OUTPUTS, evaluate
 # a zero-lift angle of +0.88 deg (the default design's washout) exercises the lift
 # about the zero-lift line everywhere below
 K = dict(kL=0.5178, kD=0.00191, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.0154,
-         kDi=0.528)
-KV = [K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi")]
-INDUCED = ("tilt", "lattice")
+         kDi=0.528, suction=0.0)
+KV = [K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi", "suction")]
+#: leading-edge suction: eq. 6a's tilt, the lattice's polar, and half of each
+SUCTIONS = (0.0, 1.0, 0.5)
 
 
-@pytest.mark.parametrize("induced_drag", INDUCED)
-def test_numpy_and_casadi_models_agree(induced_drag):
-    f = casadi_dynamics(induced_drag=induced_drag)
+@pytest.mark.parametrize("suction", SUCTIONS)
+def test_numpy_and_casadi_models_agree(suction):
+    f = casadi_dynamics()
+    k = dict(K, suction=suction)
     rng = np.random.default_rng(3)
     for _ in range(5):
         x = rng.normal(size=12)
         x[6] += 20.0
         u = [rng.uniform(300, 900), rng.normal(0, 0.1), rng.normal(0, 0.1)]
-        np.testing.assert_allclose(np.array(f(x, u, 0.02, KV)).ravel(),
-                                   state_derivative(x, u, K, r_z=0.02,
-                                                    induced_drag=induced_drag),
+        np.testing.assert_allclose(np.array(f(x, u, 0.02, list(k.values()))).ravel(),
+                                   state_derivative(x, u, k, r_z=0.02),
                                    rtol=1e-13, atol=1e-12)
 
 
 def test_the_lattice_polar_is_the_drag_along_the_velocity():
-    """induced_drag='lattice': drag kD V^2 + kDi N^2 / V^2 at any attitude and sideslip."""
+    """Full suction: drag kD V^2 + kDi N^2 / V^2 at any attitude and sideslip; none: eq.
+    6a's axial force; half: the mean of the two (the blend of the induced-drag factors)."""
     from uas_codesign_mdao.flight.dynamics import rotation
     rng = np.random.default_rng(8)
     veh = Vehicle()
@@ -45,7 +47,7 @@ def test_the_lattice_polar_is_the_drag_along_the_velocity():
         R = np.array(rotation(*x[3:6]))
         vb = np.array([rng.uniform(15, 30), rng.normal(0, 1), -rng.uniform(-1, 3)])
         x[6:9] = R @ vb
-        dx = state_derivative(x, [0.0, 0.0, 0.0], K, induced_drag="lattice")
+        dx = state_derivative(x, [0.0, 0.0, 0.0], dict(K, suction=1.0))
         aero = R.T @ (veh.mass * (dx[6:9] + [0.0, 0.0, veh.g]))   # body force, no thrust
         V = np.linalg.norm(vb)
         normal = -K["kL"] * V * (vb[2] + np.tan(K["alpha_0"]) * vb[0])
@@ -58,6 +60,9 @@ def test_the_lattice_polar_is_the_drag_along_the_velocity():
         tilt = R.T @ (veh.mass * (dx[6:9] + [0.0, 0.0, veh.g]))
         assert tilt[0] == pytest.approx(-K["kD"] * V * vb[0], rel=1e-12)
         assert tilt[2] == pytest.approx(normal, rel=1e-12)
+        dx = state_derivative(x, [0.0, 0.0, 0.0], dict(K, suction=0.5))
+        half = R.T @ (veh.mass * (dx[6:9] + [0.0, 0.0, veh.g]))
+        assert half[0] == pytest.approx(0.5 * (tilt[0] + aero[0]), rel=1e-12)
 
 
 def test_level_trim_is_an_equilibrium():
@@ -109,14 +114,21 @@ def test_five_coefficients_mean_the_papers_eq_6a():
     np.testing.assert_array_equal(coefficient_vector(five), KV[:5] + [0.0, 0.0])
     np.testing.assert_array_equal(coefficient_vector(KV[:5]), KV[:5] + [0.0, 0.0])
     np.testing.assert_array_equal(coefficient_vector(KV[:6]), KV[:6] + [0.0])
+    np.testing.assert_array_equal(coefficient_vector(KV[:7]), KV[:7] + [0.0])
     with pytest.raises(ValueError, match=r"kDi \(induced-drag factor\) must be >= 0"):
         coefficient_vector(dict(K, kDi=-1.0))
+    with pytest.raises(ValueError, match=r"suction \(leading-edge suction\) must lie in "
+                                         r"\[0, 1\]; got 1.5"):
+        coefficient_vector(dict(K, suction=1.5))
+    with pytest.raises(ValueError, match=r"kDi .* must be positive with a leading-edge "
+                                         r"suction above 0 \(suction 1\)"):
+        coefficient_vector(dict(K, kDi=0.0, suction=1.0))
     with pytest.raises(ValueError, match=r"alpha_0 .* must lie in \[-20, 20\] deg; got 30"):
         coefficient_vector(dict(K, alpha_0=np.radians(30.0)))
 
 
-@pytest.mark.parametrize("induced_drag", INDUCED)
-def test_flat_map_inverts_the_force_equations_at_random_states(induced_drag):
+@pytest.mark.parametrize("suction", SUCTIONS)
+def test_flat_map_inverts_the_force_equations_at_random_states(suction):
     veh = Vehicle()
     rng = np.random.default_rng(4)
     from uas_codesign_mdao.flight.dynamics import rotation
@@ -129,12 +141,13 @@ def test_flat_map_inverts_the_force_equations_at_random_states(induced_drag):
         x[3:6] = psi, phi, theta
         x[6:9] = R @ vb
         omega = rng.uniform(200, 900)
-        dx = state_derivative(x, [omega, 0.0, 0.0], K, induced_drag=induced_drag)
+        k = dict(K, suction=suction)
+        dx = state_derivative(x, [omega, 0.0, 0.0], k)
         jet = np.zeros((1, 15))
         jet[0, 0:3] = x[6:9]
         jet[0, 3:6] = dx[6:9]
         jet[0, 12] = psi
-        out = evaluate(jet, 1.0, KV, induced_drag=induced_drag)
+        out = evaluate(jet, 1.0, list(k.values()))
         assert out["phi"][0] == pytest.approx(phi, abs=1e-10)
         assert out["theta"][0] == pytest.approx(theta, abs=1e-10)
         assert out["thrust"][0] == pytest.approx(veh.kT * omega ** 2, rel=1e-10)

@@ -17,17 +17,20 @@ from uas_codesign_mdao.flight.performance import flat_performance, sanity_findin
 M, G, V = 2.5, 9.81, 22.0
 
 
-def _hand_level_flight(kL, kD, alpha_0, speed, kDi=None):
+def _hand_level_flight(kL, kD, alpha_0, speed, kDi=None, suction=1.0):
     """Level flight by brute force: the body force of eq. 6a (about the zero-lift line)
     at angle of attack a, the thrust along the body x axis, and the two force balances
     in world axes solved numerically (nothing of the closed forms). ``kDi``: the axial
-    force that makes the drag kD V^2 + kDi N^2 / V^2 (the lattice's polar)."""
+    force that makes the drag kD V^2 + kDi N^2 / V^2 (the lattice's polar), blended with
+    eq. 6a's by the suction."""
 
     def forces(a):
         vb = speed * np.array([math.cos(a), 0.0, -math.sin(a)])  # body axes, level path
         normal = -kL * speed * (vb[2] + math.tan(alpha_0) * vb[0])
-        axial = (-kD * speed * vb[0] if kDi is None else
-                 -(kD * speed ** 3 + normal * vb[2] + kDi * normal ** 2 / speed) / vb[0])
+        axial = -kD * speed * vb[0]
+        if kDi is not None:
+            polar = -(kD * speed ** 3 + normal * vb[2] + kDi * normal ** 2 / speed) / vb[0]
+            axial = (1 - suction) * axial + suction * polar
         aero = np.array([axial, 0.0, normal])
         # body to world for a pitch-up of a (nose above the horizontal velocity)
         c, s = math.cos(a), math.sin(a)
@@ -50,11 +53,13 @@ def _hand_level_flight(kL, kD, alpha_0, speed, kDi=None):
     return a, world[2] / -world[0], thrust_for_level(a)
 
 
-def _hand_best(kL, kD, alpha_0, kDi=None):
+def _hand_best(kL, kD, alpha_0, kDi=None, suction=1.0):
     def ratio(a):
         c, s = math.cos(a), math.sin(a)
         normal = kL * (s - c * math.tan(alpha_0))
-        axial = -kD * c if kDi is None else (normal * s - kD - kDi * normal ** 2) / c
+        axial = -kD * c
+        if kDi is not None:
+            axial = (1 - suction) * axial + suction * (normal * s - kD - kDi * normal ** 2) / c
         return (axial * s + normal * c) / (-axial * c + normal * s)
 
     res = minimize_scalar(lambda a: -ratio(a), bounds=(alpha_0 + 1e-4, 0.69), method="bounded",
@@ -67,23 +72,23 @@ def _hand_best(kL, kD, alpha_0, kDi=None):
     dict(kL=0.5178, kD=0.02527, alpha_0=0.0),        # its paper model
     dict(kL=0.40, kD=0.004, alpha_0=-0.03),          # twist up: lift at zero alpha
 ])
-@pytest.mark.parametrize("induced_drag", ["tilt", "lattice"])
-def test_closed_forms_equal_an_independent_force_balance(k, induced_drag):
-    coefficients = dict(k, k_l=0.1, k_m=0.1, k_n=0.01, kDi=0.528)
-    kDi = 0.528 if induced_drag == "lattice" else None
-    p = flat_performance(coefficients, Vehicle(), V, induced_drag)
-    a, ld, thrust = _hand_level_flight(k["kL"], k["kD"], k["alpha_0"], V, kDi)
+@pytest.mark.parametrize("suction", [0.0, 1.0, 0.6])
+def test_closed_forms_equal_an_independent_force_balance(k, suction):
+    coefficients = dict(k, k_l=0.1, k_m=0.1, k_n=0.01, kDi=0.528, suction=suction)
+    kDi = 0.528 if suction else None
+    p = flat_performance(coefficients, Vehicle(), V)
+    a, ld, thrust = _hand_level_flight(k["kL"], k["kD"], k["alpha_0"], V, kDi, suction)
     assert p.alpha_trim == pytest.approx(a, rel=1e-10)
     assert p.LD_cruise == pytest.approx(ld, rel=1e-10)
     assert p.thrust_cruise == pytest.approx(thrust, rel=1e-10)
-    a_best, best = _hand_best(k["kL"], k["kD"], k["alpha_0"], kDi)
+    a_best, best = _hand_best(k["kL"], k["kD"], k["alpha_0"], kDi, suction)
     assert p.LD_max == pytest.approx(best, rel=1e-9)
     assert p.alpha_LD_max == pytest.approx(a_best, abs=1e-5)
     assert p.LD_max >= p.LD_cruise
     # the best-glide speed holds level flight at the best L/D's angle of attack
-    at_best = flat_performance(coefficients, Vehicle(), p.speed_LD_max, induced_drag)
+    at_best = flat_performance(coefficients, Vehicle(), p.speed_LD_max)
     assert at_best.alpha_trim == pytest.approx(p.alpha_LD_max, rel=1e-10)
-    if kDi:  # the lattice's polar: Prandtl's best L/D, 0.5 sqrt(pi e AR / CD0), near it
+    if suction == 1.0:  # the lattice's polar: near the parabolic polar's best L/D
         q = 0.5 * 1.225 * 0.2364
         assert p.LD_max == pytest.approx(0.5 / math.sqrt(k["kD"] / q * kDi * q), rel=0.02)
 
@@ -102,21 +107,30 @@ def test_the_flat_map_flies_the_same_trim():
 def test_default_design_pinned_against_the_hand_computation():
     """The aero chain's default design: its level flight (issue's regression values)."""
     craft = analyze_aircraft(NAMED_DESIGNS["default"])
-    kL, kD, a0 = (craft[n][0] for n in ("kL", "kD", "alpha_0"))
-    a, ld, thrust = _hand_level_flight(kL, kD, math.radians(a0), V)
+    kL, kD, a0, kDi = (craft[n][0] for n in ("kL", "kD", "alpha_0", "kDi"))
+    assert craft["suction"][0] == 1.0  # the lattice's polar, the default
+    a, ld, thrust = _hand_level_flight(kL, kD, math.radians(a0), V, kDi)
     assert craft["alpha_trim"][0] == pytest.approx(math.degrees(a), rel=1e-9)
     assert craft["LD_cruise"][0] == pytest.approx(ld, rel=1e-9)
     assert craft["thrust_cruise"][0] == pytest.approx(thrust, rel=1e-9)
-    assert craft["LD_max"][0] == pytest.approx(_hand_best(kL, kD, math.radians(a0))[1],
+    assert craft["LD_max"][0] == pytest.approx(_hand_best(kL, kD, math.radians(a0), kDi)[1],
                                                rel=1e-8)
+    # the lattice's polar: CD0 + CL^2 / (pi e AR) with the lattice's e and AR
+    q = 0.5 * 1.225 * craft["S"][0]
+    assert kDi == pytest.approx(1 / (q * math.pi * craft["e"][0] * craft["AR"][0]), rel=1e-12)
     # the values docs/departures.md section 20 quotes (12 x 40 lattice)
     assert craft["CD0"][0] == pytest.approx(0.01318, abs=1e-5)
     assert craft["alpha_0"][0] == pytest.approx(0.887, abs=1e-3)
     assert craft["alpha_trim"][0] == pytest.approx(6.467, abs=1e-3)
-    assert craft["LD_cruise"][0] == pytest.approx(6.594, abs=1e-3)
-    assert craft["LD_max"][0] == pytest.approx(7.271, abs=1e-3)
+    assert craft["LD_cruise"][0] == pytest.approx(15.492, abs=1e-3)
+    assert craft["LD_max"][0] == pytest.approx(15.756, abs=1e-3)
     # an aircraft: inside the sanity window, and trimmed well inside the alpha limit
     assert 4 < craft["LD_max"][0] < 25 and craft["alpha_trim"][0] < 15
+    # without suction (eq. 6a's tilt) the same wing: L/D 6.594 at 22 m/s, best 7.271
+    tilt = analyze_aircraft(NAMED_DESIGNS["default"], leading_edge_suction=0.0)
+    a, ld, _ = _hand_level_flight(kL, kD, math.radians(a0), V)
+    assert tilt["LD_cruise"][0] == pytest.approx(ld, rel=1e-9)
+    assert (tilt["LD_cruise"][0], tilt["LD_max"][0]) == pytest.approx((6.594, 7.271), abs=1e-3)
 
 
 def test_sanity_names_the_design_and_the_numbers():
@@ -135,7 +149,7 @@ def test_evaluate_design_warns_once_naming_the_design():
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         res = evaluate_design(NAMED_DESIGNS["default"], drag_model="paper",
-                              zero_lift_angle="none")
+                              zero_lift_angle="none", leading_edge_suction=0.0)
     flat = [w for w in caught if issubclass(w.category, FlatModelWarning)]
     assert len(flat) == 1
     assert str(flat[0].message).startswith("taper 0.47, sweep 37.5 deg, twist -4.5 deg, f_C "

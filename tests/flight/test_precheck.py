@@ -313,7 +313,7 @@ def _named_coefficients(design):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")   # design3's -6.083 deg twist is the paper's
         craft = analyze_aircraft(design)
-    k = {name: craft[name][0] for name in ("kL", "kD", "k_l", "k_m", "k_n")}
+    k = {name: craft[name][0] for name in ("kL", "kD", "k_l", "k_m", "k_n", "kDi", "suction")}
     return dict(k, alpha_0=math.radians(craft["alpha_0"][0]))
 
 

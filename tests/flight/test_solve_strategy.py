@@ -10,7 +10,8 @@ from uas_codesign_mdao.flight import get_optimizer
 
 #: the aero chain's default-design coefficients (paper model, 12 x 40 lattice)
 AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
-KV = np.array(list(AERO.values()) + [0.0, 0.0])  # alpha_0 = kDi = 0: the paper's eq. 6a
+# alpha_0 = kDi = suction = 0: the paper's eq. 6a
+KV = np.array(list(AERO.values()) + [0.0, 0.0, 0.0])
 
 
 @contextlib.contextmanager

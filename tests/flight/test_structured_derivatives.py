@@ -9,7 +9,7 @@ from uas_codesign_mdao.flight.mission import load_mission
 from uas_codesign_mdao.flight.trajectory import TrajectoryOptimizer
 
 # with a zero-lift angle, so that its terms of the flat map are differentiated too
-AERO = np.array([0.5178, 0.02527, 0.1257, 0.0855, 0.00613, 0.0154, 0.528])
+AERO = np.array([0.5178, 0.02527, 0.1257, 0.0855, 0.00613, 0.0154, 0.528, 0.0])
 
 
 def _rugged_mission():
@@ -60,9 +60,13 @@ def test_structured_derivatives_equal_casadis_on_the_survey(objective):
     _compare(TrajectoryOptimizer(objective=objective, num_points=51))
 
 
-def test_structured_derivatives_equal_casadis_with_the_lattice_polar():
-    _compare(TrajectoryOptimizer(objective="efficiency", induced_drag="lattice",
-                                 num_points=41), seed=3)
+def test_structured_derivatives_equal_casadis_with_leading_edge_suction():
+    global AERO
+    saved, AERO = AERO, np.concatenate([AERO[:7], [0.7]])  # part tilt, part polar
+    try:
+        _compare(TrajectoryOptimizer(objective="efficiency", num_points=41), seed=3)
+    finally:
+        AERO = saved
 
 
 def test_structured_derivatives_equal_casadis_with_terrain_radius_and_free_ends():

@@ -11,8 +11,10 @@ from uas_codesign_mdao.flight.trajectory import TrajectoryOptimizer
 from ..regression import regression
 
 #: the aero chain's default-design coefficients (its defaults: profile drag, the lattice's
-#: zero-lift angle [rad], paper torque model, 12 x 40 lattice)
-AERO = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548)
+#: zero-lift angle [rad] and polar, full leading-edge suction, paper torque model, 12 x 40
+#: lattice)
+AERO = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548,
+            kDi=0.528, suction=1.0)
 #: the same design in the paper's flat model (kD = q dCDi/dalpha, no zero-lift angle)
 PAPER_FLAT = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
 #: the research prototype's set: kL 0.49 with the paper's other published values
@@ -75,18 +77,20 @@ def test_reproduces_the_prototype_optimum_with_the_papers_free_ends():
 
 
 @pytest.mark.parametrize("objective", ["efficiency", "effectiveness"])
-def test_the_lattice_polar_trajectories_are_flyable_and_cheaper(solutions, objective):
-    """induced_drag='lattice' (leading-edge suction): the same checks, less energy."""
-    k = dict(AERO, kDi=0.528)
-    res = get_optimizer(objective=objective, induced_drag="lattice").solve(k)
+def test_without_suction_eq_6a_flies_its_own_trajectories_at_more_energy(solutions,
+                                                                          objective):
+    """Suction 0 (eq. 6a's tilt of the normal force): the same checks; the lift-dependent
+    drag is CL^2 / CL_alpha + CL alpha_0, not the lattice's, so far more energy."""
+    k = dict(AERO, suction=0.0)
+    opt = get_optimizer(objective=objective)
+    res = opt.solve(k)
     assert res.success, res.message
     viol = res.check(1001)
-    opt = get_optimizer(objective=objective, induced_drag="lattice")
     for key in ("alpha", "beta", "thrust", "bank", "deflection", "yaw_torque", "altitude"):
         assert opt.relative_violation({key: viol[key]}) <= 1e-3, (key, viol[key])
     sim = res.simulate(num_points=101)
     assert sim["position_error"] < 1e-3 and np.degrees(sim["attitude_error"]) < 1e-3
-    # the forward model of eq. 6a's tilt does not fly these inputs
+    # the forward model with full suction does not fly these inputs
     from uas_codesign_mdao.flight import simulate
 
     def at(t, key):
@@ -96,23 +100,23 @@ def test_the_lattice_polar_trajectories_are_flyable_and_cheaper(solutions, objec
     x0 = np.concatenate([start["position"][0], start["attitude"][0], start["velocity"][0],
                          start["body_rates"][0]])
     end = simulate(x0, lambda t: [at(t, "omega"), at(t, "delta1"), at(t, "delta2")],
-                   (0.0, res.flight_time), k, r_z_of_t=lambda t: at(t, "yaw_torque"),
-                   t_eval=[res.flight_time], induced_drag="tilt").y[:3, -1]
+                   (0.0, res.flight_time), AERO, r_z_of_t=lambda t: at(t, "yaw_torque"),
+                   t_eval=[res.flight_time]).y[:3, -1]
     assert np.linalg.norm(end - res.sample([res.flight_time])["position"][0]) > 1.0
-    # suction halves the drag at cruise: far less energy (measured 39.8 against 109.6 N s
-    # for the efficiency optimum)
-    assert res.J_energy < 0.6 * solutions[objective, "aero"].J_energy
-    with pytest.raises(ValueError, match=r"kDi \(induced-drag factor\) must be positive "
-                                         r"with induced_drag='lattice'"):
-        opt.solve(AERO)
+    # without suction the cruise drag more than doubles: far more energy (measured 109.6
+    # against 39.8 N s for the efficiency optimum)
+    assert res.J_energy > 1.6 * solutions[objective, "aero"].J_energy
+    with pytest.raises(ValueError, match=r"kDi .* must be positive with a leading-edge "
+                                         r"suction above 0"):
+        opt.solve(dict(AERO, kDi=0.0))
 
 
 def test_efficiency_trades_time_for_energy(solutions):
     eff, fast = solutions["efficiency", "aero"], solutions["effectiveness", "aero"]
-    # measured: 109.6 against 115.4 N s, 16.1 against 13.75 s (with the paper's drag
-    # formula both optima were drag-bound: 277.9 against 342.8 N s)
-    assert eff.J_energy < 0.97 * fast.J_energy
-    assert eff.flight_time > 1.1 * fast.flight_time
+    # measured: 39.8 against 45.1 N s, 17.7 against 14.0 s (with the paper's drag formula
+    # both optima were drag-bound: 277.9 against 342.8 N s)
+    assert eff.J_energy < 0.95 * fast.J_energy
+    assert eff.flight_time > 1.2 * fast.flight_time
     # neither is thrust-bound: the zero-lift drag is small
     assert eff.maxima["thrust"] < 0.9 * 25.0 and fast.maxima["thrust"] < 0.9 * 25.0
     # regression values (tests/regression/values.json: command, commit and versions)
@@ -131,10 +135,11 @@ def test_efficiency_trades_time_for_energy(solutions):
 def test_coupling_lift_and_drag_move_the_efficiency_optimum(solutions):
     base = solutions["efficiency", "aero"]
     opt = get_optimizer(objective="efficiency")
-    more_lift = opt.solve(dict(AERO, kL=1.05 * AERO["kL"]), initial_guess=base)
     more_drag = opt.solve(dict(AERO, kD=1.05 * AERO["kD"]), initial_guess=base)
-    assert more_lift.success and more_drag.success
-    assert more_lift.J_energy < base.J_energy < more_drag.J_energy
+    more_induced = opt.solve(dict(AERO, kDi=1.05 * AERO["kDi"]), initial_guess=base)
+    assert more_drag.success and more_induced.success
+    # measured: +2.0 % energy for 5 % more zero-lift drag, and more for more induced drag
+    assert base.J_energy < more_induced.J_energy and 1.01 < more_drag.J_energy / base.J_energy
 
 
 def test_warm_start_converges_in_a_few_iterations(solutions):

@@ -25,8 +25,10 @@ from uas_codesign_mdao.flight import get_optimizer
 
 HERE = pathlib.Path(__file__).parent
 #: the aero chain's default-design coefficients (its defaults: profile drag, the lattice's
-#: zero-lift angle [rad], paper torque model, 12 x 40 lattice)
-AERO = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548)
+#: zero-lift angle [rad] and polar, full leading-edge suction, paper torque model, 12 x 40
+#: lattice)
+AERO = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613, alpha_0=0.01548,
+            kDi=0.528, suction=1.0)
 #: the same design in the paper's flat model (kD = q dCDi/dalpha, no zero-lift angle)
 PAPER_FLAT = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
 #: the research prototype's set: kL 0.49 with the paper's other published values
@@ -61,7 +63,7 @@ def measure():
     values["codesign.default.J_energy"] = default["J_energy"]
     values["codesign.default.J_time"] = default["J_time"]
     paper = evaluate_design(NAMED_DESIGNS["default"], drag_model="paper",
-                            zero_lift_angle="none")
+                            zero_lift_angle="none", leading_edge_suction=0.0)
     values["codesign.default.paper_flat.J_energy"] = paper["J_energy"]
     values["codesign.default.paper_flat.J_time"] = paper["J_time"]
     return values
@@ -79,8 +81,9 @@ def main():
             "settings": "TrajectoryOptimizer defaults (survey mission, paper inertias); "
                         "codesign.*: evaluate_design with the co-design's trajectory "
                         "settings, paper coefficient model, 12 x 40 lattice, profile "
-                        "drag and the lattice's zero-lift angle (paper_flat: the "
-                        "paper's drag formula, no zero-lift angle)",
+                        "drag, the lattice's zero-lift angle and full leading-edge suction "
+                        "(paper_flat: the paper's drag formula, no zero-lift angle, no "
+                        "suction)",
         },
         "values": values,
     }

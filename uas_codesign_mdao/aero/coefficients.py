@@ -10,7 +10,9 @@ Pure numpy. With q = rho S / 2 (``docs/modelling.md`` section 4):
   ``kD = q 2 CL CL_alpha / (pi e AR)``, the slope dCDi/dalpha, which counts the
   lift-dependent drag a second time (best L/D about 2 on the default design);
 * ``kDi = 1 / (q pi e AR)`` [m/kg], the lattice's induced drag ``CDi = CL^2 / (pi e
-  AR)`` per normal force squared (used by the flight model's ``induced_drag='lattice'``);
+  AR)`` per normal force squared, and ``suction`` [-], the leading-edge suction the
+  flight model blends it in with (``leading_edge_suction``: 1, the lattice's polar, by
+  default; 0 is eq. 6a, whose lift-dependent drag is the tilt of the normal force);
 * ``zero_lift_angle='lattice'`` (default): ``alpha_0 = alpha - CL / CL_alpha`` [rad],
   the zero-lift angle of attack of the lattice's lift line through the cruise point
   (twist and the planform's incidence act in the flat model through it); ``'none'``:
@@ -43,10 +45,10 @@ CALIBRATIONS = (None, "paper")
 DRAG_MODELS = ("profile", "paper")
 ZERO_LIFT_ANGLES = ("lattice", "none")
 #: the flight core's coefficient vector, in its order (alpha_0 in rad there)
-COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi")
+COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi", "suction")
 #: units at the OpenMDAO interface (angles in degrees)
 COEFFICIENT_UNITS = {"kL": "kg/m", "kD": "kg/m", "k_l": "kg", "k_m": "kg", "k_n": "kg",
-                     "alpha_0": "deg", "kDi": "m/kg"}
+                     "alpha_0": "deg", "kDi": "m/kg", "suction": None}
 
 #: The paper's published coefficients of its default design (section IV.B).
 PAPER_REFERENCE_COEFFICIENTS = {
@@ -55,8 +57,8 @@ PAPER_REFERENCE_COEFFICIENTS = {
 
 
 def check_model(coefficient_model, calibration, drag_model="profile", cd0=None,
-                zero_lift_angle="lattice"):
-    """Raise a clear ValueError for unknown model names or a CD0 out of its range."""
+                zero_lift_angle="lattice", leading_edge_suction=1.0):
+    """Raise a clear ValueError for unknown model names or a value out of its range."""
     if coefficient_model not in COEFFICIENT_MODELS:
         raise ValueError(
             f"coefficient_model must be one of {COEFFICIENT_MODELS}; got {coefficient_model!r}")
@@ -68,6 +70,11 @@ def check_model(coefficient_model, calibration, drag_model="profile", cd0=None,
         raise ValueError(f"zero_lift_angle must be one of {ZERO_LIFT_ANGLES}; got "
                          f"{zero_lift_angle!r}")
     check_cd0(cd0, drag_model)
+    if (isinstance(leading_edge_suction, bool)
+            or not isinstance(leading_edge_suction, (int, float, np.floating))
+            or not 0.0 <= leading_edge_suction <= 1.0):
+        raise ValueError(f"leading_edge_suction must be a number in [0, 1] (0: eq. 6a's tilt, "
+                         f"1: the lattice's polar); got {leading_edge_suction!r}")
 
 
 #: a given zero-lift drag coefficient must lie in this range [-]
@@ -98,7 +105,8 @@ def _abs(x):
 
 def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_centroid,
                             x_cg, rho=1.225, coefficient_model="paper", drag_model="profile",
-                            cd0=None, zero_lift_angle="lattice", alpha=6.0):
+                            cd0=None, zero_lift_angle="lattice", alpha=6.0,
+                            leading_edge_suction=1.0):
     """Uncalibrated kL, kD, k_l, k_m, k_n and alpha_0 of one design.
 
     Parameters
@@ -123,13 +131,16 @@ def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_
     zero_lift_angle : {'lattice', 'none'}
     alpha : float
         Angle of attack of the lattice's cruise point [deg] (where ``CL`` was taken).
+    leading_edge_suction : float
+        In [0, 1]: 0 is eq. 6a's tilt, 1 the lattice's polar (the default).
 
     Returns
     -------
     dict
-        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad]; kDi [m/kg].
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad]; kDi [m/kg]; suction [-].
     """
-    check_model(coefficient_model, None, drag_model, None, zero_lift_angle)
+    check_model(coefficient_model, None, drag_model, None, zero_lift_angle,
+                leading_edge_suction)
     q = 0.5 * rho * aero["S"]
     cla = aero["CL_alpha"]
     dcd_dv = 2.0 * aero["CL"] * cla / (np.pi * aero["e"] * aero["AR"])
@@ -155,6 +166,7 @@ def flat_model_coefficients(aero, control_fraction, elevon_x_centroid, elevon_y_
     out["alpha_0"] = (alpha * np.pi / 180.0 - aero["CL"] / cla
                       if zero_lift_angle == "lattice" else 0.0 * cla)
     out["kDi"] = 1.0 / (q * np.pi * aero["e"] * aero["AR"])
+    out["suction"] = float(leading_edge_suction)
     return out
 
 
@@ -208,4 +220,4 @@ def _calibration_factors(coefficient_model, options, rho, drag_model, cd0, drag_
                                 drag_model, cd0)
     factors = {name: float(PAPER_REFERENCE_COEFFICIENTS[name] / np.real(k[name]))
                for name in PAPER_REFERENCE_COEFFICIENTS}
-    return {**factors, "alpha_0": 1.0, "kDi": 1.0 / factors["kL"]}
+    return {**factors, "alpha_0": 1.0, "kDi": 1.0 / factors["kL"], "suction": 1.0}

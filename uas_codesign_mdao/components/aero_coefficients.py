@@ -73,8 +73,10 @@ class AeroCoefficientsComp(om.ExplicitComponent):
         Zero-lift angle of attack of the flat model's lift (0 with
         ``zero_lift_angle='none'``).
     kDi : m/kg
-        Induced-drag factor ``1 / (q pi e AR)`` (the flight model's
-        ``induced_drag='lattice'``).
+        Induced-drag factor ``1 / (q pi e AR)`` of the lattice's polar.
+    suction : -
+        The leading-edge suction the flight model blends the polar in with (option
+        ``leading_edge_suction``; 0 is eq. 6a's tilt, 1 the lattice's polar).
 
     ``drag_model='profile'`` (default) takes ``kD = q CD0``, the drag at zero lift, which
     is what eq. 6a's kD is; ``'paper'`` the paper's written ``q 2 CL CL_alpha / (pi e
@@ -112,6 +114,10 @@ class AeroCoefficientsComp(om.ExplicitComponent):
                                   "its build-up with the drag options below)")
         self.options.declare("alpha", default=6.0, types=float,
                              desc="angle of attack of the lattice's cruise point [deg]")
+        self.options.declare("leading_edge_suction", default=1.0, types=(int, float),
+                             lower=0.0, upper=1.0,
+                             desc="1: the flat model's drag is the lattice's polar CD0 + CDi; "
+                                  "0: eq. 6a's tilt of the normal force (no suction)")
         self.options.declare("density", default=1.225, types=float, lower=0.0,
                              desc="air density [kg/m**3]")
         self.options.declare("calibration_drag", default=None, allow_none=True,
@@ -123,7 +129,7 @@ class AeroCoefficientsComp(om.ExplicitComponent):
         """Declare inputs, outputs and partials."""
         o = self.options
         check_model(o["coefficient_model"], o["calibration"], o["drag_model"], None,
-                    o["zero_lift_angle"])
+                    o["zero_lift_angle"], o["leading_edge_suction"])
         check_cd0(o["calibration_cd0"], o["drag_model"])
         self._inputs = dict(_INPUTS)
         if o["drag_model"] == "profile":
@@ -131,9 +137,10 @@ class AeroCoefficientsComp(om.ExplicitComponent):
         for name, (units, val, desc) in self._inputs.items():
             self.add_input(name, val=val, units=units, desc=desc)
         for name in COEFFICIENT_NAMES:
-            self.add_output(name, val=0.1 if name != "alpha_0" else 0.0,
+            self.add_output(name, val=0.0 if name == "alpha_0" else 0.1,
                             units=COEFFICIENT_UNITS[name],
                             desc=f"flat-model coefficient {name}")
+        # suction is the option's value: no input moves it (its derivatives are zero)
         depends = dict(_DEPENDS[o["coefficient_model"]], kD=_KD_DEPENDS[o["drag_model"]])
         for name, wrt in depends.items():
             self.declare_partials(name, wrt, method="cs")
@@ -164,7 +171,8 @@ class AeroCoefficientsComp(om.ExplicitComponent):
         k = flat_model_coefficients(
             aero, aero["control_fraction"], aero["elevon_x_centroid"],
             aero["elevon_y_centroid"], aero["x_cg"], o["density"], o["coefficient_model"],
-            o["drag_model"], aero.get("CD0"), o["zero_lift_angle"], o["alpha"])
+            o["drag_model"], aero.get("CD0"), o["zero_lift_angle"], o["alpha"],
+            float(o["leading_edge_suction"]))
         k["alpha_0"] = k["alpha_0"] * 180.0 / np.pi  # deg at the interface
         scale = self._factors()
         for name in COEFFICIENT_NAMES:

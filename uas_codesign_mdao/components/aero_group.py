@@ -10,7 +10,7 @@ from ..aero.coefficients import (
     check_cd0,
 )
 from ..aero.designs import DEFAULT_X_CG
-from ..flight.dynamics import INDUCED_DRAG_MODELS, PAPER_MASS
+from ..flight.dynamics import PAPER_MASS
 from ._options import declare_planform_options, pass_planform_options
 from .aero_coefficients import AeroCoefficientsComp
 from .geometry import GeometryComp
@@ -30,8 +30,8 @@ class AeroGroup(om.Group):
     lattice output of :class:`VortexLatticeComp`, among them the stability constraints
     ``Cm_alpha`` (< 0) and ``Cn_beta`` (> 0), the build-up's ``CD0``, ``S_wet`` and
     ``Re_wing`` (:class:`ProfileDragComp`), the flat-model coefficients ``kL``, ``kD``,
-    ``k_l``, ``k_m``, ``k_n``, ``alpha_0`` [deg], ``kDi`` [m/kg], and the flat model's
-    level flight
+    ``k_l``, ``k_m``, ``k_n``, ``alpha_0`` [deg], ``kDi`` [m/kg], ``suction``, and the flat
+    model's level flight
     (:class:`FlatPerformanceComp`: ``alpha_trim``, ``LD_cruise``, ``thrust_cruise``,
     ``LD_max``, ``alpha_LD_max``, ``speed_LD_max``).
 
@@ -67,10 +67,11 @@ class AeroGroup(om.Group):
                                   "flat model (default); 'none': the paper's eq. 6a")
         self.options.declare("calibration", default=None, values=CALIBRATIONS,
                              allow_none=True, desc="None or 'paper'")
-        self.options.declare("induced_drag", default="tilt", values=INDUCED_DRAG_MODELS,
-                             desc="the flat model's lift-dependent drag in the level-flight "
-                                  "outputs: 'tilt' (eq. 6a) or 'lattice' (the lattice's "
-                                  "polar); the trajectories must fly the same")
+        self.options.declare("leading_edge_suction", default=1.0, types=(int, float),
+                             lower=0.0, upper=1.0,
+                             desc="the flat model's lift-dependent drag: 1, the lattice's "
+                                  "polar CD0 + CDi (default); 0, eq. 6a's tilt of the normal "
+                                  "force (the output suction carries it to the trajectories)")
         self.options.declare("mass", default=PAPER_MASS, types=float, lower=0.0,
                              desc="vehicle mass of the level-flight trim [kg]")
         self.options.declare("g", default=9.81, types=float, lower=0.0,
@@ -104,11 +105,11 @@ class AeroGroup(om.Group):
                                  zero_lift_angle=o["zero_lift_angle"],
                                  calibration=o["calibration"], calibration_cd0=o["cd0"],
                                  calibration_drag=drag_options(drag), alpha=o["alpha"],
+                                 leading_edge_suction=o["leading_edge_suction"],
                                  density=o["density"], **planform),
             promotes=["*"])
         self.add_subsystem("performance",
-                           FlatPerformanceComp(mass=o["mass"], g=o["g"], speed=o["velocity"],
-                                               induced_drag=o["induced_drag"]),
+                           FlatPerformanceComp(mass=o["mass"], g=o["g"], speed=o["velocity"]),
                            promotes=["*"])
         self.set_input_defaults("x_cg", DEFAULT_X_CG, units="m")
         if o["drag_model"] == "profile" and not build_up:

@@ -3,7 +3,7 @@
 import numpy as np
 import openmdao.api as om
 
-from ..flight.dynamics import INDUCED_DRAG_MODELS, PAPER_MASS
+from ..flight.dynamics import PAPER_MASS
 from ..flight.performance import CRUISE_SPEED, level_flight
 
 _OUTPUTS = {
@@ -26,7 +26,9 @@ class FlatPerformanceComp(om.ExplicitComponent):
     alpha_0 : deg
         Zero-lift angle of attack.
     kDi : m/kg
-        Induced-drag factor (``induced_drag='lattice'`` only).
+        Induced-drag factor of the lattice's polar.
+    suction : -
+        Leading-edge suction (0: eq. 6a's tilt, 1: the lattice's polar).
 
     Outputs
     -------
@@ -37,8 +39,8 @@ class FlatPerformanceComp(om.ExplicitComponent):
 
     Closed forms of :mod:`uas_codesign_mdao.flight.performance` (wings level, the
     thrust along the body axis; the lift and drag are the airframe's, thrust
-    excluded; option ``induced_drag`` as the trajectories'); partials by complex step
-    (with ``'lattice'`` the best L/D's angle comes from a maximization with one complex
+    excluded; the same coefficients as the trajectories'); partials by complex step
+    (with suction the best L/D's angle comes from a maximization with one complex
     Newton step: its partials are the implicit function theorem's to about 1e-6).
     """
 
@@ -50,9 +52,6 @@ class FlatPerformanceComp(om.ExplicitComponent):
                              desc="gravity [m/s**2]")
         self.options.declare("speed", default=CRUISE_SPEED, types=float, lower=0.0,
                              desc="cruise speed of the trim [m/s]")
-        self.options.declare("induced_drag", default="tilt", values=INDUCED_DRAG_MODELS,
-                             desc="'tilt': eq. 6a's axial force; 'lattice': the lattice's "
-                                  "drag polar (input kDi)")
 
     def setup(self):
         """Declare inputs, outputs and partials."""
@@ -60,8 +59,8 @@ class FlatPerformanceComp(om.ExplicitComponent):
         self.add_input("kD", val=0.0019, units="kg/m", desc="zero-lift drag coefficient of "
                                                              "eq. 6a")
         self.add_input("alpha_0", val=0.0, units="deg", desc="zero-lift angle of attack")
-        if self.options["induced_drag"] == "lattice":
-            self.add_input("kDi", val=0.528, units="m/kg", desc="induced-drag factor")
+        self.add_input("kDi", val=0.528, units="m/kg", desc="induced-drag factor")
+        self.add_input("suction", val=1.0, desc="leading-edge suction (0: eq. 6a's tilt)")
         for name, (units, desc, _) in _OUTPUTS.items():
             self.add_output(name, val=1.0, units=units, desc=desc)
         self.declare_partials("*", "*", method="cs")
@@ -72,10 +71,13 @@ class FlatPerformanceComp(om.ExplicitComponent):
         if not np.real(kL) > np.real(kD) > 0:
             raise om.AnalysisError(f"{self.msginfo}: needs kL > kD > 0 [kg/m]; got "
                                    f"kL={np.real(kL):.6g}, kD={np.real(kD):.6g}")
-        kDi = inputs["kDi"][0] if self.options["induced_drag"] == "lattice" else None
+        suction = inputs["suction"][0]
+        if not -0.01 <= np.real(suction) <= 1.01:
+            raise om.AnalysisError(f"{self.msginfo}: suction must lie in [0, 1]; got "
+                                   f"{np.real(suction):.6g}")
         perf = level_flight(kL, kD, inputs["alpha_0"][0] * np.pi / 180.0,
                             self.options["mass"] * self.options["g"], self.options["speed"],
-                            kDi)
+                            inputs["kDi"][0], suction)
         for name, (_, _, angle) in _OUTPUTS.items():
             value = getattr(perf, name)
             outputs[name] = value * 180.0 / np.pi if angle else value

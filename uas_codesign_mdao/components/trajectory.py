@@ -15,7 +15,8 @@ _COEFFICIENTS = {
     "k_m": ("kg", 0.0855, "pitch torque coefficient"),
     "k_n": ("kg", 0.0061, "yaw torque coefficient"),
     "alpha_0": ("deg", 0.887, "zero-lift angle of attack (0: the paper's eq. 6a)"),
-    "kDi": ("m/kg", 0.528, "induced-drag factor (trajectory option induced_drag='lattice')"),
+    "kDi": ("m/kg", 0.528, "induced-drag factor of the lattice's polar"),
+    "suction": (None, 1.0, "leading-edge suction (0: eq. 6a's tilt, 1: the lattice's polar)"),
 }
 assert tuple(_COEFFICIENTS) == COEFFICIENT_NAMES
 _DEG = np.pi / 180.0
@@ -49,8 +50,10 @@ class TrajectoryComp(om.ExplicitComponent):
     alpha_0 : deg
         Zero-lift angle of attack (0 gives the paper's eq. 6a).
     kDi : m/kg
-        Induced-drag factor, used with the trajectory option ``induced_drag='lattice'``
-        (its derivative is zero otherwise: it does not enter).
+        Induced-drag factor of the lattice's polar.
+    suction : -
+        Leading-edge suction: 0 is eq. 6a's tilt of the normal force, 1 the lattice's
+        polar (kDi enters only with suction above 0).
 
     Outputs
     -------
@@ -112,18 +115,16 @@ class TrajectoryComp(om.ExplicitComponent):
                                         **(self.options["trajectory_options"] or {}))
         self._last = None
         self._base = None
-        # kDi enters only the lattice's polar (induced_drag='lattice'); with eq. 6a's
-        # tilt its derivatives are exactly zero
-        lattice = self._optimizer.induced_drag == "lattice"
-        inputs = [n for n in _COEFFICIENTS if n != "kDi" or lattice]
+        inputs = list(_COEFFICIENTS)
         self.declare_partials("objective_value", inputs)
-        relative = [n for n in inputs if n != "alpha_0"]
+        relative = [n for n in inputs if n not in ("alpha_0", "suction")]
         self.declare_partials(["J_energy", "J_time", *_MAXIMA], relative, method="fd",
                               form="central", step=1e-3, step_calc="rel_element",
                               minimum_step=1e-7)
-        # alpha_0 is 0 in the paper's model: an absolute step (1e-3 deg)
-        self.declare_partials(["J_energy", "J_time", *_MAXIMA], "alpha_0", method="fd",
-                              form="central", step=1e-3, step_calc="abs")
+        # alpha_0 and suction are 0 in the paper's model: absolute steps (1e-3 deg, and
+        # 1e-3 of the suction, which is accepted to 0.01 past [0, 1])
+        self.declare_partials(["J_energy", "J_time", *_MAXIMA], ["alpha_0", "suction"],
+                              method="fd", form="central", step=1e-3, step_calc="abs")
 
     def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
         """Solve the trajectory optimization."""
@@ -206,8 +207,6 @@ class TrajectoryComp(om.ExplicitComponent):
             raise om.AnalysisError(f"{self.msginfo}: no converged trajectory at these "
                                    "inputs to differentiate (run the model first)")
         for name, value in base.objective_sensitivity.items():
-            if name == "kDi" and self._optimizer.induced_drag != "lattice":
-                continue  # not declared: it does not enter
             # the core's alpha_0 is in rad, the input in deg
             partials["objective_value", name] = value * (_DEG if name == "alpha_0" else 1.0)
 

@@ -26,7 +26,7 @@ class _StructuredDerivatives:
         used = sorted({int(r) for r in source[:, 0] if r >= 0})
         y, Tf, k = ca.SX.sym("y", JET_SIZE), ca.SX.sym("Tf"), ca.SX.sym("k", NUM_COEFFICIENTS)
         s = self.basis.tau_end / Tf
-        out = flat_map(self.vehicle, self.induced_drag)(y, s, k)
+        out = flat_map(self.vehicle)(y, s, k)
         iT, iY = self._n_c, self._n_c + 1 + self._nt
         # z index of u entry a at grid point i: T_f (a = 15) precedes the jets
         u_index = np.concatenate([iY + np.arange(JET_SIZE), [iT]])

@@ -11,12 +11,15 @@ Pure numpy/CasADi/SciPy. Conventions (``docs/modelling.md``):
   ``N = -kL V (v_bz + tan(alpha_0) v_bx)`` is taken about the zero-lift line, so that the
   wing lifts ``kL V^2 sin(alpha - alpha_0) / cos(alpha_0)`` (the lift sign that makes it
   lift; the paper prints +kL and has no zero-lift angle, ``alpha_0 = 0``). The axial
-  force ``X`` depends on ``induced_drag`` (:data:`INDUCED_DRAG_MODELS`): ``'tilt'``
-  (default, eq. 6a) ``X = -kD V v_bx``, so the lift-dependent drag is the tilt of N
-  (no leading-edge suction: ``CL^2 / CL_alpha`` and more); ``'lattice'``
-  ``X = -(kD V^3 + N v_bz + kDi N^2 / V) / v_bx``, the axial force that makes the drag
-  (along the velocity) exactly ``kD V^2 + kDi N^2 / V^2``: the lattice's polar
-  ``CD0 + CDi`` with ``kDi = 1 / (q pi e AR)``;
+  force blends two limits by the leading-edge suction ``S`` (the coefficient
+  ``suction``, in [0, 1]), ``X = (1 - S) X_tilt + S X_polar``: ``X_tilt = -kD V v_bx``
+  is eq. 6a's (``S = 0``), where the lift-dependent drag is the tilt of N (no suction:
+  ``CL^2 / CL_alpha`` and more); ``X_polar = -(kD V^3 + N v_bz + kDi N^2 / V) / v_bx``
+  is the axial force that makes the drag (along the velocity) exactly
+  ``kD V^2 + kDi N^2 / V^2`` (``S = 1``): the lattice's polar ``CD0 + CDi`` with
+  ``kDi = 1 / (q pi e AR)``. In between, the induced-drag factor is
+  ``S / (pi e AR) + (1 - S) / CL_alpha``, the leading-edge-suction method of conceptual
+  design;
 * ``tau_b = V v_bx [k_l (d1 - d2), k_m (d1 + d2), k_n (d1 - d2)] + [0, 0, r_z]``, with
   ``r_z`` the virtual yaw torque of ``yaw_model='augmented'`` (zero otherwise);
 * ``I omega_b' = tau_b - omega_b x I omega_b``.
@@ -30,22 +33,16 @@ from scipy.integrate import solve_ivp
 
 #: The flat-model coefficients, in the order of the coefficient vector ``k``: kL, kD
 #: [kg/m], k_l, k_m, k_n [kg] (paper eq. 6), the zero-lift angle of attack alpha_0
-#: [rad] (0 in the paper's eq. 6a: no lift at zero body angle of attack) and the
-#: induced-drag factor kDi [m/kg] (used by ``induced_drag='lattice'`` only).
-COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi")
+#: [rad] (0 in the paper's eq. 6a: no lift at zero body angle of attack), the
+#: induced-drag factor kDi [m/kg] and the leading-edge suction S [-] (0 in eq. 6a; kDi
+#: is used only with S > 0).
+COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi", "suction")
 NUM_COEFFICIENTS = len(COEFFICIENT_NAMES)
 #: |alpha_0| accepted [rad]: beyond it the wing is no longer a wing at cruise
 ALPHA_0_MAX = np.radians(20.0)
-#: How the lift-dependent drag is modelled (the axial force of eq. 6a): the tilt of the
-#: normal force (the paper's), or the lattice's drag polar (leading-edge suction).
-INDUCED_DRAG_MODELS = ("tilt", "lattice")
-
-
-def check_induced_drag(induced_drag):
-    """Raise a clear ValueError for an unknown induced-drag model."""
-    if induced_drag not in INDUCED_DRAG_MODELS:
-        raise ValueError(f"induced_drag must be one of {INDUCED_DRAG_MODELS}; got "
-                         f"{induced_drag!r}")
+#: Accepted leading-edge suction: [0, 1] and SUCTION_TOLERANCE past either end (for
+#: finite-difference steps off the ends; the blend is continued linearly there)
+SUCTION_TOLERANCE = 0.01
 STATE_NAMES = ("x", "y", "z", "psi", "phi", "theta", "vx", "vy", "vz", "wx", "wy", "wz")
 
 
@@ -150,11 +147,11 @@ class Vehicle:
 
 
 def coefficient_vector(coefficients):
-    """(kL, kD, k_l, k_m, k_n, alpha_0, kDi) from a mapping or a sequence, validated.
+    """(kL, kD, k_l, k_m, k_n, alpha_0, kDi, suction) from a mapping or a sequence, validated.
 
-    ``alpha_0`` [rad] and ``kDi`` [m/kg] may be left out (a mapping without them, or a
-    sequence of the five coefficients of eq. 6, or of six with alpha_0): they are then 0,
-    the paper's eq. 6a (``kDi`` is used by ``induced_drag='lattice'`` only).
+    ``alpha_0`` [rad], ``kDi`` [m/kg] and ``suction`` [-] may be left out (a mapping
+    without them, or a sequence of the five coefficients of eq. 6, or of six or seven):
+    they are then 0, the paper's eq. 6a. A suction above 0 needs a positive kDi.
     """
     optional = COEFFICIENT_NAMES[5:]
     if isinstance(coefficients, dict):
@@ -169,7 +166,7 @@ def coefficient_vector(coefficients):
             vec = np.append(vec, np.zeros(NUM_COEFFICIENTS - vec.size))
         if vec.size != NUM_COEFFICIENTS:
             raise ValueError(f"coefficients need {NUM_COEFFICIENTS} values {COEFFICIENT_NAMES} "
-                             f"(or the first 5 or 6, the rest 0); got {vec.size}")
+                             f"(or the first 5 to 7, the rest 0); got {vec.size}")
     if not np.all(np.isfinite(vec)):
         raise ValueError(f"coefficients must be finite; got {dict(zip(COEFFICIENT_NAMES, vec))}")
     for name, value in zip(COEFFICIENT_NAMES[:4], vec[:4]):
@@ -182,19 +179,26 @@ def coefficient_vector(coefficients):
     if vec[6] < 0:
         raise ValueError(f"coefficient kDi (induced-drag factor) must be >= 0 [m/kg]; got "
                          f"{vec[6]!r}")
+    if not -SUCTION_TOLERANCE <= vec[7] <= 1.0 + SUCTION_TOLERANCE:
+        raise ValueError(f"coefficient suction (leading-edge suction) must lie in [0, 1]; got "
+                         f"{vec[7]!r}")
+    if vec[7] > 0 and not vec[6] > 0:
+        raise ValueError(f"coefficient kDi (induced-drag factor, 1 / (q pi e AR) [m/kg]) must "
+                         f"be positive with a leading-edge suction above 0 (suction "
+                         f"{vec[7]:g}); give kDi, or suction 0 for the paper's eq. 6a")
     return vec
 
 
-def axial_force(kL, kD, alpha_0, kDi, speed, vbx, vbz, induced_drag, lib=np):
+def axial_force(kL, kD, alpha_0, kDi, suction, speed, vbx, vbz, lib=np):
     """Body-x aerodynamic force X and body-z normal force N of eq. 6a (see the module).
 
     One source of truth for the forward model, the flat map and the steady-flight
     relations. ``lib`` is numpy or casadi.
     """
     normal = -kL * speed * (vbz + lib.tan(alpha_0) * vbx)
-    if induced_drag == "tilt":
-        return -kD * speed * vbx, normal
-    return -(kD * speed ** 3 + normal * vbz + kDi * normal * normal / speed) / vbx, normal
+    tilt = -kD * speed * vbx
+    polar = -(kD * speed ** 3 + normal * vbz + kDi * normal * normal / speed) / vbx
+    return (1.0 - suction) * tilt + suction * polar, normal
 
 
 def rotation(psi, phi, theta, lib=np):
@@ -227,17 +231,17 @@ def body_rates(phi, theta, dpsi, dphi, dtheta, lib=np):
     return (cth * dphi - sth * cph * dpsi, dtheta + sph * dpsi, sth * dphi + cth * cph * dpsi)
 
 
-def _rhs(x, u, r_z, k, veh, lib, induced_drag="tilt"):
+def _rhs(x, u, r_z, k, veh, lib):
     psi, phi, theta = x[3], x[4], x[5]
     v = (x[6], x[7], x[8])
     w = (x[9], x[10], x[11])
     R = rotation(psi, phi, theta, lib)
     vb = [R[0][i] * v[0] + R[1][i] * v[1] + R[2][i] * v[2] for i in range(3)]
     speed = lib.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
-    kL, kD, k_l, k_m, k_n, alpha_0, kDi = k
+    kL, kD, k_l, k_m, k_n, alpha_0, kDi, suction = k
     thrust = veh.kT * u[0] ** 2
     # normal force about the zero-lift line (alpha_0 = 0: the paper's eq. 6a)
-    axial, normal = axial_force(kL, kD, alpha_0, kDi, speed, vb[0], vb[2], induced_drag, lib)
+    axial, normal = axial_force(kL, kD, alpha_0, kDi, suction, speed, vb[0], vb[2], lib)
     fb = (thrust + axial, 0.0, normal)
     acc = [(R[i][0] * fb[0] + R[i][2] * fb[2]) / veh.mass for i in range(3)]
     acc[2] = acc[2] - veh.g
@@ -251,7 +255,7 @@ def _rhs(x, u, r_z, k, veh, lib, induced_drag="tilt"):
     return list(v) + list(deul) + acc + dw
 
 
-def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0, induced_drag="tilt"):
+def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0):
     """dx/dt of the forward model (numpy; x may be (12,) or (12, n) columns).
 
     Parameters
@@ -261,40 +265,37 @@ def state_derivative(x, u, coefficients, vehicle=None, r_z=0.0, induced_drag="ti
     u : array_like (3,) or (3, n)
         Input ``[omega, delta1, delta2]`` (rotor speed rad/s, deflections rad).
     coefficients : mapping or sequence
-        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad], kDi [m/kg] (optional, 0).
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad], kDi [m/kg], suction [-]
+        (optional, 0).
     vehicle : Vehicle, optional
     r_z : float or array
         Virtual yaw torque [N m].
-    induced_drag : {'tilt', 'lattice'}
-        The axial force (module docstring).
 
     Returns
     -------
     ndarray shaped like x
     """
-    check_induced_drag(induced_drag)
     veh = vehicle or Vehicle()
     k = coefficient_vector(coefficients)
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
-    return np.array(_rhs(x, u, r_z, k, veh, np, induced_drag), dtype=float)
+    return np.array(_rhs(x, u, r_z, k, veh, np), dtype=float)
 
 
-def casadi_dynamics(vehicle=None, induced_drag="tilt"):
-    """CasADi function ``f(x[12], u[3], r_z, k[7]) -> dx/dt`` of the forward model."""
-    check_induced_drag(induced_drag)
+def casadi_dynamics(vehicle=None):
+    """CasADi function ``f(x[12], u[3], r_z, k[8]) -> dx/dt`` of the forward model."""
     veh = vehicle or Vehicle()
     x = ca.SX.sym("x", 12)
     u = ca.SX.sym("u", 3)
     r_z = ca.SX.sym("r_z")
     k = ca.SX.sym("k", NUM_COEFFICIENTS)
-    rhs = _rhs(x, u, r_z, [k[i] for i in range(NUM_COEFFICIENTS)], veh, ca, induced_drag)
+    rhs = _rhs(x, u, r_z, [k[i] for i in range(NUM_COEFFICIENTS)], veh, ca)
     return ca.Function("uas_dynamics", [x, u, r_z, k], [ca.vertcat(*rhs)],
                        ["x", "u", "r_z", "k"], ["xdot"])
 
 
 def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_eval=None,
-             rtol=1e-10, atol=1e-10, method="DOP853", induced_drag="tilt"):
+             rtol=1e-10, atol=1e-10, method="DOP853"):
     """Integrate the forward model with SciPy's solve_ivp.
 
     Parameters
@@ -306,7 +307,7 @@ def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_ev
     t_span : (float, float)
         Start and end time [s].
     coefficients : mapping or sequence
-        kL, kD, k_l, k_m, k_n, alpha_0, kDi (see :func:`coefficient_vector`).
+        kL, kD, k_l, k_m, k_n, alpha_0, kDi, suction (see :func:`coefficient_vector`).
     vehicle : Vehicle, optional
     r_z_of_t : callable, optional
         Virtual yaw torque ``r_z_of_t(t)`` [N m]; none (zero) if omitted.
@@ -316,22 +317,18 @@ def simulate(x0, u_of_t, t_span, coefficients, vehicle=None, r_z_of_t=None, t_ev
         Integrator tolerances (the flyability check uses 1e-10).
     method : str
         solve_ivp method (DOP853: 8th-order Runge-Kutta).
-    induced_drag : {'tilt', 'lattice'}
-        The axial force (module docstring).
 
     Returns
     -------
     scipy.integrate.OdeResult
         ``t`` and ``y`` (12, len(t)).
     """
-    check_induced_drag(induced_drag)
     veh = vehicle or Vehicle()
     k = coefficient_vector(coefficients)
 
     def rhs(t, x):
         r_z = r_z_of_t(t) if r_z_of_t is not None else 0.0
-        return np.array(_rhs(x, np.asarray(u_of_t(t), dtype=float), r_z, k, veh, np,
-                             induced_drag))
+        return np.array(_rhs(x, np.asarray(u_of_t(t), dtype=float), r_z, k, veh, np))
 
     return solve_ivp(rhs, t_span, np.asarray(x0, dtype=float), method=method, rtol=rtol,
                      atol=atol, t_eval=t_eval, dense_output=False)

@@ -11,7 +11,8 @@ outputs (velocity to snap of p, and psi with two derivatives):
   ``B = f_phi_z + kL V (v_phi_z + t0 v_phi_x)``; pitch ``theta = atan2(-B, A)`` (the
   body-z force balance, linear in cos and sin theta, whatever the axial force) and
   thrust ``T = cos(theta) f_phi_x - sin(theta) f_phi_z - X(v_b)`` with the axial force
-  ``X`` of :func:`~.dynamics.axial_force` (``'tilt'``: ``-kD V v_bx``);
+  ``X`` of :func:`~.dynamics.axial_force` (eq. 6a's ``-kD V v_bx`` without leading-edge
+  suction);
 * body rates and their derivatives by automatic differentiation along the jet
   (CasADi ``jtimes``), torque ``tau = I omega' + omega x I omega``, elevons from the
   roll and pitch torques, ``d1 - d2 = tau_x / (k_l V v_bx)``,
@@ -41,14 +42,7 @@ import tempfile
 import casadi as ca
 import numpy as np
 
-from .dynamics import (
-    NUM_COEFFICIENTS,
-    Vehicle,
-    axial_force,
-    body_rates,
-    check_induced_drag,
-    coefficient_vector,
-)
+from .dynamics import NUM_COEFFICIENTS, Vehicle, axial_force, body_rates, coefficient_vector
 
 YAW_MODELS = ("augmented", "paper")
 
@@ -79,30 +73,27 @@ def _shift(jet):
 
 
 @functools.lru_cache(maxsize=8)
-def flat_map(vehicle=None, induced_drag="tilt"):
+def flat_map(vehicle=None):
     """CasADi function of the flat map at one point.
 
-    Signature ``F(jet_tau[15], s, k[7]) -> out[len(FLAT_OUTPUTS)]``: ``jet_tau`` holds
+    Signature ``F(jet_tau[15], s, k[8]) -> out[len(FLAT_OUTPUTS)]``: ``jet_tau`` holds
     the derivatives of p (orders 1-4) and psi (orders 0-2) with respect to tau,
     ``s = tau_end / T_f`` converts them to time derivatives, ``k = (kL, kD, k_l, k_m,
-    k_n, alpha_0, kDi)`` (alpha_0 in rad).
+    k_n, alpha_0, kDi, suction)`` (alpha_0 in rad).
 
     Parameters
     ----------
     vehicle : Vehicle, optional
-    induced_drag : {'tilt', 'lattice'}
-        The axial force of eq. 6a (:mod:`.dynamics`).
 
     Returns
     -------
     casadi.Function
     """
-    check_induced_drag(induced_drag)
     veh = vehicle or Vehicle()
     jt = ca.SX.sym("jet_tau", JET_SIZE)
     s = ca.SX.sym("s")
     k = ca.SX.sym("k", NUM_COEFFICIENTS)
-    kL, kD, k_l, k_m, k_n, alpha_0, kDi = (k[i] for i in range(NUM_COEFFICIENTS))
+    kL, kD, k_l, k_m, k_n, alpha_0, kDi, suction = (k[i] for i in range(NUM_COEFFICIENTS))
     t0 = ca.tan(alpha_0)
     # time derivatives: order d scales with s^d
     jet = ca.vertcat(jt[0:3] * s, jt[3:6] * s ** 2, jt[6:9] * s ** 3, jt[9:12] * s ** 4,
@@ -130,8 +121,8 @@ def flat_map(vehicle=None, induced_drag="tilt"):
     vbx = cth * vphi[0] - sth * vphi[2]
     vby = vphi[1]
     vbz = sth * vphi[0] + cth * vphi[2]
-    thrust = cth * fphi[0] - sth * fphi[2] - axial_force(kL, kD, alpha_0, kDi, speed, vbx,
-                                                         vbz, induced_drag, ca)[0]
+    thrust = cth * fphi[0] - sth * fphi[2] - axial_force(kL, kD, alpha_0, kDi, suction, speed,
+                                                         vbx, vbz, ca)[0]
 
     # attitude rates along the jet, then body rates and their rates
     angles = ca.vertcat(psi, phi, theta)
@@ -161,14 +152,14 @@ def _cache_dir():
 
 
 @functools.lru_cache(maxsize=8)
-def numeric_flat_map(vehicle=None, induced_drag="tilt"):
+def numeric_flat_map(vehicle=None):
     """The flat map for numeric evaluation: compiled to C when a compiler exists.
 
     See :func:`compiled`; the compiled map evaluates about twice as fast as CasADi's
     interpreter. (The NLP inlines the symbolic map for its functions and Jacobian; its
     Hessian uses a compiled grid-point block, see ``TrajectoryOptimizer``.)
     """
-    return compiled(flat_map(vehicle, induced_drag))
+    return compiled(flat_map(vehicle))
 
 
 def compiled(function):
@@ -213,7 +204,7 @@ def compiled(function):
         return function  # no working compiler: interpret
 
 
-def evaluate(jet_tau, s, coefficients, vehicle=None, induced_drag="tilt"):
+def evaluate(jet_tau, s, coefficients, vehicle=None):
     """Numeric flat map at many points.
 
     Parameters
@@ -222,17 +213,16 @@ def evaluate(jet_tau, s, coefficients, vehicle=None, induced_drag="tilt"):
         Jets in tau-derivatives.
     s : float
         tau_end / T_f.
-    coefficients : sequence of 7 floats
-        (kL, kD, k_l, k_m, k_n, alpha_0, kDi), see
+    coefficients : sequence of 8 floats
+        (kL, kD, k_l, k_m, k_n, alpha_0, kDi, suction), see
         :func:`~uas_codesign_mdao.flight.dynamics.coefficient_vector`.
     vehicle : Vehicle, optional
-    induced_drag : {'tilt', 'lattice'}
 
     Returns
     -------
     dict of name -> ndarray (n,)
     """
-    F = numeric_flat_map(vehicle, induced_drag)
+    F = numeric_flat_map(vehicle)
     jet_tau = np.atleast_2d(np.asarray(jet_tau, dtype=float))
     out = np.array(F.map(jet_tau.shape[0])(jet_tau.T, s, coefficient_vector(coefficients)))
     return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}

@@ -109,7 +109,7 @@ class _NLP:
         else:
             Y = jet_of(C)
             lift = ca.SX.zeros(0, 1)
-        F = flat_map(self.vehicle, self.induced_drag)
+        F = flat_map(self.vehicle)
         out = F.map(N)(Y, s, k)  # (n_out, N)
 
         lim = m.limits
@@ -287,7 +287,7 @@ class _NLP:
         k = coefficient_vector(k)
         mats = self._mats if tau is None else self.basis.matrices(tau, 4)
         jet = self._jet_numeric(C, mats)
-        F = numeric_flat_map(self.vehicle, self.induced_drag)
+        F = numeric_flat_map(self.vehicle)
         out = np.array(F.map(jet.shape[0])(jet.T, self.basis.tau_end / Tf, k))
         return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}
 

@@ -11,19 +11,21 @@ attack ``a``, ``u = tan(a)``, ``t0 = tan(alpha_0)``; the airframe's forces per u
 so ``kD / q`` is the drag coefficient at zero lift (``a = alpha_0``, up to
 ``cos(alpha_0)^2``) and the lift-dependent drag comes from the tilt of the normal force
 (eq. 6a has no leading-edge suction: its induced drag is ``CL^2 / CL_alpha`` plus
-``CL alpha_0``, not the lattice's ``CL^2 / (pi e AR)``). With
-``induced_drag='lattice'`` the axial force is the one that makes the drag the lattice's
-polar, ``D = kD + kDi n^2`` with ``n = kL cos(a) (u - t0)`` the normal force per V^2,
-and ``L = n / cos(a) - D u``.
+``CL alpha_0``, not the lattice's ``CL^2 / (pi e AR)``). A leading-edge suction ``S``
+blends in the axial force that makes the drag the lattice's polar,
+``D = kD + kDi n^2`` with ``n = kL cos(a) (u - t0)`` the normal force per V^2, and
+``L = n / cos(a) - D u``: lift and drag are ``(1 - S)`` times eq. 6a's plus ``S`` times
+these.
 
 * Level flight at speed ``V`` (the thrust along the body axis: ``T cos(a) = D V^2``,
   ``T sin(a) + L V^2 = m g``): ``kL V^2 (u - t0) = m g``, the trim angle of attack.
 * Best lift-to-drag ratio over ``a`` (independent of the speed): the root of
   ``P kL u^2 - 2 kL^2 t0 u + kL^2 t0^2 - P kD = 0`` with ``P = kL - kD``,
   ``u* = (kL^2 t0 + sqrt(kL kD (kL^2 t0^2 + P^2))) / (P kL)``
-  (``sqrt(kD / kL)`` without a zero-lift angle); for the lattice's polar by a bounded
-  scalar maximization, then one Newton step in the given (possibly complex-step)
-  arithmetic, so that its derivatives are the implicit function theorem's.
+  (``sqrt(kD / kL)`` without a zero-lift angle) when ``S = 0``; with suction by a
+  bounded scalar maximization, then one Newton step in the given (possibly
+  complex-step) arithmetic, so that its derivatives are the implicit function
+  theorem's.
 """
 
 from dataclasses import dataclass
@@ -31,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .dynamics import Vehicle, check_induced_drag, coefficient_vector
+from .dynamics import Vehicle, coefficient_vector
 
 #: The cruise point of the paper (section IV.B): 22 m/s.
 CRUISE_SPEED = 22.0
@@ -39,24 +41,31 @@ CRUISE_SPEED = 22.0
 PLAUSIBLE_LD = (4.0, 25.0)
 
 
-def _forces(u, kL, kD, t0, kDi=None):
-    """Lift and drag per V^2 at tan(alpha) = u (the module docstring; kDi: the polar)."""
-    if kDi is None:
-        c2 = 1.0 / (1.0 + u * u)
-        return c2 * ((kL - kD) * u - kL * t0), c2 * (kD + kL * u * u - kL * t0 * u)
+def _forces(u, kL, kD, t0, kDi=0.0, suction=0.0):
+    """Lift and drag per V^2 at tan(alpha) = u (the module docstring)."""
+    c2 = 1.0 / (1.0 + u * u)
+    lift, drag = c2 * ((kL - kD) * u - kL * t0), c2 * (kD + kL * u * u - kL * t0 * u)
+    if _is_zero(suction):
+        return lift, drag
     n = kL * (u - t0) / np.sqrt(1.0 + u * u)
-    drag = kD + kDi * n * n
-    return n * np.sqrt(1.0 + u * u) - drag * u, drag
+    polar = kD + kDi * n * n
+    return ((1.0 - suction) * lift + suction * (n * np.sqrt(1.0 + u * u) - polar * u),
+            (1.0 - suction) * drag + suction * polar)
 
 
-def _best_polar(kL, kD, t0, kDi):
+def _is_zero(value):
+    # exactly zero and not complex-stepped: eq. 6a alone (closed forms)
+    return not np.iscomplexobj(value) and value == 0.0
+
+
+def _best_with_suction(kL, kD, t0, kDi, suction):
     """tan(alpha) of the best L/D of the polar model (see the module docstring)."""
 
     def ratio(u, *k):
         lift, drag = _forces(u, *k)
         return lift / drag
 
-    real = tuple(float(np.real(v)) for v in (kL, kD, t0, kDi))
+    real = tuple(float(np.real(v)) for v in (kL, kD, t0, kDi, suction))
     # the polar holds at moderate angles: search from alpha_0 to 40 deg (at high angles
     # the normal force saturates and L/D rises again, an artifact beyond the model)
     grid = np.linspace(np.arctan(real[2]), np.radians(40.0), 801)
@@ -65,7 +74,7 @@ def _best_polar(kL, kD, t0, kDi):
     res = minimize_scalar(lambda u: -ratio(u, *real), bounds=(lo, hi), method="bounded",
                           options=dict(xatol=1e-13))
     u, d = float(res.x), 1e-5 * (1.0 + abs(float(res.x)))
-    up, mid, down = (ratio(v, kL, kD, t0, kDi) for v in (u + d, u, u - d))
+    up, mid, down = (ratio(v, kL, kD, t0, kDi, suction) for v in (u + d, u, u - d))
     return u - (up - down) / (2.0 * d) / np.real((up - 2.0 * mid + down) / (d * d))
 
 
@@ -100,33 +109,29 @@ class FlatPerformance:
     speed_LD_max: float
 
 
-def flat_performance(coefficients, vehicle=None, speed=CRUISE_SPEED, induced_drag="tilt"):
+def flat_performance(coefficients, vehicle=None, speed=CRUISE_SPEED):
     """Trim at ``speed`` and the best L/D of the flat model (closed forms).
 
     Parameters
     ----------
     coefficients : mapping or sequence
-        kL, kD, k_l, k_m, k_n, alpha_0 (only kL, kD and alpha_0 [rad] matter), validated
-        by :func:`~.dynamics.coefficient_vector`.
+        kL, kD, k_l, k_m, k_n, alpha_0, kDi, suction (the torque coefficients do not
+        matter; alpha_0 in rad), validated by :func:`~.dynamics.coefficient_vector`.
     vehicle : Vehicle, optional
         Its mass and gravity (default: the paper's vehicle).
     speed : float
         Cruise speed [m/s].
-    induced_drag : {'tilt', 'lattice'}
-        The axial force of eq. 6a (:mod:`.dynamics`); ``'lattice'`` uses kDi.
 
     Returns
     -------
     FlatPerformance
     """
-    check_induced_drag(induced_drag)
     veh = vehicle or Vehicle()
     k = coefficient_vector(coefficients)
-    return level_flight(k[0], k[1], k[5], veh.mass * veh.g, speed,
-                        k[6] if induced_drag == "lattice" else None)
+    return level_flight(k[0], k[1], k[5], veh.mass * veh.g, speed, k[6], k[7])
 
 
-def level_flight(kL, kD, alpha_0, weight, speed=CRUISE_SPEED, kDi=None):
+def level_flight(kL, kD, alpha_0, weight, speed=CRUISE_SPEED, kDi=0.0, suction=0.0):
     """:func:`flat_performance` on plain numbers (complex-step values kept).
 
     Parameters
@@ -140,7 +145,9 @@ def level_flight(kL, kD, alpha_0, weight, speed=CRUISE_SPEED, kDi=None):
     speed : float
         [m/s].
     kDi : float, optional
-        Induced-drag factor [m/kg] of the lattice's polar (None: eq. 6a's tilt).
+        Induced-drag factor [m/kg] of the lattice's polar.
+    suction : float, optional
+        Leading-edge suction [-]: 0 is eq. 6a's tilt, 1 the lattice's polar.
 
     Returns
     -------
@@ -148,13 +155,13 @@ def level_flight(kL, kD, alpha_0, weight, speed=CRUISE_SPEED, kDi=None):
     """
     t0 = np.tan(alpha_0)
     u_trim = t0 + weight / (kL * speed ** 2)
-    lift, drag = _forces(u_trim, kL, kD, t0, kDi)
-    if kDi is None:
+    lift, drag = _forces(u_trim, kL, kD, t0, kDi, suction)
+    if _is_zero(suction):
         p = kL - kD
         u_best = (kL * kL * t0 + np.sqrt(kL * kD * (kL * kL * t0 * t0 + p * p))) / (p * kL)
     else:
-        u_best = _best_polar(kL, kD, t0, kDi)
-    lift_best, drag_best = _forces(u_best, kL, kD, t0, kDi)
+        u_best = _best_with_suction(kL, kD, t0, kDi, suction)
+    lift_best, drag_best = _forces(u_best, kL, kD, t0, kDi, suction)
     return FlatPerformance(
         speed=speed, alpha_trim=np.arctan(u_trim), LD_cruise=lift / drag,
         # T cos(a) = D V^2

@@ -34,9 +34,10 @@ beta = 0, along and normal to the velocity in the symmetry plane::
     F_t = T cos(a) - V^2 A(a),  A = kD cos(a)^2 + kL sin(a)^2 - kL t0 sin(a) cos(a)
     F_n = T sin(a) + V^2 B(a),  B = (kL - kD) sin(a) cos(a) - kL t0 cos(a)^2
 
-(with ``induced_drag='lattice'``, the drag polar ``A = kD + kDi n^2``,
-``n = kL (sin(a) - t0 cos(a))``, and ``B = (n - A sin(a)) / cos(a)``; every relation
-below holds with these A and B, and the energy bound takes ``c = kD``)
+(with a leading-edge suction ``S > 0``, the blend ``(1 - S)`` times these plus ``S``
+times the lattice's polar, ``A = kD + kDi n^2`` with ``n = kL (sin(a) - t0 cos(a))``
+and ``B = (n - A sin(a)) / cos(a)``; every relation below holds with the blended A and
+B, and the energy bound's ``c`` blends likewise with the polar's ``kD``)
 
 * steady level flight (``F_t = 0``, ``F_n = W``): ``kL V^2 (tan(a) - t0) = W`` and
   ``T = V^2 A(a) / cos(a)``; slowest at alpha_max,
@@ -70,7 +71,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .dynamics import check_induced_drag, coefficient_vector
+from .dynamics import coefficient_vector
 from .mission import MissionError, altitude_span, load_mission
 
 __all__ = ["SEVERITIES", "SUITE_SURVEY", "Envelope", "Finding", "InfeasibleMissionError",
@@ -184,43 +185,45 @@ class Envelope:
     v_climb: float
 
 
-def _axial_normal(a, kL, kD, t0, kDi=None):
+def _axial_normal(a, kL, kD, t0, kDi=0.0, suction=0.0):
     """A(a), B(a) of the module docstring: drag and lift of the airframe per V^2.
 
-    ``kDi`` None: eq. 6a's tilt of the normal force; a number: the lattice's polar,
-    drag ``kD + kDi n^2`` with ``n = kL (sin(a) - t0 cos(a))`` the normal force per V^2.
+    Eq. 6a's tilt of the normal force blended with the lattice's polar (drag
+    ``kD + kDi n^2``, ``n = kL (sin(a) - t0 cos(a))`` the normal force per V^2) by the
+    leading-edge suction.
     """
     c, s = np.cos(a), np.sin(a)
-    if kDi is None:
-        return kD * c * c + kL * s * s - kL * t0 * s * c, (kL - kD) * s * c - kL * t0 * c * c
+    drag = kD * c * c + kL * s * s - kL * t0 * s * c
+    lift = (kL - kD) * s * c - kL * t0 * c * c
+    if suction == 0.0:
+        return drag, lift
     n = kL * (s - t0 * c)
-    drag = kD + kDi * n * n
-    return drag, n / c - drag * s / c
+    polar = kD + kDi * n * n
+    return ((1.0 - suction) * drag + suction * polar,
+            (1.0 - suction) * lift + suction * (n / c - polar * s / c))
 
 
-def _drag_floor(kL, kD, t0, kDi=None):
+def _drag_floor(kL, kD, t0, suction=0.0):
     """Least drag power per V^3 over every direction of the velocity in body axes.
 
     Eq. 6a: the least ``(kD v_bx^2 + kL v_bz^2 + kL t0 v_bx v_bz) / (v_bx^2 + v_bz^2)``
     (the smaller eigenvalue of that form); the lattice's polar: ``kD`` (its drag is
-    ``kD V^2`` and more, at any sideslip).
+    ``kD V^2`` and more, at any sideslip); blended by the suction.
     """
-    if kDi is not None:
-        return kD
     mean, half = 0.5 * (kD + kL), 0.5 * (kL - kD)
-    return mean - math.hypot(half, 0.5 * kL * t0)
+    return (1.0 - suction) * (mean - math.hypot(half, 0.5 * kL * t0)) + suction * kD
 
 
 def _level_alpha(V, kL, t0, W):
     return np.arctan(t0 + W / (kL * V ** 2))
 
 
-def _level_thrust(V, kL, kD, t0, W, kDi=None):
+def _level_thrust(V, kL, kD, t0, W, kDi=0.0, suction=0.0):
     a = _level_alpha(V, kL, t0, W)
-    return V ** 2 * _axial_normal(a, kL, kD, t0, kDi)[0] / np.cos(a)
+    return V ** 2 * _axial_normal(a, kL, kD, t0, kDi, suction)[0] / np.cos(a)
 
 
-def _thrust_alpha(V, kL, kD, t0, T, kDi=None):
+def _thrust_alpha(V, kL, kD, t0, T, kDi=0.0, suction=0.0):
     # alpha at which the steady thrust V^2 A(a) / cos(a) equals T, on a >= max(0, alpha_0)
     # where it increases with a (kL > kD); nan where even there it exceeds T (no steady
     # flight). Bisection, vectorized over V
@@ -229,7 +232,7 @@ def _thrust_alpha(V, kL, kD, t0, T, kDi=None):
     hi = np.full(V.shape, 0.5 * math.pi - 1e-6)
 
     def excess(a):
-        return V ** 2 * _axial_normal(a, kL, kD, t0, kDi)[0] / np.cos(a) - T
+        return V ** 2 * _axial_normal(a, kL, kD, t0, kDi, suction)[0] / np.cos(a) - T
 
     possible = excess(lo) <= 0.0
     for _ in range(60):
@@ -239,11 +242,11 @@ def _thrust_alpha(V, kL, kD, t0, T, kDi=None):
     return np.where(possible, 0.5 * (lo + hi), np.nan)
 
 
-def _steady_climb(V, a, kL, kD, t0, W, thrust_min, thrust_max, kDi=None):
+def _steady_climb(V, a, kL, kD, t0, W, thrust_min, thrust_max, kDi=0.0, suction=0.0):
     # flight-path angle of steady flight at (V, a): the thrust T with F_t^2 + F_n^2 = W^2
     # (a quadratic), gamma = atan2(F_t, F_n); the steeper root within the thrust limits
     u = V ** 2
-    A, B = _axial_normal(a, kL, kD, t0, kDi)
+    A, B = _axial_normal(a, kL, kD, t0, kDi, suction)
     p = u * (B * np.sin(a) - A * np.cos(a))
     disc = p * p - u * u * (A * A + B * B) + W * W
     best = np.full(np.broadcast(V, a).shape, -np.inf)
@@ -256,11 +259,11 @@ def _steady_climb(V, a, kL, kD, t0, W, thrust_min, thrust_max, kDi=None):
     return best
 
 
-def _full_thrust_climb(a, kL, kD, t0, W, thrust, v_min, kDi=None):
+def _full_thrust_climb(a, kL, kD, t0, W, thrust, v_min, kDi=0.0, suction=0.0):
     # steady climb at T = thrust and alpha a: F_t^2 + F_n^2 = W^2 is a quadratic in
     # u = V^2; the steepest root with V >= v_min, and its speed (-inf, nan if none)
     a = np.asarray(a, dtype=float)
-    A, B = _axial_normal(a, kL, kD, t0, kDi)
+    A, B = _axial_normal(a, kL, kD, t0, kDi, suction)
     qa, qb, qc = A * A + B * B, 2.0 * thrust * (B * np.sin(a) - A * np.cos(a)), thrust ** 2 - W ** 2
     disc = qb * qb - 4.0 * qa * qc
     best, speed = np.full(a.shape, -np.inf), np.full(a.shape, np.nan)
@@ -275,27 +278,25 @@ def _full_thrust_climb(a, kL, kD, t0, W, thrust, v_min, kDi=None):
     return best, speed
 
 
-def steady_envelope(coefficients, mission=None, induced_drag="tilt"):
+def steady_envelope(coefficients, mission=None):
     """Steady-flight bounds of an aircraft (the relations of the module docstring).
 
     Parameters
     ----------
     coefficients : mapping or sequence
-        kL, kD, k_l, k_m, k_n, alpha_0, kDi (only kL, kD, alpha_0 and kDi matter).
+        kL, kD, k_l, k_m, k_n, alpha_0, kDi, suction (the torque coefficients do not
+        matter).
     mission : Mission, path, dict or None
         Its vehicle and limits (default: the packaged survey's).
-    induced_drag : {'tilt', 'lattice'}
-        The axial force of eq. 6a (:mod:`.dynamics`).
 
     Returns
     -------
     Envelope
     """
     m = load_mission(mission)
-    check_induced_drag(induced_drag)
     k = coefficient_vector(coefficients)
     kL, kD, t0 = float(k[0]), float(k[1]), math.tan(float(k[5]))
-    kDi = float(k[6]) if induced_drag == "lattice" else None
+    drag = (float(k[6]), float(k[7]))  # kDi, suction
     lim, veh = m.limits, m.vehicle
     W, g = veh.mass * veh.g, veh.g
     nan = float("nan")
@@ -304,15 +305,15 @@ def steady_envelope(coefficients, mission=None, induced_drag="tilt"):
     v_min = math.sqrt(W / (kL * (math.tan(lim.alpha_max) - t0)))
     v_hi = 2.0 * math.sqrt(max(lim.thrust_max, W) / kD)
 
-    res = minimize_scalar(lambda V: _level_thrust(V, kL, kD, t0, W, kDi), bounds=(v_min, v_hi),
-                          method="bounded", options=dict(xatol=1e-6))
+    res = minimize_scalar(lambda V: _level_thrust(V, kL, kD, t0, W, *drag),
+                          bounds=(v_min, v_hi), method="bounded", options=dict(xatol=1e-6))
     t_level, v_tmin = float(res.fun), float(res.x)
-    if _level_thrust(v_min, kL, kD, t0, W, kDi) < t_level:
-        t_level, v_tmin = float(_level_thrust(v_min, kL, kD, t0, W, kDi)), v_min
+    if _level_thrust(v_min, kL, kD, t0, W, *drag) < t_level:
+        t_level, v_tmin = float(_level_thrust(v_min, kL, kD, t0, W, *drag)), v_min
     v_max = nan
     if t_level <= lim.thrust_max:
         grid = np.linspace(v_tmin, v_hi, 4001)
-        ok = grid[_level_thrust(grid, kL, kD, t0, W, kDi) <= lim.thrust_max]
+        ok = grid[_level_thrust(grid, kL, kD, t0, W, *drag) <= lim.thrust_max]
         v_max = float(ok[-1])
 
     v_bank = v_min / math.sqrt(math.cos(lim.bank_max))
@@ -320,7 +321,7 @@ def steady_envelope(coefficients, mission=None, induced_drag="tilt"):
 
     def sustained(V):
         V = np.asarray(V, dtype=float)
-        a = np.fmin(lim.alpha_max, _thrust_alpha(V, kL, kD, t0, lim.thrust_max, kDi))
+        a = np.fmin(lim.alpha_max, _thrust_alpha(V, kL, kD, t0, lim.thrust_max, *drag))
         n = np.fmin(1.0 / math.cos(lim.bank_max), kL * V ** 2 * (np.tan(a) - t0) / W)
         with np.errstate(invalid="ignore", divide="ignore"):
             r = V ** 2 / (g * np.sqrt(n * n - 1.0))
@@ -341,8 +342,8 @@ def steady_envelope(coefficients, mission=None, induced_drag="tilt"):
     # steepest steady climb: on the full-thrust curve at V >= v_min, or at v_min itself
     # with less thrust; on a fine alpha grid, then refined around the best
     def climb_at(a):
-        full, speed = _full_thrust_climb(a, kL, kD, t0, W, lim.thrust_max, v_min, kDi)
-        slow = _steady_climb(v_min, a, kL, kD, t0, W, lim.thrust_min, lim.thrust_max, kDi)
+        full, speed = _full_thrust_climb(a, kL, kD, t0, W, lim.thrust_max, v_min, *drag)
+        slow = _steady_climb(v_min, a, kL, kD, t0, W, lim.thrust_min, lim.thrust_max, *drag)
         return np.where(slow > full, slow, full), np.where(slow > full, v_min, speed)
 
     alphas = np.linspace(0.0, lim.alpha_max, 4001)
@@ -420,17 +421,17 @@ def _path_length(m):
     return float(np.sum(np.maximum(legs, 0.0)))
 
 
-def _flight_time(m, k, max_flight_time, induced_drag="tilt"):
+def _flight_time(m, k, max_flight_time):
     """Path or climb beyond what thrust_max can fly in max_flight_time (energy; certain)."""
     if not m.equal_end_speeds:
         return []  # the entry speed is free: kinetic energy can pay for anything
     lim, veh = m.limits, m.vehicle
     thrust = 1.01 * lim.thrust_max
-    if induced_drag == "lattice":  # kD V^2 and more, whatever the sideslip
-        c = _drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])), float(k[6]))
-    else:
-        c = (_drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])))
-             * math.cos(min(2.0 * lim.beta_max, math.pi / 2)) ** 2)
+    # eq. 6a's part loses cos(beta)^2 at a sideslip, the polar's (kD V^2 and more) not
+    suction = float(k[7])
+    tilt = _drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])))
+    c = ((1.0 - suction) * tilt * math.cos(min(2.0 * lim.beta_max, math.pi / 2)) ** 2
+         + suction * float(k[1]))
     work = veh.mass * veh.g * (m.outlet[2] - m.inlet[2])
     tf = float(max_flight_time)
     length = _path_length(m)
@@ -592,8 +593,7 @@ def _check_options(num_points, check_points, margin, limit_tolerance, max_flight
 
 
 def precheck(mission, coefficients, num_points=101, hard=False, margin=0.01,
-             limit_tolerance=1e-3, check_points=1001, max_flight_time=200.0,
-             induced_drag="tilt"):
+             limit_tolerance=1e-3, check_points=1001, max_flight_time=200.0):
     """Name what a mission asks that this aircraft or the trajectory grid cannot do.
 
     Parameters
@@ -607,7 +607,7 @@ def precheck(mission, coefficients, num_points=101, hard=False, margin=0.01,
     hard : bool
         Also report ``'hard'`` findings (beyond the steady envelope or the grid's
         resolution, likely to fail, not impossible); see the module docstring.
-    margin, limit_tolerance, check_points, max_flight_time, induced_drag
+    margin, limit_tolerance, check_points, max_flight_time
         The trajectory optimization's options of the same names (its defaults).
 
     Returns
@@ -619,10 +619,9 @@ def precheck(mission, coefficients, num_points=101, hard=False, margin=0.01,
     _check_options(num_points, check_points, margin, limit_tolerance, max_flight_time)
     m = load_mission(mission)
     k = coefficient_vector(coefficients)
-    found = (_band(m) + _end_margin(m, margin)
-             + _flight_time(m, k, max_flight_time, induced_drag))
+    found = _band(m) + _end_margin(m, margin) + _flight_time(m, k, max_flight_time)
     if hard:
-        env = steady_envelope(k, m, induced_drag)
+        env = steady_envelope(k, m)
         found += (_level(m, env) + _turns(m, env) + _climbs(m, env)
                   + _ridges(m, num_points, check_points, margin, limit_tolerance)
                   + _target_margin(m, margin))

@@ -323,8 +323,7 @@ class _Results:
         t_eval = np.linspace(0.0, Tf, num_points)
         reference = state(t_eval)
         sol = simulate(reference[:, 0], u_of_t, (0.0, Tf), result.design_coefficients,
-                       self.vehicle, rz_of_t if with_yaw_torque else None, t_eval,
-                       induced_drag=self.induced_drag)
+                       self.vehicle, rz_of_t if with_yaw_torque else None, t_eval)
         states = sol.y
         n = states.shape[1]
         pos_err = float(np.max(np.linalg.norm(states[:3] - reference[:3, :n], axis=0)))

@@ -33,8 +33,8 @@ class _SolveStrategy:
         Parameters
         ----------
         coefficients : mapping or sequence
-            kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad] (optional: 0, the paper's
-            eq. 6a).
+            kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad], kDi [m/kg], suction [-]
+            (optional: 0, the paper's eq. 6a).
         initial_guess : Guess or TrajectoryResult, optional
             Warm start (default: the checked Fourier guess).
 
@@ -53,9 +53,6 @@ class _SolveStrategy:
             (a :class:`~.mission.MissionError`, one line per finding, with numbers).
         """
         k = coefficient_vector(coefficients)
-        if self.induced_drag == "lattice" and not k[6] > 0:
-            raise ValueError("coefficient kDi (induced-drag factor) must be positive with "
-                             f"induced_drag='lattice' (1 / (q pi e AR) [m/kg]); got {k[6]!r}")
         # what cannot be flown for certain is refused before any solve (0.2 ms)
         raise_if_infeasible(self.mission, k, **self._precheck_options())
         if isinstance(initial_guess, TrajectoryResult):
@@ -90,7 +87,7 @@ class _SolveStrategy:
     def _precheck_options(self):
         return dict(num_points=self.num_points, margin=self.margin,
                     limit_tolerance=self.limit_tolerance, check_points=self.check_points,
-                    max_flight_time=self.max_flight_time, induced_drag=self.induced_drag)
+                    max_flight_time=self.max_flight_time)
 
     def _solve_budgeted(self, k, initial_guess):
         if initial_guess is not None:

@@ -41,7 +41,6 @@ import inspect
 
 from .bspline import BSplineBasis
 from .derivatives import _StructuredDerivatives
-from .dynamics import check_induced_drag
 from .flatness import YAW_MODELS
 from .guesses import Guess, _InitialGuesses
 from .mission import load_mission
@@ -70,11 +69,6 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         The B-spline basis (paper: 6, 8, 5 -> 13 functions).
     yaw_model : {'augmented', 'paper'}
         See :mod:`uas_codesign_mdao.flight.flatness`.
-    induced_drag : {'tilt', 'lattice'}
-        The axial force of eq. 6a (:mod:`uas_codesign_mdao.flight.dynamics`): ``'tilt'``
-        (the paper's: the lift-dependent drag is the tilt of the normal force) or
-        ``'lattice'`` (the drag is the lattice's polar ``kD V^2 + kDi N^2 / V^2``; needs
-        the coefficient kDi).
     margin : float
         Limits are tightened on the grid by this fraction of their range.
     weights : tuple of 4 floats
@@ -132,8 +126,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
     """
 
     def __init__(self, mission=None, objective="efficiency", num_points=101, degree=6,
-                 num_breakpoints=8, tau_end=5.0, yaw_model="augmented", induced_drag="tilt",
-                 margin=0.01,
+                 num_breakpoints=8, tau_end=5.0, yaw_model="augmented", margin=0.01,
                  weights=PAPER_WEIGHTS, min_forward_speed=1.0, max_flight_time=200.0,
                  max_iter=500, max_time=120.0, time_budget=60.0, lifted=True,
                  limit_tolerance=1e-3, max_refinements=3,
@@ -143,7 +136,6 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
             raise ValueError(f"yaw_model must be one of {YAW_MODELS}; got {yaw_model!r}")
-        check_induced_drag(induced_drag)
         if isinstance(num_points, bool) or not isinstance(num_points, int) or num_points < 11:
             raise ValueError(f"num_points must be an integer >= 11; got {num_points!r}")
         if not 0.0 <= margin < 0.5:
@@ -157,7 +149,6 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         self.basis = BSplineBasis(degree, num_breakpoints, tau_end)
         self.num_points = num_points
         self.yaw_model = yaw_model
-        self.induced_drag = induced_drag
         self.margin = float(margin)
         self.weights = weights
         self.min_forward_speed = float(min_forward_speed)
@@ -195,8 +186,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         # solves with other settings than the ones asked for
         self._shared_options = dict(
             num_points=num_points, degree=degree, num_breakpoints=num_breakpoints,
-            tau_end=tau_end, yaw_model=yaw_model, induced_drag=induced_drag, margin=margin,
-            weights=weights,
+            tau_end=tau_end, yaw_model=yaw_model, margin=margin, weights=weights,
             min_forward_speed=min_forward_speed, max_flight_time=max_flight_time,
             max_iter=max_iter, max_time=max_time, time_budget=time_budget, lifted=lifted,
             limit_tolerance=limit_tolerance, max_refinements=max_refinements,
@@ -238,7 +228,8 @@ def solve_trajectory(coefficients, mission=None, objective="efficiency", initial
     Parameters
     ----------
     coefficients : mapping or sequence
-        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad] (optional: 0, the paper's eq. 6a).
+        kL, kD [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad], kDi [m/kg], suction [-]
+        (optional: 0, the paper's eq. 6a).
     mission : Mission, dict, path or None
         Default: the paper's survey mission.
     objective : {'efficiency', 'effectiveness'}
