@@ -10,6 +10,7 @@ import pytest
 from tests.conftest import available
 from uas_codesign_mdao.cli import main
 from uas_codesign_mdao.codesign import (
+    DESIGN_UNITS,
     PAPER_DRIVER_OPTIONS,
     build_codesign_problem,
     build_sequential_problem,
@@ -142,9 +143,12 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
     assert summary["default"]["J_energy"] == pytest.approx(DEFAULT_ENERGY, rel=1e-3)
     assert summary["seed"] == 1 and len(summary["ref_point"]) == 2
     for p in summary["pareto"]:
-        case = cases[p["index"]]
+        # two workers record the cases as they finish: find the Pareto design's by its
+        # design variables (in the interface units)
+        case = next(c for c in cases if all(
+            c.get_val(name, units=DESIGN_UNITS[name])[0] == pytest.approx(p[name], rel=1e-12)
+            for name in DESIGN_UNITS))
         assert case["J_energy"][0] == pytest.approx(p["J_energy"], rel=1e-12)
-        assert case.get_design_vars()["taper"][0] == pytest.approx(p["taper"], rel=1e-12)
     assert set(summary["chosen"]) == {"best J_energy", "best J_time", "knee"}
     table = (out / "table1.md").read_text().splitlines()
     assert len(table) == 2 + 4 and table[2].startswith("| default | 0.470 | 37.50")

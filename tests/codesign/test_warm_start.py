@@ -19,7 +19,9 @@ from uas_codesign_mdao.drivers.ledger import decode_value, encode_value
 SMALL = dict(n_initial=8, max_infill=4, n_validate=1, seed=3, lattice=(6, 16),
              progress=False, figures=False)
 N = 8 + 4 + 1
-K_DEFAULT = dict(kL=0.518, kD=0.0253, k_l=0.126, k_m=0.0855, k_n=0.0061)
+#: the default design's coefficients (alpha_0, kDi and suction: the component's defaults,
+#: the default design's too)
+K_DEFAULT = dict(kL=0.518, kD=0.00191, k_l=0.126, k_m=0.0855, k_n=0.0061)
 
 
 def _ledger(folder):
@@ -66,9 +68,9 @@ def test_warm_started_designs_converge_in_fewer_iterations_to_the_same_kind_of_o
     its = _iterations(serial)
     cold = its[0]
     warm = [n for i, n in enumerate(its) if n is not None and i > 0]
-    # cold: effectiveness from the Fourier guess, efficiency from its optimum (about
-    # 30 + 60 iterations); warm: a few tens in all
-    assert cold > 60
+    # cold: effectiveness from the Fourier guess, efficiency from its optimum (measured
+    # 27 + 22 iterations); warm: about 20 in all
+    assert cold > 40
     assert np.median(warm) < 0.6 * cold
 
 

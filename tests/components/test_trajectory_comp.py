@@ -51,9 +51,10 @@ def test_inputs_take_units():
     prob.run_model()
     assert prob.get_val("kL", units="kg/m")[0] == pytest.approx(AERO["kL"], rel=1e-12)
     assert prob.get_val("J_time", units="s")[0] == pytest.approx(in_si, rel=1e-9)
-    # and a value that is really different in kg/m changes the optimum (measured: 10 %
-    # more lift, 0.02 s slower: the fastest survey is held by the sideslip limit)
-    prob.set_val("kL", AERO["kL"] * 1100.0, units="g/m")
+    # and a value that is really different in kg/m changes the optimum (measured: twice
+    # the zero-lift drag, 0.9 % faster: the fastest survey is held by the sideslip limit
+    # and thrust >= 0 before its turns, where drag helps to slow down)
+    prob.set_val("kD", AERO["kD"] * 2000.0, units="g/m")
     prob.run_model()
     assert abs(prob.get_val("J_time", units="s")[0] - in_si) > 1e-3
 

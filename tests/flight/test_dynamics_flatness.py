@@ -111,9 +111,9 @@ def test_five_coefficients_mean_the_papers_eq_6a():
     from uas_codesign_mdao.flight import coefficient_vector
 
     five = {n: K[n] for n in ("kL", "kD", "k_l", "k_m", "k_n")}
-    np.testing.assert_array_equal(coefficient_vector(five), KV[:5] + [0.0, 0.0])
-    np.testing.assert_array_equal(coefficient_vector(KV[:5]), KV[:5] + [0.0, 0.0])
-    np.testing.assert_array_equal(coefficient_vector(KV[:6]), KV[:6] + [0.0])
+    np.testing.assert_array_equal(coefficient_vector(five), KV[:5] + [0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(coefficient_vector(KV[:5]), KV[:5] + [0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(coefficient_vector(KV[:6]), KV[:6] + [0.0, 0.0])
     np.testing.assert_array_equal(coefficient_vector(KV[:7]), KV[:7] + [0.0])
     with pytest.raises(ValueError, match=r"kDi \(induced-drag factor\) must be >= 0"):
         coefficient_vector(dict(K, kDi=-1.0))

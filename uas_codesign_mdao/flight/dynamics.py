@@ -171,17 +171,17 @@ def coefficient_vector(coefficients):
         raise ValueError(f"coefficients must be finite; got {dict(zip(COEFFICIENT_NAMES, vec))}")
     for name, value in zip(COEFFICIENT_NAMES[:4], vec[:4]):
         if value <= 0:
-            raise ValueError(f"coefficient {name} must be positive; got {value!r}")
+            raise ValueError(f"coefficient {name} must be positive; got {float(value)!r}")
     if abs(vec[5]) > ALPHA_0_MAX:
         raise ValueError(f"coefficient alpha_0 (zero-lift angle of attack) must lie in "
                          f"[-{np.degrees(ALPHA_0_MAX):g}, {np.degrees(ALPHA_0_MAX):g}] deg; "
                          f"got {np.degrees(vec[5]):.6g} deg")
     if vec[6] < 0:
         raise ValueError(f"coefficient kDi (induced-drag factor) must be >= 0 [m/kg]; got "
-                         f"{vec[6]!r}")
+                         f"{float(vec[6])!r}")
     if not -SUCTION_TOLERANCE <= vec[7] <= 1.0 + SUCTION_TOLERANCE:
         raise ValueError(f"coefficient suction (leading-edge suction) must lie in [0, 1]; got "
-                         f"{vec[7]!r}")
+                         f"{float(vec[7])!r}")
     if vec[7] > 0 and not vec[6] > 0:
         raise ValueError(f"coefficient kDi (induced-drag factor, 1 / (q pi e AR) [m/kg]) must "
                          f"be positive with a leading-edge suction above 0 (suction "
