@@ -25,14 +25,19 @@ import numpy as np
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
-from uas_codesign_mdao.flight import TrajectoryOptimizer
+from uas_codesign_mdao.flight import TrajectoryOptimizer, coefficient_vector
 
+#: the default design as the aero chain computes it (profile drag, the lattice's
+#: zero-lift angle [rad] and polar, full leading-edge suction), and sets around it
+DEFAULT = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613,
+               alpha_0=0.01548, kDi=0.528, suction=1.0)
 SETS = {
-    "A aero default": dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613),
+    "A aero default": DEFAULT,
     "B prototype": dict(kL=0.49, kD=2.66e-4, k_l=4.29e-2, k_m=1.46e-2, k_n=2.3e-3),
-    "C kL x0.8": dict(kL=0.4142, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613),
-    "D kL x1.2 kD x1.5": dict(kL=0.6214, kD=0.0379, k_l=0.1257, k_m=0.0855, k_n=0.00613),
-    "E vlm torques": dict(kL=0.5178, kD=0.02527, k_l=0.0167, k_m=0.0087, k_n=-0.00124),
+    "C kL x0.8": dict(DEFAULT, kL=0.8 * DEFAULT["kL"]),
+    "D kL x1.2 kD x1.5": dict(DEFAULT, kL=1.2 * DEFAULT["kL"], kD=1.5 * DEFAULT["kD"]),
+    "E vlm torques": dict(DEFAULT, k_l=0.0165, k_m=0.00862, k_n=-0.00124),
+    "F paper's model": dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613),
 }
 
 
@@ -43,7 +48,7 @@ def slsqp_baseline(opt, k, margin, max_iter=300):
     refinements, so both optima belong to the same NLP (and SLSQP's time is one solve).
     """
     guess = opt.initial_guess(k)
-    kvec = np.array([k[n] for n in ("kL", "kD", "k_l", "k_m", "k_n")])
+    kvec = coefficient_vector(k)
     data = opt.problem_data(kvec, guess, margin=margin)
     fg = opt._nlp_functions
     x0, p = np.asarray(data["x0"]).ravel(), data["p"]

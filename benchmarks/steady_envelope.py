@@ -11,13 +11,16 @@ the relations of ``flight/precheck.py`` (lift and drag per V^2, ``A(a)`` and ``B
 by brute force over the angle of attack. The ranges over the designs are what the
 suite's headers state.
 
-With ``--survey`` it also solves the default design's two survey optima (the
+With ``--headers`` it prints the envelope lines the suite's mission headers carry
+(ranges over the named designs). With ``--survey`` it also solves the default design's
+two survey optima (the
 co-design's trajectory settings) and prints what they fly: the speed range, the
 tightest horizontal turn radius and the largest bank, the largest virtual yaw torque
 r_z, and how far a forward simulation of their inputs ends without r_z.
 
 Run from the repository root: ``PYTHONPATH=. python3 benchmarks/steady_envelope.py
-[--drag-model profile] [--zero-lift-angle lattice] [--leading-edge-suction 1] [--survey]``
+[--drag-model profile] [--zero-lift-angle lattice] [--leading-edge-suction 1] [--headers]
+[--survey]``
 """
 
 import argparse
@@ -87,7 +90,8 @@ def _climb_at(V, k, lim, W):
     """Steepest steady climb at speed V with thrust <= thrust_max: the flight-path angle
     gamma with F_t = W sin(gamma), F_n = W cos(gamma), maximized over alpha."""
     best = -math.inf
-    for a in np.linspace(1e-4, lim.alpha_max, 3001):
+    # angles of attack that lift (the normal force is negative below alpha_0)
+    for a in np.linspace(max(1e-4, k["alpha_0"]), lim.alpha_max, 3001):
         drag, lift = lift_drag(a, k)
         # F_t^2 + F_n^2 = W^2 for T: T^2 + 2 T V^2 (lift sin a - drag cos a) + V^4 (...) = W^2
         p = V * V * (lift * math.sin(a) - drag * math.cos(a))
@@ -107,6 +111,7 @@ def main():
     parser.add_argument("--drag-model", default="profile")
     parser.add_argument("--zero-lift-angle", default="lattice")
     parser.add_argument("--leading-edge-suction", type=float, default=1.0)
+    parser.add_argument("--headers", action="store_true")
     parser.add_argument("--survey", action="store_true")
     args = parser.parse_args()
     mission = load_mission(None)
@@ -137,13 +142,60 @@ def main():
         values = [getattr(env, field) for _, env in envelopes.values()]
         print(f"range over the named designs, {label}: {min(values):.1f}-{max(values):.1f}")
     k, env = envelopes["default"]
+    # the pre-check's certain energy bound (equal end speeds): the longest path, and the
+    # highest climb, thrust_max (+1 %) pays for against the least drag in 200 s
+    thrust, tf = 1.01 * mission.limits.thrust_max, 200.0
+    t0 = math.tan(k["alpha_0"])
+    # the least of (kD v_bx^2 + kL v_bz^2 + kL t0 v_bx v_bz) / (v_bx^2 + v_bz^2)
+    tilt_floor = 0.5 * (k["kD"] + k["kL"]) - math.hypot(0.5 * (k["kL"] - k["kD"]),
+                                                         0.5 * k["kL"] * t0)
+    c = ((1 - k["suction"]) * tilt_floor
+         * math.cos(min(2 * mission.limits.beta_max, math.pi / 2)) ** 2
+         + k["suction"] * k["kD"])
+    s_max = tf * math.sqrt(thrust / c)
+    s_star = tf * math.sqrt(thrust / (3 * c))
+    climb = (2.0 / 3.0) * thrust * s_star / (mission.vehicle.mass * mission.vehicle.g)
+    print(f"\ndefault design, pre-check energy bound in {tf:g} s: a level path of at most "
+          f"{s_max / 1e3:.1f} km, a climb of at most {climb / 1e3:.1f} km")
     print("\ndefault design, per speed: level turn at the bank limit, the tightest sustained "
           "turn (and what limits it), the steepest sustained climb")
     print(f"{'V':>6} {'R bank':>7} {'R sust':>7} {'bank':>6} {'limit':>7} {'climb':>6}")
     for V, r_bank, radius, bank, limit, climb in tables(k, mission):
         print(f"{V:6.1f} {r_bank:7.1f} {radius:7.1f} {bank:6.1f} {limit:>7} {climb:6.1f}")
+    if args.headers:
+        headers(envelopes, mission)
     if args.survey:
         survey(k, args)
+
+
+def headers(envelopes, mission):
+    """The suite headers' envelope lines: ranges over the named designs."""
+    lim, veh = mission.limits, mission.vehicle
+    W = veh.mass * veh.g
+
+    def span(values, fmt="{:.1f}"):
+        lo, hi = min(values), max(values)
+        return fmt.format(lo) if fmt.format(lo) == fmt.format(hi) else \
+            f"{fmt.format(lo)}-{fmt.format(hi)}"
+
+    envs = [env for _, env in envelopes.values()]
+    climbs = {V: [_climb_at(V, k, lim, W) for k, _ in envelopes.values()] for V in (20.0, 25.0)}
+    top = [env.v_level_max for env in envs]
+    print("\nsuite header lines (named designs):")
+    print(f"#   - level flight at alpha_max {math.degrees(lim.alpha_max):g} deg needs at least "
+          f"{span([e.v_level_min for e in envs])} m/s, and thrust_max "
+          f"{lim.thrust_max:g} N holds it up to {span(top, '{:.0f}')} m/s;")
+    print(f"#   - a level turn at bank_max {math.degrees(lim.bank_max):g} deg held at alpha_max "
+          f"needs {span([e.v_bank for e in envs])} m/s and has a")
+    print(f"#     radius of {span([e.r_bank for e in envs])} m;")
+    print(f"#   - the tightest sustained turn is {span([e.r_sustained for e in envs])} m at "
+          f"{span([e.v_sustained for e in envs])} m/s, so a leg after a")
+    print("#     heading change of more than 90 deg wants at least a turn diameter, "
+          f"{span([2 * e.r_sustained for e in envs], '{:.0f}')} m;")
+    print(f"#   - the steepest sustained climb at thrust_max {lim.thrust_max:g} N is "
+          f"{span(climbs[25.0], '{:.0f}')} deg at 25 m/s and")
+    print(f"#     {span(climbs[20.0], '{:.0f}')} deg at 20 m/s (thrust_max > weight {W:.1f} N: "
+          "slow climbs are steeper).")
 
 
 def survey(k, args):

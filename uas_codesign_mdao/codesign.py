@@ -30,7 +30,7 @@ import openmdao.api as om
 
 from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
 from .aero.coefficients import check_model
-from .components import AeroGroup, TrajectoryComp
+from .components import AeroGroup, ProfileDragComp, TrajectoryComp
 from .drivers import MultiObjectiveBayesianDriver
 from .flight.dynamics import COEFFICIENT_NAMES
 from .flight.mission import load_mission
@@ -51,9 +51,6 @@ AERO_SETTINGS = {"coefficient_model": "paper", "calibration": None, "drag_model"
 PERFORMANCE = ("CD0", "alpha_trim", "LD_cruise", "thrust_cruise", "LD_max", "alpha_LD_max",
                "speed_LD_max")
 
-
-class FlatModelWarning(UserWarning):
-    """A design's flat model is implausible (best L/D or trim alpha; see ``sanity``)."""
 #: not recorded: the trajectory solutions carried between designs (the ledger has them)
 NOT_RECORDED = ["*.optimum", "*.initial_guess"]
 #: the paper's surrogate kernel and acquisition seeding, which the co-design keeps
@@ -63,6 +60,10 @@ PAPER_DRIVER_OPTIONS = {"corr": "matern52", "front_candidates": 0}
 #: optimum starts the same component's solve of the designs proposed later
 WARM_START = {f"trajectories.{objective}.initial_guess": f"trajectories.{objective}.optimum"
               for objective in ("effectiveness", "efficiency")}
+
+
+class FlatModelWarning(UserWarning):
+    """A design's flat model is implausible (best L/D or trim alpha; see ``sanity``)."""
 
 
 def _aero(prob, mission=None, coefficient_model="paper", calibration=None,
@@ -273,8 +274,6 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
     om.Problem
         Set up, starting from the default design.
     """
-    from .components.profile_drag import ProfileDragComp
-
     prob = om.Problem(reports=False)
     aero = _aero(prob, mission, coefficient_model, calibration, drag_model, cd0,
                  zero_lift_angle, lattice, leading_edge_suction)

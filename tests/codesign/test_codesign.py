@@ -178,3 +178,26 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
     # a second run into the same folder is refused with one line
     assert main(args) == 2
     assert "already holds a study" in capsys.readouterr().err
+
+
+def test_every_builder_has_the_aircraft_models_defaults():
+    """AERO_SETTINGS is the one list of the aircraft model's defaults: every builder,
+    the study and the CLI take the same ones."""
+    import argparse
+    import inspect
+
+    from uas_codesign_mdao import cli, codesign, study
+
+    builders = [codesign.build_codesign_problem, codesign.build_sequential_problem,
+                codesign.evaluate_design, codesign.ledger_metadata, codesign._aero, study.run]
+    for builder in builders:
+        params = inspect.signature(builder).parameters
+        for name, default in codesign.AERO_SETTINGS.items():
+            if name in params:
+                assert params[name].default == default, (builder.__name__, name)
+    parser = argparse.ArgumentParser()
+    cli._model_args(parser)
+    args = parser.parse_args([])
+    for name, default in codesign.AERO_SETTINGS.items():
+        if name != "lattice":
+            assert getattr(args, name) == default, name

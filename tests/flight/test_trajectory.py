@@ -163,8 +163,8 @@ def test_objective_sensitivity_matches_resolves(solutions):
         down = opt.solve(dict(AERO, **{name: AERO[name] - h}), initial_guess=base)
         fd = (up.objective_value - down.objective_value) / (2 * h)
         assert base.objective_sensitivity[name] == pytest.approx(fd, rel=rel)
-    # neither is zero (no sign is claimed: the fastest survey is held by the sideslip and
-    # bank limits and by thrust >= 0 before its turns, where drag helps to slow down)
+    # neither is zero (no sign is claimed: the fastest survey is held by the sideslip
+    # limit and by thrust >= 0 before its turns, where drag helps to slow down)
     assert base.objective_sensitivity["kL"] != 0 and base.objective_sensitivity["kD"] != 0
 
 

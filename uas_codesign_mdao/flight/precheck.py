@@ -346,7 +346,8 @@ def steady_envelope(coefficients, mission=None):
         slow = _steady_climb(v_min, a, kL, kD, t0, W, lim.thrust_min, lim.thrust_max, *drag)
         return np.where(slow > full, slow, full), np.where(slow > full, v_min, speed)
 
-    alphas = np.linspace(0.0, lim.alpha_max, 4001)
+    # angles of attack that lift (the normal force is negative below alpha_0)
+    alphas = np.linspace(max(0.0, math.atan(t0)), lim.alpha_max, 4001)
     gam, _ = climb_at(alphas)
     climb = v_climb = nan
     j = int(np.argmax(gam))

@@ -1,15 +1,17 @@
 # Mission suite: radius_targets.
 # Targets with radii at varied altitudes: radii 2-5 m, targets at 6-20 m,
 # the survey's layout climbing and descending between them.
-# Flyable by the paper's four named designs (paper coefficient model, paper vehicle
-# m = 2.5 kg, default limits): from the steady-flight relations of docs/missions.md,
-#   - level flight at alpha_max 15 deg needs at least 13.3-14.2 m/s;
-#   - a level turn at bank_max 75 deg held at alpha_max needs 26.1-28.0 m/s and has a
-#     radius of 18.7-21.4 m (beyond thrust_max: not sustained);
-#   - the tightest sustained turn is 19.9-22.8 m at 20.4-22.0 m/s, so a leg after a
-#     heading change of more than 90 deg wants at least a turn diameter, 40-46 m;
-#   - the steepest sustained climb at thrust_max 25 N is 18-25 deg at 25 m/s and
-#     32-37 deg at 20 m/s (thrust_max > weight 24.5 N: slow climbs are steeper).
+# Flyable by the paper's four named designs (the co-design's default aircraft: profile
+# drag, the lattice's zero-lift angle and polar, paper torque model; paper vehicle
+# m = 2.5 kg, default limits), from the steady-flight relations of docs/missions.md:
+#   - level flight at alpha_max 15 deg needs at least 13.7-14.5 m/s, and thrust_max
+#     25 N holds it up to 114-124 m/s;
+#   - a level turn at bank_max 75 deg held at alpha_max needs 26.9-28.5 m/s and has a
+#     radius of 19.8-22.2 m (sustained: the tightest sustained turn);
+#   - so a leg after a heading change of more than 90 deg wants at least a turn
+#     diameter, 40-44 m;
+#   - the steepest sustained climb at thrust_max 25 N is 76-78 deg at 25 m/s and
+#     81-83 deg at 20 m/s (thrust_max > weight 24.5 N: slow climbs are steeper).
 # This mission: legs 50.0-89.4 m, heading changes 88-131 deg (each turn above 90 deg is
 #   followed by 60 m or more), steepest leg 8.0 deg, 1-40 m band; every target
 #   ball (centre +- radius) lies inside the band; path at least 335 m.
