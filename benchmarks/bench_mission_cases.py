@@ -11,7 +11,7 @@ the solver's diagnosis of a failure. The unchanged survey is solved in the same 
 the reference.
 
 Run from the repository root: ``PYTHONPATH=. python3 benchmarks/bench_mission_cases.py
-[--cases a,b] [--json PATH]``
+[--cases "name;name"] [--json PATH]``
 """
 
 import argparse
@@ -62,14 +62,14 @@ CASES = {
     "band 1-1000 m": (survey(altitude={"min": 1.0, "max": 1000.0}), {}),
     "ridge 3 m x 10 m": (survey(terrain=ridge(3.0, 10.0)), {}),
     "ridge 5 m x 8 m": (survey(terrain=ridge(5.0, 8.0)), {}),
-    "ridge 3 m x 10 m, 201 points": (survey(terrain=ridge(3.0, 10.0)), {"num_points": 201}),
+    "ridge 3 m x 10 m (201 points)": (survey(terrain=ridge(3.0, 10.0)), {"num_points": 201}),
     "6 targets": (survey(targets=[{"position": p} for p in SIX]), {}),
     "8 targets": (survey(targets=[{"position": p} for p in EIGHT]), {}),
-    "8 targets, 10 breakpoints": (survey(targets=[{"position": p} for p in EIGHT]),
+    "8 targets (10 breakpoints)": (survey(targets=[{"position": p} for p in EIGHT]),
                                   {"num_breakpoints": 10}),
-    "100 m, no targets": (survey(targets=[]), {}),
-    "300 m, no targets": (survey(targets=[], outlet=[0.0, 300.0, 5.0]), {}),
-    "100 m, one target": (survey(targets=[{"position": TARGETS[0]}]), {}),
+    "100 m (no targets)": (survey(targets=[]), {}),
+    "300 m (no targets)": (survey(targets=[], outlet=[0.0, 300.0, 5.0]), {}),
+    "100 m (one target)": (survey(targets=[{"position": TARGETS[0]}]), {}),
 }
 
 
@@ -114,10 +114,10 @@ def _commit():
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--cases", default=",".join(CASES))
+    parser.add_argument("--cases", default=";".join(CASES), help="names, separated by ';'")
     parser.add_argument("--json", default=None)
     args = parser.parse_args()
-    names = [n for n in args.cases.split(",") if n]
+    names = [n.strip() for n in args.cases.split(";") if n.strip()]
     unknown = sorted(set(names) - set(CASES))
     if unknown:
         raise SystemExit(f"unknown cases {unknown}; known: {list(CASES)}")

@@ -3,9 +3,9 @@
 Paper: J. Wauters, T. Lefebvre, G. Crevecoeur, "Multi-Objective Co-Design for
 Mission-Specific Development of Unmanned Aerial Systems" (sections III.D, IV.B).
 
-1. Build the AeroGroup (geometry -> vortex lattice -> flat-model coefficients ->
-   stability) for the paper's default design and print what the trajectory
-   optimizer will receive.
+1. Build the AeroGroup (geometry -> vortex lattice and profile drag -> flat-model
+   coefficients -> level flight) for the paper's default design and print what the
+   trajectory optimizer will receive.
 2. Sweep the leading-edge sweep and find where the wing becomes statically stable
    (the paper: "sweep buys stability").
 3. Optionally compare with real AVL (needs the 'avl' extra).
@@ -36,12 +36,15 @@ for name, value in uas.NAMED_DESIGNS["default"].items():
 prob.run_model()
 print("default design (taper 0.47, sweep 37.5 deg, twist -4.5 deg, f_C 0.7):")
 for name, unit in [("S", "m**2"), ("MAC", "m"), ("CL", None), ("CL_alpha", "1/rad"),
-                   ("e", None), ("kL", "kg/m"), ("kD", "kg/m"), ("k_l", "kg"),
-                   ("k_m", "kg"), ("k_n", "kg"), ("Cm_alpha", "1/rad"),
-                   ("Cn_beta", "1/rad"), ("static_margin", None)]:
+                   ("e", None), ("CD0", None), ("kL", "kg/m"), ("kD", "kg/m"),
+                   ("k_l", "kg"), ("k_m", "kg"), ("k_n", "kg"), ("alpha_0", "deg"),
+                   ("kDi", "m/kg"), ("suction", None), ("Cm_alpha", "1/rad"),
+                   ("Cn_beta", "1/rad"), ("static_margin", None), ("alpha_trim", "deg"),
+                   ("LD_cruise", None), ("LD_max", None)]:
     print(f"  {name:>14} = {prob.get_val(name, units=unit)[0]: .5g} {unit or ''}")
-# lift at cruise from kL: kL V^2 sin(alpha) against the 2.5 kg weight
-lift = prob.get_val("kL")[0] * 22.0 ** 2 * np.sin(np.radians(6.0))
+# lift at cruise from kL about the zero-lift line, against the 2.5 kg weight
+a0 = prob.get_val("alpha_0", units="rad")[0]
+lift = prob.get_val("kL")[0] * 22.0 ** 2 * np.sin(np.radians(6.0) - a0) / np.cos(a0)
 print(f"  lift at 22 m/s, 6 deg: {lift:.1f} N (weight {2.5 * 9.81:.1f} N)")
 
 # 2. where does sweep make the default planform stable?

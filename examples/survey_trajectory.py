@@ -17,14 +17,18 @@ import numpy as np
 import openmdao.api as om
 
 import uas_codesign_mdao.api as uas
+from uas_codesign_mdao.codesign import flight_coefficients
 
-# 1. coefficients of the default design from the aero chain
+# 1. coefficients of the default design from the aero chain (all of them: the zero-lift
+#    angle and the drag polar too; alpha_0 in rad for the flight core)
 prob = om.Problem(reports=False)
 prob.model.add_subsystem("aero", uas.AeroGroup(), promotes=["*"])
 prob.setup()
 prob.run_model()
-k = {name: prob.get_val(name)[0] for name in ("kL", "kD", "k_l", "k_m", "k_n")}
+k = flight_coefficients(prob)
 print("coefficients:", ", ".join(f"{n}={v:.4g}" for n, v in k.items()))
+print(f"level flight at 22 m/s: alpha {prob.get_val('alpha_trim')[0]:.2f} deg, L/D "
+      f"{prob.get_val('LD_cruise')[0]:.2f} (best {prob.get_val('LD_max')[0]:.2f})")
 
 # 2. both nested trajectory optimizations
 for objective in ("effectiveness", "efficiency"):

@@ -25,6 +25,10 @@ def test_survey_trajectory_example():
     assert out.count("success=True") == 2
     errors = [float(x) for x in re.findall(r"position error ([\d.e+-]+) m", out)]
     assert len(errors) == 2 and max(errors) < 1e-3
+    # the default aircraft, every coefficient of it (five would fly the paper's eq. 6a:
+    # 13.75 s, not 14.00 s)
+    times = [float(x) for x in re.findall(r"flight time ([\d.]+) s", out)]
+    assert abs(times[0] - 14.00) < 0.01 and "suction=1" in out
 
 
 def test_paper_reproduction_example_small_budget(tmp_path):

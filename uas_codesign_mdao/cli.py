@@ -393,7 +393,8 @@ def _flat_coefficients(design, args):
     """The flat-model coefficients and the stability derivatives from the aero chain."""
     craft = _aircraft(design, args)
     k = _values(craft, COEFFICIENT_NAMES)
-    k["alpha_0"] = float(np.radians(k["alpha_0"]))  # the flight core's unit
+    k["alpha_0"] = float(np.radians(k["alpha_0"]))  # the flight core's unit (as
+    # codesign.flight_coefficients reads it from a problem)
     stability = _values(craft, ("Cm_alpha", "Cn_beta"))
     return k, stability
 

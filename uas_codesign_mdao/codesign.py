@@ -379,6 +379,22 @@ def analyze_aircraft(design, mission=None, x_cg=None, backend="builtin", twist_l
     return out
 
 
+def flight_coefficients(prob):
+    """The flight core's coefficients of a problem's aero chain, for ``solve_trajectory``.
+
+    All of :data:`~uas_codesign_mdao.flight.dynamics.COEFFICIENT_NAMES` (kL, kD [kg/m],
+    k_l, k_m, k_n [kg], alpha_0 in the core's rad, kDi [m/kg], suction), read from the
+    promoted outputs of an ``AeroGroup``: taking only the first five would fly the
+    paper's eq. 6a instead (no zero-lift angle, no suction).
+    """
+    from .aero.coefficients import COEFFICIENT_UNITS
+
+    k = {name: float(prob.get_val(name, units=COEFFICIENT_UNITS[name])[0])
+         for name in COEFFICIENT_NAMES}
+    k["alpha_0"] = float(np.radians(k["alpha_0"]))
+    return k
+
+
 def sanity(values, alpha_max, name="design"):
     """The flat model's sanity findings for one design's values (one line each).
 
