@@ -20,7 +20,8 @@ from uas_codesign_mdao.flight.precheck import (
     suite_missions,
 )
 
-# the default design's coefficients quoted in docs/missions.md (paper coefficient model)
+# the default design's coefficients under drag_model='paper' (eq. 6a: no zero-lift
+# angle, no suction), where every steady relation has a closed form
 K = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.08554, k_n=0.006133)
 KL, KD = K["kL"], K["kD"]
 M, G = 2.5, 9.81
@@ -44,12 +45,12 @@ SURVEY_LENGTH = polyline([[0, 0, 5]] + SURVEY_TARGETS + [[0, 100, 5]])
 
 
 def steady_thrust(V, a):
-    # steady flight along the body's symmetry plane, F_t = 0: docs/missions.md
+    # steady flight along the body's symmetry plane, F_t = 0 (eq. 6a's forces)
     return V ** 2 * (KD * math.cos(a) + KL * math.sin(a) ** 2 / math.cos(a))
 
 
 def steady_climb(V, thrust_max):
-    # the two steady-climb equations of docs/missions.md at full thrust: (alpha, gamma)
+    # the two steady-climb equations (eq. 6a's forces) at full thrust: (alpha, gamma)
     def eqs(x):
         a, gam = x
         return [thrust_max * np.cos(a) - KD * V ** 2 * np.cos(a) ** 2
@@ -64,7 +65,7 @@ def test_envelope_matches_the_steady_flight_relations():
     env = steady_envelope(K)
     v_min = math.sqrt(W / (KL * math.tan(ALPHA)))
     assert env.v_level_min == pytest.approx(v_min, rel=1e-12)
-    assert v_min == pytest.approx(13.3, abs=0.05)            # docs/missions.md
+    assert v_min == pytest.approx(13.3, abs=0.05)
     # least level thrust and fastest level flight, by brute force over the speed
     speeds = np.linspace(v_min, 40.0, 200001)
     level = np.array([steady_thrust(V, math.atan(W / (KL * V * V))) for V in speeds[::100]])
@@ -89,12 +90,12 @@ def test_envelope_matches_the_steady_flight_relations():
     # the optimum sits on a kink (alpha limit meets thrust limit): the grid lies above it
     assert min(radii) - 2e-3 < env.r_sustained <= min(radii)
     assert (env.r_sustained, env.v_sustained) == pytest.approx((19.9, 20.4), abs=0.05)
-    # steepest steady climb at V >= v_min: the docs' two equations, maximized over V
+    # steepest steady climb at V >= v_min: the two equations, maximized over V
     best = max((steady_climb(V, 25.0) for V in np.linspace(v_min, 30.0, 400)),
                key=lambda x: x[1])
     assert best[0] <= ALPHA + 1e-9
     assert env.climb_max == pytest.approx(best[1], abs=math.radians(0.05))
-    assert math.degrees(steady_climb(20.0, 25.0)[1]) == pytest.approx(32.1, abs=0.05)  # docs
+    assert math.degrees(steady_climb(20.0, 25.0)[1]) == pytest.approx(32.1, abs=0.05)
 
 
 def _trim_by_the_forward_model(k, V):
@@ -140,6 +141,26 @@ def test_envelope_with_a_zero_lift_angle():
     floor = _drag_floor(k["kL"], k["kD"], t0)
     assert floor <= power.min() + 1e-15 and floor == pytest.approx(power.min(), rel=1e-7)
     assert floor < k["kD"]  # the zero-lift angle lowers it below kD
+
+
+def test_default_aircraft_envelope_against_the_forward_model():
+    """The co-design's default aircraft (polar drag, alpha_0): the bounds
+    docs/missions.md quotes, each checked against the forward model's own trim."""
+    k = _named_coefficients(NAMED_DESIGNS["default"])
+    assert k["suction"] == 1.0 and k["kDi"] > 0
+    env = steady_envelope(k)
+    assert env.v_level_min == pytest.approx(13.7, abs=0.05)
+    a, _ = _trim_by_the_forward_model(k, env.v_level_min)
+    assert a == pytest.approx(ALPHA, rel=1e-7)
+    thrusts = {V: _trim_by_the_forward_model(k, V)[1] for V in np.linspace(18.0, 22.0, 41)}
+    v_best = min(thrusts, key=thrusts.get)
+    assert env.thrust_level_min == pytest.approx(thrusts[v_best], rel=1e-4)
+    assert (env.thrust_level_min, env.v_thrust_min) == pytest.approx((1.56, 20.1), abs=0.05)
+    v_max = brentq(lambda V: _trim_by_the_forward_model(k, V)[1] - 25.0, 60.0, 200.0)
+    assert env.v_level_max == pytest.approx(v_max, rel=1e-3)
+    assert env.v_level_max == pytest.approx(114.0, abs=0.5)
+    assert (env.r_sustained, env.v_sustained) == pytest.approx((19.8, 26.9), abs=0.05)
+    assert math.degrees(env.climb_max) == pytest.approx(89.1, abs=0.05)
 
 
 def reversal_mission(leg, turn_deg=170.0):
