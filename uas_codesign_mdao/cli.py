@@ -30,6 +30,7 @@ from .aero.coefficients import (
     ZERO_LIFT_ANGLES,
 )
 from .aero.geometry import DESIGN_BOUNDS
+from .drivers.evaluation import AllDesignsFailedError
 from .drivers.ledger import LedgerError
 from .flight.mission import MissionError
 from .study import BATCH_SIZE, FlatModelWarning, StudyError, StudyWarning, usable_cores
@@ -290,8 +291,10 @@ def cmd_run(args):
     from .study import run
 
     _check_model_args(args)
+    _check_solver_flags(args)
     settings = _model_settings(args)
     summary = run(args.out, n_initial=args.initial, max_infill=args.infill, seed=args.seed,
+                  trajectory_options=_solver_options(args) or None,
                   coefficient_model=settings["coefficient_model"],
                   calibration=settings["calibration"], drag_model=settings["drag_model"],
                   cd0=settings["cd0"], zero_lift_angle=settings["zero_lift_angle"],
@@ -320,6 +323,11 @@ def cmd_resume(args):
 
     summary = resume(args.dir, progress=not args.quiet, figures=not args.no_figures,
                      workers=args.workers, procs_per_model=args.procs_per_model)
+    if summary.get("already_complete"):
+        print(f"the study in {args.dir} is complete ({summary['n_evaluations']} evaluations, "
+              f"{len(summary['pareto'])} Pareto designs): nothing to resume, nothing "
+              f"changed; 'uas-codesign report {args.dir}' rebuilds its tables and figures")
+        return 0
     _study_summary(summary, args.dir)
     return 0
 
@@ -364,17 +372,28 @@ def _check_design_args(args):
                              f"got {value:g}")
 
 
-def _check_trajectory_args(args):
-    """Every ``trajectory`` flag checked before any work: one line naming flag and range."""
-    _check_design_args(args)
+def _check_solver_flags(args):
+    """The trajectory solver's flags (``trajectory``, ``run``): one line naming flag and range."""
     for name, (kind, low, high, _) in _TRAJECTORY_FLAGS.items():
-        value = getattr(args, name)
+        value = getattr(args, name, None)
         if value is None:
             continue
         if not (np.isfinite(value) and low <= value <= high):
             raise ValueError(f"--{name.replace('_', '-')} must be "
                              f"{'an integer' if kind is int else 'a number'} in "
                              f"[{low:g}, {high:g}]; got {value:g}")
+
+
+def _solver_options(args):
+    """The trajectory solver's flags that were given, as TrajectoryOptimizer options."""
+    return {name: getattr(args, name) for name in _TRAJECTORY_FLAGS
+            if getattr(args, name, None) is not None}
+
+
+def _check_trajectory_args(args):
+    """Every ``trajectory`` flag checked before any work: one line naming flag and range."""
+    _check_design_args(args)
+    _check_solver_flags(args)
     if not 2 <= args.num_samples <= 100001:
         raise ValueError(f"--num-samples must be an integer in [2, 100001]; "
                          f"got {args.num_samples}")
@@ -384,9 +403,7 @@ def _trajectory_settings(objective, args):
     """TrajectoryOptimizer options of one objective: the co-design's, where no flag is set."""
     from .codesign import trajectory_settings
 
-    flags = {name: getattr(args, name) for name in _TRAJECTORY_FLAGS
-             if getattr(args, name) is not None}
-    return trajectory_settings(objective, flags)
+    return trajectory_settings(objective, _solver_options(args))
 
 
 def _flat_coefficients(design, args):
@@ -513,6 +530,21 @@ def cmd_xdsm(args):
 
 def _trajectory_args(p):
     """The ``trajectory`` command's solver and output flags."""
+    p.add_argument("--objective", choices=("both", "efficiency", "effectiveness"),
+                   default="both",
+                   help="which optimum: efficiency (min energy), effectiveness (min time) or "
+                        "both (default)")
+    _solver_args(p)
+    p.add_argument("--num-samples", type=int, default=201,
+                   help="rows of the CSV and JSON, uniform in time over the flight, both "
+                        "ends included, in [2, 100001] (default 201)")
+    p.add_argument("--no-figures", action="store_true", help="only the CSV and JSON files")
+    p.add_argument("--out", default=".",
+                   help="folder for the files and figures (default: here)")
+
+
+def _solver_args(p):
+    """The trajectory solver's flags (``trajectory``, ``run``): default the co-design's."""
     from .codesign import trajectory_settings
 
     defaults = {**_optimizer_defaults(), **trajectory_settings("effectiveness")}
@@ -521,10 +553,6 @@ def _trajectory_args(p):
         kind, low, high, what = _TRAJECTORY_FLAGS[name]
         return f"{what}, in [{low:g}, {high:g}]"
 
-    p.add_argument("--objective", choices=("both", "efficiency", "effectiveness"),
-                   default="both",
-                   help="which optimum: efficiency (min energy), effectiveness (min time) or "
-                        "both (default)")
     p.add_argument("--num-points", type=int, default=None,
                    help=f"{bounds('num_points')} (default {defaults['num_points']})")
     p.add_argument("--num-breakpoints", type=int, default=None,
@@ -540,12 +568,6 @@ def _trajectory_args(p):
                    help=f"{bounds('max_time')} (default {defaults['max_time']:g})")
     p.add_argument("--time-budget", type=float, default=None,
                    help=f"{bounds('time_budget')} (default {defaults['time_budget']:g})")
-    p.add_argument("--num-samples", type=int, default=201,
-                   help="rows of the CSV and JSON, uniform in time over the flight, both "
-                        "ends included, in [2, 100001] (default 201)")
-    p.add_argument("--no-figures", action="store_true", help="only the CSV and JSON files")
-    p.add_argument("--out", default=".",
-                   help="folder for the files and figures (default: here)")
 
 
 def build_parser():
@@ -613,6 +635,7 @@ def build_parser():
                    help="start every design's trajectory optimizations cold (default: "
                         "from the optima of the nearest design evaluated before it)")
     model_args(p)
+    _solver_args(p)
     study_args(p)
     p.set_defaults(func=cmd_run)
 
@@ -666,7 +689,7 @@ def main(argv=None):
         _check_parallel_args(args)
         return args.func(args)
     except (ValueError, ImportError, NotImplementedError, StudyError, MissionError,
-            LedgerError) as exc:
+            LedgerError, AllDesignsFailedError) as exc:
         # bad input: one clear line, no traceback
         print(f"uas-codesign {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -404,7 +404,8 @@ def resume(out, progress=True, figures=True, workers=None, procs_per_model=1):
     """Continue a crashed or interrupted study in folder ``out``.
 
     It runs with the folder's own copy of the mission (``mission.yaml``), never the
-    file the study was started with.
+    file the study was started with. A finished study (its ``driver.json`` written) is
+    left untouched: its summary is returned with ``already_complete=True``.
     """
     out = pathlib.Path(out)
     comm = world_comm()
@@ -425,6 +426,9 @@ def resume(out, progress=True, figures=True, workers=None, procs_per_model=1):
         lock.acquire()
         try:
             data = _stored_mission(out, settings)
+            if (out / "driver.json").exists():
+                # finished (the driver's results are written once, at its end)
+                return settings, data, "complete", None
             try:
                 check_settings(settings, workers, procs_per_model)
             except ValueError as exc:
@@ -442,6 +446,13 @@ def resume(out, progress=True, figures=True, workers=None, procs_per_model=1):
             raise
 
     settings, data, started, cases = root_first(comm, read)
+    if started == "complete":
+        lock.release()
+        summary = _load_json(out / "summary.json")
+        if summary is None:
+            raise StudyError(f"the study in {str(out)!r} is complete but its summary.json is "
+                             f"missing or unreadable: 'uas-codesign report {out}' rebuilds it")
+        return dict(summary, already_complete=True)
     try:
         prob = _build(out, settings, data, started, workers, procs_per_model)
         return _execute(out, prob, cases, started, progress, figures)

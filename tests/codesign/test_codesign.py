@@ -131,10 +131,13 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
 
 def test_cli_run_report_and_resume(tmp_path, capsys):
     out = tmp_path / "study"
+    # --time-budget at its default: the study records it, the results do not change
     args = ["run", "--initial", "6", "--infill", "1", "--validate", "1", "--seed", "1",
-            "--quiet", "--out", str(out)]
+            "--quiet", "--time-budget", "60", "--out", str(out)]
     assert main(args) == 0
     text = capsys.readouterr().out
+    assert json.loads((out / "settings.json").read_text())["trajectory_options"] == {
+        "time_budget": 60.0}
     assert "| default |" in text and "hypervolume" in text
     summary = json.loads((out / "summary.json").read_text())
     cases = om.CaseReader(str(out / "cases.sql")).get_cases("driver")
@@ -175,9 +178,38 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
     assert resumed["pareto"] == summary["pareto"]
     assert (out / "cases_resume1.sql").exists()
     assert len(om.CaseReader(str(out / "cases_resume1.sql")).get_cases("driver")) == 3
+    # resuming the finished study says so and changes nothing (but the lock file, which
+    # names the process that holds the folder while it reads it)
+    def files():
+        return {p.name: (p.stat().st_mtime_ns, p.stat().st_size) for p in out.iterdir()
+                if p.name != "study.lock"}
+
+    before = files()
+    capsys.readouterr()
+    assert main(["resume", str(out), "--quiet", "--no-figures"]) == 0
+    said = capsys.readouterr().out
+    assert "is complete (8 evaluations" in said and "nothing changed" in said
+    assert files() == before
     # a second run into the same folder is refused with one line
     assert main(args) == 2
     assert "already holds a study" in capsys.readouterr().err
+
+
+def test_cli_run_whose_every_doe_design_fails_ends_in_one_line(tmp_path, capsys):
+    """One IPOPT iteration per solve: no trajectory converges, so no DoE design succeeds;
+    the run stops after the DoE with the first failure and the ledger's path."""
+    out = tmp_path / "study"
+    assert main(["run", "--initial", "6", "--infill", "1", "--validate", "1", "--quiet",
+                 "--no-figures", "--max-iter", "1", "--workers", "2", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert err[0].startswith("uas-codesign run: error: every one of the 6 DoE designs "
+                             "failed; the first (evaluation 0): ")
+    assert err[0].endswith(f"every evaluation is in {out / 'ledger.jsonl'}")
+    assert "ref_point" not in err[0]
+    done = [json.loads(line) for line in (out / "ledger.jsonl").read_text().splitlines()
+            if json.loads(line)["event"] == "done"]
+    assert len(done) == 6 and not any(r["success"] for r in done)
 
 
 def test_every_builder_has_the_aircraft_models_defaults():

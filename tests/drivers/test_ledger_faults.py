@@ -103,3 +103,23 @@ def test_a_torn_last_line_is_the_crash_and_resumes_exactly(finished, tmp_path):
     np.testing.assert_allclose(X, [e["x"] for e in reference.evaluations], rtol=0, atol=0)
     F = np.array([e["F"] for e in driver.evaluations])
     np.testing.assert_allclose(F, [e["F"] for e in reference.evaluations], rtol=1e-12)
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_checkpoints_get_the_permissions_the_umask_gives(tmp_path, umask):
+    """Atomic JSON files (settings, summary, checkpoints) are created with 0666 less the
+    umask, like any file the user writes, not the temporary file's private 0600."""
+    import os
+
+    from uas_codesign_mdao.drivers.ledger import write_checkpoint
+
+    old = os.umask(umask)
+    try:
+        write_checkpoint(tmp_path / "state.json", {"a": 1})
+        with open(tmp_path / "plain.json", "w") as fh:
+            fh.write("{}")
+    finally:
+        os.umask(old)
+    mode = (tmp_path / "state.json").stat().st_mode & 0o777
+    assert mode == 0o666 & ~umask == (tmp_path / "plain.json").stat().st_mode & 0o777
+    assert json.loads((tmp_path / "state.json").read_text()) == {"a": 1}

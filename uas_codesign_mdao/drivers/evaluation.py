@@ -20,8 +20,8 @@ import numpy as np
 from .. import _om_compat as compat
 from .ledger import Ledger, LedgerError, LedgerView, decode_value, encode_value
 
-__all__ = ["EvaluationBook", "LedgerView", "ModelIO", "doe_waves", "ledger_signature",
-           "open_ledger", "read_json", "warm_start_defaults"]
+__all__ = ["AllDesignsFailedError", "EvaluationBook", "LedgerView", "ModelIO", "doe_waves",
+           "ledger_signature", "open_ledger", "read_json", "warm_start_defaults"]
 
 #: driver options that change a run's result: part of the ledger's signature
 SIGNATURE_OPTIONS = ("max_infill", "batch_size", "seed", "poly", "corr", "n_start",
@@ -173,6 +173,10 @@ class ModelIO:
         if ok:
             return values
         return np.full(self.layout.n_obj, np.nan), np.full(self.layout.n_con, np.nan), None
+
+
+class AllDesignsFailedError(RuntimeError):
+    """Every design of the initial DoE failed: there is nothing to fit a surrogate to."""
 
 
 class EvaluationBook:

@@ -188,10 +188,22 @@ class Ledger:
         target[record["index"]] = _clean(record)
 
 
+def _umask():
+    """The process's file-creation mask (read by setting it, then restoring it)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def write_checkpoint(path, state):
-    """Write ``state`` as JSON atomically (temporary file, fsync, rename)."""
+    """Write ``state`` as JSON atomically (temporary file, fsync, rename).
+
+    The file gets the permissions ``open`` would give it (0666 less the umask), not
+    the temporary file's private 0600.
+    """
     path = pathlib.Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    os.fchmod(fd, 0o666 & ~_umask())
     with os.fdopen(fd, "w") as fh:
         json.dump(_clean(state), fh)
         fh.flush()

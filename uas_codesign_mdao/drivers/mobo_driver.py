@@ -290,6 +290,7 @@ class MultiObjectiveBayesianDriver(Driver):
         waves = opts["doe_waves"] if opts["warm_start"] else 1
         for wave in evaluation.doe_waves(len(plan.doe_unit), waves):
             self._evaluate(plan.doe_unit[wave], "doe", 0)
+        self._stop_if_all_failed()
         if plan.given_ref is not None:
             self._ref_scaled, self.ref_point = layout.scaled_f(plan.given_ref), plan.given_ref
         else:
@@ -313,6 +314,16 @@ class MultiObjectiveBayesianDriver(Driver):
             print(f"[MOBO] {accuracy_line(name, metrics)}", flush=True)
         self._save_checkpoint(iteration + 1, final=True)
         return self.pareto["index"].size == 0
+
+    def _stop_if_all_failed(self):
+        """Stop with one line when no DoE design succeeded (no surrogate can be fitted)."""
+        doe = [e for e in self.evaluations if e.get("phase", "doe") == "doe"]
+        if doe and not any(e["success"] for e in doe):
+            first = min(doe, key=lambda e: e["index"])
+            raise evaluation.AllDesignsFailedError(
+                f"every one of the {len(doe)} DoE designs failed; the first (evaluation "
+                f"{first['index']}): {first.get('msg') or 'no message'}; every evaluation is "
+                f"in {self.ledger_file}")
 
     def _evaluate(self, units, phase, iteration):
         return self._book.evaluate(units, phase, iteration, self._evaluator)
