@@ -103,6 +103,8 @@ def _no_model(*args, **kwargs):
     (["--batch", "0"], "--batch must be >= 1; got 0"),
     (["--workers", "0"], "--workers must be >= 1; got 0"),
     (["--mission", "no_such_mission.yaml"], "cannot read mission file 'no_such_mission.yaml'"),
+    (["--time-budget", "0"], "--time-budget must be a number in [0.001, 36000]; got 0"),
+    (["--num-points", "5"], "--num-points must be an integer in [11, 2001]; got 5"),
 ])
 def test_run_with_invalid_settings_is_one_line_and_leaves_no_folder(tmp_path, capsys,
                                                                     monkeypatch, flags,
@@ -178,3 +180,57 @@ def test_xdsm_without_pdflatex_says_the_pdfs_were_not_built(tmp_path, capsys, mo
     # --no-pdf asks for none: nothing to say
     assert main(["xdsm", "--out", str(out), "--no-pdf"]) == 0
     assert "uas-codesign" not in capsys.readouterr().err
+
+
+def test_check_mission_on_the_survey_finds_nothing_and_flies_both(capsys):
+    """The packaged survey: no finding, both objectives converge with the README's numbers
+    (the co-design's settings, the default design)."""
+    from uas_codesign_mdao.flight.precheck import SUITE_SURVEY, suite_missions
+
+    assert main(["check-mission", str(suite_missions()[SUITE_SURVEY])]) == 0
+    out = capsys.readouterr().out
+    assert "pre-check: no finding" in out
+    assert "tightest steady level turn 19.8 m at 26.9 m/s, bank 75 deg" in out
+    assert re.search(r"effectiveness: converged: T_f 13\.99\d s", out), out
+    assert re.search(r"efficiency: converged: T_f 17\.7\d\d s, energy 39\.8\d N s", out), out
+
+
+def test_check_mission_refuses_an_impossible_mission_before_any_solve(tmp_path, capsys):
+    path = tmp_path / "far.yaml"
+    path.write_text("name: far\ninlet: [0, 0, 5]\noutlet: [0, 40000, 5]\ntargets: []\n"
+                    "altitude: {min: 1, max: 30}\n")
+    assert main(["check-mission", str(path)]) == 2
+    captured = capsys.readouterr()
+    assert "pre-check: impossible: the path through the waypoints is at least 40000 m" \
+        in captured.out
+    assert "converged" not in captured.out and "FAILED" not in captured.out
+    assert captured.err.strip().endswith("refused: the mission cannot be flown (the "
+                                         "impossible findings above)")
+
+
+def test_check_mission_says_what_a_hairpin_needs(tmp_path, capsys):
+    """A reversal 13 m after a target: the turn and loop findings in metres, and a failed
+    solve listed with its violations (limit, amount, time, leg)."""
+    path = tmp_path / "hairpin.yaml"
+    path.write_text("name: hairpin\ninlet: [0, 0, 5]\noutlet: [0, 120, 5]\ntargets:\n"
+                    "  - position: [0, 60, 5]\n  - position: [8, 50, 5]\n"
+                    "altitude: {min: 1, max: 30}\n")
+    code = main(["check-mission", str(path), "--time-budget", "5"])
+    out = capsys.readouterr().out
+    assert "pre-check: hard: targets[1] lies 13 m after a 141 deg reversal" in out
+    assert re.search(r"pre-check: hard: the shortest path through the waypoints in steady "
+                     r"turns of 19\.8 m .* is 2\d\d m in plan, 1\.\d times the 143 m", out), out
+    if code == 1:
+        failed = out.split("FAILED", 1)[1]
+        assert re.search(r"exceeds its range \[.*\] .* at t = [\d.]+ s, position .* between ",
+                         failed), failed
+    else:
+        assert code == 0
+
+
+def test_check_mission_of_a_bad_file_is_one_line(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text("name: bad\ninlet: [0, 0, 5]\noutlet: [0, 100, 5]\n")
+    assert main(["check-mission", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["uas-codesign check-mission: error: targets: missing (required)"]

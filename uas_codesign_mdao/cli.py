@@ -10,6 +10,8 @@ designs     analyse the paper's four named designs and print a table (optionally
 aero        analyse one design: aerodynamics, stability and flat-model coefficients
 trajectory  optimize one design's trajectories, write them (CSV, JSON) and plot them
 sequential  the paper's Fig. 1 baseline: airframe for maximum L/D, then trajectories
+check-mission
+            a mission file's pre-check and one default-design solve of each objective
 xdsm        write the XDSM diagrams of both architectures
 """
 
@@ -483,6 +485,68 @@ def cmd_trajectory(args):
     return 1 if failed else 0
 
 
+def cmd_check_mission(args):
+    """Check a mission file: the pre-check's findings, then one solve of each objective.
+
+    The aircraft is the default design through the co-design's aero chain (the model
+    flags change it); the solves use the co-design's trajectory settings (the solver
+    flags change them). Prints the aircraft's steady-flight envelope, every pre-check
+    finding (impossible ones refuse the mission: exit 2, no solve), then per objective
+    the verdict, flight time, energy, iterations and wall time, and for a failed solve
+    its violations (limit, amount, time and leg). Exit status 0 when both converge,
+    1 when a solve failed.
+    """
+    import time
+
+    from .flight import get_optimizer, load_mission
+    from .flight.precheck import precheck, steady_envelope
+
+    _check_solver_flags(args)
+    mission = load_mission(args.mission_file)
+    design = dict(NAMED_DESIGNS["default"])
+    k, _ = _flat_coefficients(design, args)
+    env = steady_envelope(k, mission)
+    lim = mission.limits
+    print(f"mission {mission.name!r}: {len(mission.targets)} targets; the default design "
+          f"(mass {mission.vehicle.mass:g} kg)")
+    print(f"  level flight {env.v_level_min:.1f}-{env.v_level_max:.1f} m/s (alpha_max "
+          f"{np.degrees(lim.alpha_max):g} deg, thrust_max {lim.thrust_max:g} N); least thrust "
+          f"{env.thrust_level_min:.2f} N at {env.v_thrust_min:.1f} m/s")
+    print(f"  tightest steady level turn {env.r_sustained:.1f} m at {env.v_sustained:.1f} m/s, "
+          f"bank {np.degrees(env.bank_sustained):.0f} deg; steepest steady climb "
+          f"{np.degrees(env.climb_max):.1f} deg at {env.v_climb:.1f} m/s")
+    options = {obj: _trajectory_settings(obj, args) for obj in ("effectiveness", "efficiency")}
+    grid = {name: options["effectiveness"][name] if name in options["effectiveness"]
+            else default for name, default in _optimizer_defaults().items()
+            if name in ("num_points", "margin", "limit_tolerance", "check_points",
+                        "max_flight_time")}
+    findings = precheck(mission, k, hard=True, **grid)
+    if not findings:
+        print("pre-check: no finding")
+    for f in findings:
+        print(f"pre-check: {f.severity}: {f.message}")
+    if any(f.severity == "impossible" for f in findings):
+        print(f"uas-codesign check-mission: {args.mission_file}: refused: the mission cannot "
+              "be flown (the impossible findings above)", file=sys.stderr)
+        return 2
+    failed = 0
+    for objective in ("effectiveness", "efficiency"):
+        t0 = time.perf_counter()
+        res = get_optimizer(mission, objective, **options[objective]).solve(k)
+        wall = time.perf_counter() - t0
+        head = (f"{objective:>13}: {'converged' if res.success else 'FAILED'}: T_f "
+                f"{res.flight_time:.3f} s, energy {res.J_energy:.2f} N s, {res.iterations} "
+                f"iterations, {wall:.2f} s")
+        if res.success:
+            print(f"{head}; limits within {res.limit_overshoot:.2%} of their range between "
+                  f"grid points; start: {res.guess_source}")
+        else:
+            failed += 1
+            print(f"{head}; start: {res.guess_source}")
+            print(f"{'':>15}{res.diagnosis or res.diagnose()}")
+    return 1 if failed else 0
+
+
 def cmd_sequential(args):
     """The paper's Fig. 1 baseline, sequential design.
 
@@ -656,6 +720,13 @@ def build_parser():
     model_args(p)
     _trajectory_args(p)
     p.set_defaults(func=cmd_trajectory)
+
+    p = sub.add_parser("check-mission", help="pre-check a mission file and solve it once per "
+                                             "objective", description=cmd_check_mission.__doc__)
+    p.add_argument("mission_file", help="mission YAML file")
+    _model_args(p)
+    _solver_args(p)
+    p.set_defaults(func=cmd_check_mission)
 
     p = sub.add_parser("sequential", help="the sequential baseline (paper Fig. 1)",
                        description=cmd_sequential.__doc__)

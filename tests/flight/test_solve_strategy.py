@@ -146,12 +146,14 @@ def test_a_failure_also_says_what_the_mission_makes_hard():
                    targets=[{"position": [0.0, 60.0, 5.0]}, {"position": [5.0, 38.0, 5.0]}])
     assert precheck(mission, AERO) == []
     found = precheck(mission, AERO, hard=True)
-    assert [f.kind for f in found] == ["turn"]
+    # the reversal, and the loop the shortest steady-turn path needs for it
+    assert [f.kind for f in found] == ["turn", "loop"]
+    assert "it must circle" in found[1].message and found[1].value > 1.5 * found[1].bound
     opt = get_optimizer(mission, "effectiveness", fallback=False)
     with budget(opt, 1e-3):
         res = opt.solve(AERO)
     assert not res.success
-    assert res.message.endswith("; likely why: " + found[0].message)
+    assert res.message.endswith("; likely why: " + "; ".join(f.message for f in found))
     assert "targets[1] lies 23 m after a 167 deg reversal at targets[0]" in res.message
 
 
@@ -291,3 +293,36 @@ def test_an_efficiency_optimum_worse_than_the_effectiveness_optimum_is_not_retur
     assert fixed.iterations > poor.iterations  # the first solve's cost is counted
     # a result that already satisfies the rule is returned as it is
     assert opt._no_worse_than_twin(KV, good) is good
+
+
+def test_the_diagnosis_names_every_violated_limit_when_and_on_which_leg():
+    """Beyond the worst limit, every other limit violated beyond limit_tolerance is listed
+    with its own amount, time and leg (worst first)."""
+    opt = get_optimizer(objective="effectiveness")
+    res = _guess_result(opt)
+    line = res.diagnose()
+    t, _, profiles = opt.limit_profiles(res)
+    spans = opt._limit_spans()
+    order = sorted(profiles, key=lambda name: -profiles[name].max() / spans[name])
+    others = [name for name in order[1:]
+              if profiles[name].max() / spans[name] > opt.limit_tolerance]
+    assert others, "the fast guess violates more than one limit"
+    listed = line.split("; also ", 1)[1]
+    for name in others:
+        i = int(np.argmax(profiles[name]))
+        assert f"{name} by " in listed and f"at t = {t[i]:.3g} s between " in listed, name
+    # worst first
+    positions = [listed.index(f"{name} by ") for name in others]
+    assert positions == sorted(positions)
+
+
+def test_of_failed_attempts_the_least_violating_is_returned():
+    """violation_score is 0 at a converged optimum and grows with the violation; of two
+    failed results the one closer to flyable is kept."""
+    opt = get_optimizer(objective="effectiveness")
+    good = opt.solve(AERO)
+    assert good.success and opt.violation_score(good) == pytest.approx(0.0, abs=2e-3)
+    bad = _guess_result(opt)
+    assert opt.violation_score(bad) > 1.0
+    assert opt._least_violating(bad, good) is good
+    assert opt._least_violating(good, bad) is good

@@ -3,12 +3,19 @@
 Part of :class:`~uas_codesign_mdao.flight.trajectory.TrajectoryOptimizer`.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from .dubins import route
 from .dynamics import coefficient_vector
+from .precheck import steady_envelope
+
+#: the envelope start's candidate turns: (bank, angle of attack) as fractions of
+#: bank_max and alpha_max; the one whose fitted start violates the limits least is used
+ENVELOPE_TURNS = ((0.6, 0.6), (0.8, 0.7), (0.8, 0.85), (0.9, 0.8), (0.6, 0.85))
 
 
 @dataclass
@@ -57,6 +64,88 @@ class _InitialGuesses:
             return line(t) + S @ amp
 
         return self._guess_from_path(path, inner, k, "fourier")
+
+    def envelope_turn(self, coefficients, bank_fraction, alpha_fraction):
+        """Speed [m/s] and radius [m] of a steady level turn inside the envelope.
+
+        The turn at ``bank_fraction`` of bank_max and ``alpha_fraction`` of alpha_max
+        (lift ``kL V^2 (tan(alpha) - tan(alpha_0)) = W / cos(bank)``), its speed kept
+        inside the level-flight speeds; ``None`` when this aircraft has no such turn.
+        """
+        k = coefficient_vector(coefficients)
+        lim, veh = self.mission.limits, self.vehicle
+        env = steady_envelope(k, self.mission)
+        if not math.isfinite(env.v_level_min):
+            return None
+        bank = bank_fraction * lim.bank_max
+        alpha = max(alpha_fraction * lim.alpha_max, k[5] + math.radians(1.0))
+        lift = k[0] * (math.tan(alpha) - math.tan(k[5]))
+        speed = math.sqrt(veh.mass * veh.g / (math.cos(bank) * lift))
+        top = env.v_level_max if math.isfinite(env.v_level_max) else 2.0 * env.v_level_min
+        speed = min(max(speed, 1.1 * env.v_level_min / math.sqrt(math.cos(bank))), top)
+        return speed, speed ** 2 / (veh.g * math.tan(bank))
+
+    def envelope_guess(self, coefficients, bank_fraction=0.7, alpha_fraction=0.5):
+        """A start from the steady-flight envelope: a Dubins path flown at one speed.
+
+        In plan, the shortest chain of straight legs and turns of one radius through
+        the waypoints (:func:`~.dubins.route`); the altitude blended linearly with the
+        path length between waypoints; flown at the speed of the steady level turn of
+        :meth:`envelope_turn`, heading along the path; the flight time is the path
+        length over that speed. The flat outputs are least-squares fitted onto the
+        basis (the turns' bank is then the coordinated-turn relation's, smoothed).
+        """
+        k = coefficient_vector(coefficients)
+        turn = self.envelope_turn(k, bank_fraction, alpha_fraction)
+        if turn is None:
+            return None
+        speed, radius = turn
+        wps = self.mission.waypoints
+        plan = route(wps, radius)
+        # arc length in 3D: each leg's plan length with its climb
+        dz = np.diff(wps[:, 2])
+        legs = np.hypot(plan.leg_lengths, dz)
+        s_plan = np.concatenate([[0.0], np.cumsum(plan.leg_lengths)])
+        s_path = np.concatenate([[0.0], np.cumsum(legs)])
+        b = self.basis
+        tau = np.linspace(0.0, b.tau_end, 801)
+        s3 = tau / b.tau_end * s_path[-1]
+        sp = np.interp(s3, s_path, s_plan)
+        xy, psi, _ = plan.sample(sp)
+        z = np.interp(s3, s_path, wps[:, 2])
+        C = b.fit(tau, np.column_stack([xy, z, psi]))
+        C[0, :3] = self.mission.inlet
+        C[-1, :3] = self.mission.outlet
+        # heading along the fitted path's velocity (no sideslip where it deviates)
+        vel = b.matrix(tau, 1) @ C[:, :2]
+        psi_fit = np.unwrap(np.arctan2(vel[:, 1], vel[:, 0]))
+        psi_fit += 2 * np.pi * np.round((psi[0] - psi_fit[0]) / (2 * np.pi))
+        C[:, 3] = b.fit(tau, psi_fit)
+        tau_targets = b.tau_end * s_path[1:-1] / s_path[-1]
+        return Guess(C, float(s_path[-1] / speed), tau_targets,
+                     f"envelope (Dubins path, turns of {radius:.1f} m at bank "
+                     f"{math.degrees(bank_fraction * self.mission.limits.bank_max):.0f} deg, "
+                     f"{speed:.1f} m/s)")
+
+    def guess_violation(self, guess, coefficients, num_points=401):
+        """A start's limit violations: per limit, the largest as a fraction of its range.
+
+        Keys as :meth:`limit_profiles`, and ``target_miss`` [m] of the fitted start.
+        """
+        k = coefficient_vector(coefficients)
+        _, _, profiles = self.profiles_of(guess.coefficients, guess.flight_time, k,
+                                          num_points)
+        spans = self._limit_spans()
+        out = {name: float(np.max(v, initial=0.0)) / spans[name]
+               for name, v in profiles.items()}
+        out = {name: (v if np.isfinite(v) else np.inf) for name, v in out.items()}
+        if self.mission.targets:
+            hits = self.basis.matrix(guess.tau_targets) @ guess.coefficients[:, :3]
+            tg = np.array([t.position for t in self.mission.targets])
+            out["target_miss"] = float(np.max(np.linalg.norm(hits - tg, axis=1)))
+        else:
+            out["target_miss"] = 0.0
+        return out
 
     def spline_guess(self, coefficients):
         """Fallback: a not-a-knot cubic spline through the waypoints."""

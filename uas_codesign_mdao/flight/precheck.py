@@ -112,7 +112,7 @@ class Finding:
     kind : str
         ``'floor'``, ``'ceiling'``, ``'terrain'``, ``'end_margin'``, ``'flight_time'``
         (impossible); ``'turn'``, ``'climb'``, ``'level_thrust'``, ``'ridge_grid'``,
-        ``'ridge_check'``, ``'target_margin'`` (hard).
+        ``'ridge_check'``, ``'target_margin'``, ``'loop'`` (hard).
     severity : {'impossible', 'hard'}
     where : str
         The mission field it is about (``'targets[2]'``, ``'outlet'``,
@@ -504,6 +504,44 @@ def _turns(m, env):
     return out
 
 
+#: the shortest path in steady turns this much longer than the straight legs means loops
+#: (one full circle adds 2 pi R; turns of less than 180 deg add less than pi R each)
+LOOP_FACTOR = 1.5
+
+
+def _loops(m, env):
+    """A mission the shortest path in steady turns flies only with loops (hard).
+
+    The shortest chain of straight legs and turns at the tightest steady level turn
+    (:func:`~.dubins.route` at ``r_sustained``, or ``r_bank`` beyond thrust_max)
+    through the waypoints in plan, against the straight legs: more than LOOP_FACTOR
+    times as long means the aircraft must circle; the legs where the chain's extra
+    length lies are named.
+    """
+    from .dubins import route
+
+    radius = env.r_sustained if math.isfinite(env.r_sustained) else env.r_bank
+    w = m.waypoints
+    d = np.hypot(*np.diff(w[:, :2], axis=0).T)
+    if not math.isfinite(radius) or len(w) < 3 or np.any(d < 1e-6):
+        return []
+    plan = route(w, radius)
+    if plan.length <= LOOP_FACTOR * d.sum():
+        return []
+    names = _names(m)
+    extra = plan.leg_lengths - d
+    worst = np.argsort(-extra)[:2]
+    where = ", ".join(f"{names[i]} to {names[i + 1]} (+{extra[i]:.0f} m)" for i in worst
+                      if extra[i] > 0.1 * d.sum())
+    return [Finding(
+        "loop", "hard", "mission", float(plan.length), float(d.sum()), "m",
+        f"the shortest path through the waypoints in steady turns of {radius:.1f} m (this "
+        f"aircraft's tightest steady level turn) is {plan.length:.0f} m in plan, "
+        f"{plan.length / d.sum():.1f} times the {d.sum():.0f} m of straight legs: it must "
+        f"circle, mostly from {where}; waypoints at least {2 * radius:.0f} m apart across "
+        f"a reversal, or target radii, avoid it")]
+
+
 def _climbs(m, env):
     """Legs steeper than the steepest steady climb (hard)."""
     if not math.isfinite(env.climb_max):
@@ -623,7 +661,7 @@ def precheck(mission, coefficients, num_points=101, hard=False, margin=0.01,
     found = _band(m) + _end_margin(m, margin) + _flight_time(m, k, max_flight_time)
     if hard:
         env = steady_envelope(k, m)
-        found += (_level(m, env) + _turns(m, env) + _climbs(m, env)
+        found += (_level(m, env) + _turns(m, env) + _loops(m, env) + _climbs(m, env)
                   + _ridges(m, num_points, check_points, margin, limit_tolerance)
                   + _target_margin(m, margin))
     return found

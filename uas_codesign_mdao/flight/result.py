@@ -195,9 +195,14 @@ class _Results:
             Times [s] (n,), positions (n, 3) [m], and per limit the violation at each
             time (n,), 0 where the limit holds, in the limit's units (rad, N, N m, m).
         """
+        return self.profiles_of(result.coefficients, result.flight_time,
+                                result.design_coefficients, num_points)
+
+    def profiles_of(self, C, Tf, k, num_points=1001):
+        """:meth:`limit_profiles` of spline coefficients C and flight time Tf [s]."""
         m, lim = self.mission, self.mission.limits
-        t = np.linspace(0.0, result.flight_time, num_points)
-        smp = result.sample(t)
+        t = np.linspace(0.0, Tf, num_points)
+        smp = self.sample(C, Tf, k, t)
 
         def over(values, lo, hi):
             return np.maximum(np.maximum(lo - values, values - hi), 0.0)
@@ -281,9 +286,21 @@ class _Results:
             lo, hi, amount = np.degrees(lo), np.degrees(hi), np.degrees(amount)
         what = ("altitude (floor incl. terrain and clearance, ceiling)" if worst == "altitude"
                 else worst)
+        # every other limit beyond the accepted tolerance: by how much, when, on which leg
+        others = []
+        for name, values in profiles.items():
+            i = int(np.argmax(values))
+            if name == worst or values[i] / spans[name] <= self.limit_tolerance:
+                continue
+            size = np.degrees(values[i]) if bounds[name][2] == "deg" else values[i]
+            others.append((values[i] / spans[name],
+                           f"{name} by {size:.3g} {bounds[name][2]} at t = {t[i]:.3g} s "
+                           f"{self._leg(result, t[i])}"))
+        also = "; also " + ", ".join(text for _, text in sorted(others, reverse=True)) \
+            if others else ""
         return (f"{what} exceeds its range [{lo:.4g}, {hi:.4g}] {unit} by {amount:.3g} {unit} "
                 f"({value:.1%} of the range) at t = {t[at]:.3g} s, position {_xyz(pos[at])} m, "
-                f"{self._leg(result, t[at])}{missed}")
+                f"{self._leg(result, t[at])}{also}{missed}")
 
     def _leg(self, result, time):
         """Which leg of the mission a time lies on, in words."""

@@ -185,21 +185,45 @@ class _SolveStrategy:
                              **dict(self._grown_options, num_breakpoints=num_breakpoints))
 
     def _grow_basis(self, k, failed):
-        """Cold solves on the larger bases of ``basis_fallback``; the first success."""
+        """Cold solves on the larger bases of ``basis_fallback``; the first success.
+
+        When every basis fails: the least-violating failed iterate (:meth:`violation_score`).
+        """
         elapsed, iterations = failed.solve_time, failed.iterations
         for num_breakpoints in self.basis_fallback:
             grown = self._on_basis(num_breakpoints)
             retry = grown.solve(k, _deadline=self._deadline)
             elapsed, iterations = elapsed + retry.solve_time, iterations + retry.iterations
+            retry.guess_source = (f"{retry.guess_source}, on {grown.basis.num_basis} basis "
+                                  f"functions after {self.basis.num_basis} failed")
             if retry.success or self._out_of_time(retry):
                 retry.solve_time, retry.iterations = elapsed, iterations
-                retry.guess_source = (f"{retry.guess_source}, on {grown.basis.num_basis} basis "
-                                      f"functions after {self.basis.num_basis} failed")
                 return retry
+            failed = self._least_violating(failed, retry)
         failed.solve_time, failed.iterations = elapsed, iterations
         if self.basis_fallback:
             failed.message += " (and on every larger basis)"
         return failed
+
+    def violation_score(self, result):
+        """How far a trajectory is from flyable: its violations summed, relative.
+
+        Every limit's largest violation on the check grid as a fraction of its range
+        (as the margin refinement measures it), plus the target misses over the
+        altitude unit (:attr:`altitude_span`); 0 for a trajectory within its limits.
+        """
+        viol = result.check(self.check_points)
+        spans = self._limit_spans()
+        return (sum(viol.get(name, 0.0) / span for name, span in spans.items())
+                + viol["target_miss"] / self.altitude_span)
+
+    def _least_violating(self, first, other):
+        """Of two failed results, the one closer to flyable (the first on a tie)."""
+        try:
+            better = self.violation_score(other) < self.violation_score(first)
+        except (ValueError, FloatingPointError):
+            return first
+        return other if better else first
 
     def _out_of_time(self, result=None):
         """True once this call's time budget is used up (and says so on ``result``)."""
@@ -213,7 +237,10 @@ class _SolveStrategy:
         return True
 
     def _fall_back(self, k, failed):
-        """Second chances after a failed cold start; the first success, else the failure.
+        """Second chances after a failed cold start; the first success, else the closest.
+
+        When every start fails, the failed iterate closest to flyable is returned
+        (:meth:`violation_score`; its ``guess_source`` names its start).
 
         Measured on designs of the co-design's DoE and infill: an effectiveness solve
         that wandered for 435 iterations from the Fourier guess converged in 30 from
@@ -224,6 +251,7 @@ class _SolveStrategy:
         point kept near its active constraints), tried first.
         """
         elapsed, iterations = failed.solve_time, failed.iterations
+        best = failed  # when every start fails: the least-violating iterate
         if self.objective == "efficiency" and self.warmup:
             first = self._twin().cached_cold_solve(k)
             if first is not None and first.success and first._optimizer.basis.num_basis == \
@@ -235,6 +263,7 @@ class _SolveStrategy:
                 if retry.success or self._out_of_time(retry):
                     return retry
                 elapsed, iterations = retry.solve_time, retry.iterations
+                best = self._least_violating(best, retry)
         base = self.initial_guess(k)
         slower = dataclasses.replace(base, flight_time=1.25 * base.flight_time,
                                      source=f"{base.source}, 1.25 x flight time, after a "
@@ -243,15 +272,17 @@ class _SolveStrategy:
         if retry.success or self._out_of_time(retry):
             return retry
         elapsed, iterations = retry.solve_time, retry.iterations
+        best = self._least_violating(best, retry)
         if self.objective == "efficiency" and not self.warmup:
             retry = self._warmed_up(k, elapsed, iterations,
                                     "effectiveness optimum, after a failed cold start")
             if retry.success or self._out_of_time(retry):
                 return retry
             elapsed, iterations = retry.solve_time, retry.iterations
-        failed.solve_time, failed.iterations = elapsed, iterations
-        failed.message = f"{failed.message} (and from every fallback start)"
-        return failed
+            best = self._least_violating(best, retry)
+        best.solve_time, best.iterations = elapsed, iterations
+        best.message = f"{best.message} (and from every fallback start)"
+        return best
 
     def cached_cold_solve(self, k):
         """The last cold solve's result if it was for exactly these coefficients.
@@ -352,6 +383,26 @@ class _SolveStrategy:
         """Largest limit violation as a fraction of its limit's range."""
         return max(violations.get(name, 0.0) / span
                    for name, span in self._limit_spans().items())
+
+    def least_violation_start(self, coefficients):
+        """Of the Fourier start and the envelope starts, the one violating the limits least.
+
+        Summed over the limits, each limit's largest violation as a fraction of its
+        range (:meth:`guess_violation`); a start missing the targets by more than
+        BASIS_FIT_TOLERANCE is taken only when every start does.
+        """
+        from .guesses import ENVELOPE_TURNS
+
+        k = coefficient_vector(coefficients)
+        starts = [self.fourier_guess(k)] + [
+            g for g in (self.envelope_guess(k, b, a) for b, a in ENVELOPE_TURNS) if g]
+
+        def score(guess):
+            v = self.guess_violation(guess, k)
+            miss = v.pop("target_miss")
+            return (miss > BASIS_FIT_TOLERANCE, sum(v.values()))
+
+        return min(starts, key=score)
 
     def _warm(self):
         if self._warm_solver is None:
