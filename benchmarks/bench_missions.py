@@ -67,7 +67,7 @@ OBJECTIVES = ("effectiveness", "efficiency")  # the co-design's order (warm-up r
 #: a name TrajectoryOptimizer does not know stops the run with an error naming it.
 #: Legacy values of options added since: no basis growth, and no budget over the whole
 #: call (each IPOPT solve was capped by max_time alone).
-_LEGACY = dict(basis_fallback=(), time_budget=3600.0)
+_LEGACY = dict(basis_fallback=(), time_budget=3600.0, end_points=0)
 BEFORE = {
     "effectiveness": dict(max_iter=200, max_time=60.0, **_LEGACY),
     "efficiency": dict(max_iter=200, max_time=60.0, warmup="effectiveness", **_LEGACY),

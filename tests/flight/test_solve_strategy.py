@@ -178,6 +178,11 @@ def test_a_basis_that_cannot_bend_through_the_targets_grows():
     assert res._optimizer.relative_violation(viol) <= 1e-3
     assert viol["target_miss"] < 1e-6
     assert res.simulate()["position_error"] < 1e-2
+    # a failure on 13 functions against a result on 25: each scored on its own basis
+    bad = _guess_result(opt)
+    assert opt._least_violating(bad, res) is res
+    assert opt._least_violating(res, bad) is res
+    assert res.diagnose() == "every limit holds on the last iterate"
     # a warm start from it (TrajectoryComp's finite-difference steps) solves on 25
     nearby = dict(AERO, kL=AERO["kL"] * 1.001)
     warm = opt.solve(nearby, initial_guess=res)
@@ -326,3 +331,25 @@ def test_of_failed_attempts_the_least_violating_is_returned():
     assert opt.violation_score(bad) > 1.0
     assert opt._least_violating(bad, good) is good
     assert opt._least_violating(good, bad) is good
+
+
+def test_end_points_refine_the_first_and_last_grid_intervals():
+    """end_points=2 splits the first and last interval in three: 105 grid points, the
+    same survey optimum to 0.1 %, level ends at the new end rows' neighbours too."""
+    from uas_codesign_mdao.flight import TrajectoryOptimizer
+
+    base = get_optimizer(objective="effectiveness")
+    opt = TrajectoryOptimizer(objective="effectiveness", end_points=2)
+    tau = opt.grid()
+    h = base.grid()[1]
+    assert len(tau) == 105 and opt._grid_size == 105
+    np.testing.assert_allclose(tau[:4], [0.0, h / 3, 2 * h / 3, h], atol=1e-12)
+    np.testing.assert_allclose(tau[-4:], base.basis.tau_end - np.array([h, 2 * h / 3,
+                                                                         h / 3, 0.0]),
+                               atol=1e-12)
+    res, ref = opt.solve(AERO), base.solve(AERO)
+    assert res.success and ref.success
+    assert res.flight_time == pytest.approx(ref.flight_time, rel=1e-3)
+    with pytest.raises(ValueError, match=r"end_points must be an integer in \[0, 20\]; "
+                                         r"got -1"):
+        TrajectoryOptimizer(objective="effectiveness", end_points=-1)

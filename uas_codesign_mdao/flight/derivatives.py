@@ -65,7 +65,7 @@ class _StructuredDerivatives:
         (casadi.Function, casadi.Function)
             ``jac_g(x, p) -> (g, jac_g_x)`` and ``hess_lag(x, p, lam_f, lam_g) -> triu``.
         """
-        N, nz, ng = self.num_points, zhat.numel(), g_scaled.numel()
+        N, nz, ng = self._grid_size, zhat.numel(), g_scaled.numel()
         G = self._grid_blocks()
         source, used, slot, z_of = G["source"], G["used"], G["slot"], G["z_of"]
         n_mu = len(used)

@@ -81,9 +81,10 @@ class _NLP:
     def _build(self):
         m = self.mission
         b = self.basis
-        nb, N = b.num_basis, self.num_points
+        nb = b.num_basis
         nt = len(m.targets)
-        tau = np.linspace(0.0, b.tau_end, N)
+        tau = self.grid()
+        N = self._grid_size = len(tau)
         mats = b.matrices(tau, 4)
         self._mats = mats
 
@@ -263,6 +264,20 @@ class _NLP:
                                  ["J", "energy", "out"])
         self._lift_rows = names.count("lift")
 
+    def grid(self):
+        """The solver's grid in normalized time.
+
+        ``num_points`` uniform points, the first and last interval each split into
+        ``end_points + 1`` (where the level ends meet the first and last turn).
+        """
+        b = self.basis
+        tau = np.linspace(0.0, b.tau_end, self.num_points)
+        if self.end_points:
+            h = tau[1] - tau[0]
+            extra = h * np.arange(1, self.end_points + 1) / (self.end_points + 1)
+            tau = np.sort(np.concatenate([tau, extra, b.tau_end - extra]))
+        return tau
+
     @property
     def altitude_span(self):
         """The unit of altitude margins [m] (:func:`~.mission.altitude_span`)."""
@@ -313,8 +328,8 @@ class _NLP:
             for d in range(4):
                 ys[3 * d:3 * d + 3] = max(np.max(np.abs(Y[3 * d:3 * d + 3])), 1.0)
             ys[12:] = np.maximum(np.max(np.abs(Y[12:]), axis=1), 1.0)
-            D[self._n_c + 1 + self._nt:] = np.tile(ys, self.num_points)
-            gscale[:self._lift_rows] = np.tile(ys, self.num_points)
+            D[self._n_c + 1 + self._nt:] = np.tile(ys, self._grid_size)
+            gscale[:self._lift_rows] = np.tile(ys, self._grid_size)
         return D, gscale
 
     def problem_data(self, k, guess, margin=None):

@@ -76,7 +76,7 @@ class _SolveStrategy:
         finally:
             self._deadline = outer
         if not result.success and not result.diagnosis:
-            result.diagnosis = self.diagnose(result)
+            result.diagnosis = result.diagnose()  # on its own basis (maybe a grown one)
             # what makes the mission hard for this aircraft, if anything (20 ms)
             hard = precheck(self.mission, k, hard=True, **self._precheck_options())
             if hard:
@@ -219,8 +219,11 @@ class _SolveStrategy:
 
     def _least_violating(self, first, other):
         """Of two failed results, the one closer to flyable (the first on a tie)."""
+        def score(result):  # on the result's own basis (a grown one, maybe)
+            return (result._optimizer or self).violation_score(result)
+
         try:
-            better = self.violation_score(other) < self.violation_score(first)
+            better = score(other) < score(first)
         except (ValueError, FloatingPointError):
             return first
         return other if better else first
@@ -365,7 +368,7 @@ class _SolveStrategy:
         rows = np.array(np.broadcast_to(np.asarray(margin, dtype=float), self._names.shape))
         tau = self._tau_grid
         tau_check = t / result.flight_time * self.basis.tau_end
-        near = np.abs(tau[:, None] - tau_check[None, :]) <= 1.5 * (tau[1] - tau[0])
+        near = np.abs(tau[:, None] - tau_check[None, :]) <= 1.5 * np.max(np.diff(tau))
         for name, values in profiles.items():
             relative = values / spans[name]
             over = relative > self.limit_tolerance

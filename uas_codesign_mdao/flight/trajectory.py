@@ -116,6 +116,12 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         Counts not above ``num_breakpoints`` are ignored.
         A result on a grown basis keeps its own optimizer: warm starts from it solve
         there. ``()`` keeps the basis fixed.
+    end_points : int
+        Extra grid points in the first and last grid interval (each split into
+        ``end_points + 1``), where the level ends meet the first and last turn; the
+        grid then has ``num_points + 2 end_points`` points (default 0). Measured on the
+        mission suite (docs/missions.md): 3 makes two of the four failing efficiency
+        solves converge and breaks another, so it is not the default.
     derivatives : {'structured', 'casadi'}
         How IPOPT's constraint Jacobian and Lagrangian Hessian are evaluated (lifted
         NLP only): 'structured' (default) assembles them from one compiled grid-point
@@ -131,7 +137,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
                  max_iter=500, max_time=120.0, time_budget=60.0, lifted=True,
                  limit_tolerance=1e-3, max_refinements=3,
                  check_points=1001, level_ends=True, warmup=None, derivatives="structured",
-                 fallback=True, basis_fallback=(20,), solver_options=None):
+                 fallback=True, basis_fallback=(20,), end_points=0, solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -181,6 +187,10 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         if derivatives not in DERIVATIVES:
             raise ValueError(f"derivatives must be one of {DERIVATIVES}; got {derivatives!r}")
         self.derivatives = derivatives
+        if isinstance(end_points, bool) or not isinstance(end_points, int) or not \
+                0 <= end_points <= 20:
+            raise ValueError(f"end_points must be an integer in [0, 20]; got {end_points!r}")
+        self.end_points = end_points
         # what an effectiveness twin needs to pose the same problem (warm-up): every
         # setting but the objective and the warm-up itself, so that the warm-up never
         # solves with other settings than the ones asked for
@@ -191,7 +201,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
             max_iter=max_iter, max_time=max_time, time_budget=time_budget, lifted=lifted,
             limit_tolerance=limit_tolerance, max_refinements=max_refinements,
             check_points=check_points, level_ends=level_ends, derivatives=derivatives,
-            fallback=fallback, basis_fallback=basis_fallback,
+            fallback=fallback, basis_fallback=basis_fallback, end_points=end_points,
             solver_options=dict(solver_options or {}))
         # a grown basis poses the same problem with every setting but the basis
         self._grown_options = dict(self._shared_options, warmup=warmup, basis_fallback=())
