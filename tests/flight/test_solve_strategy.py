@@ -353,3 +353,35 @@ def test_end_points_refine_the_first_and_last_grid_intervals():
     with pytest.raises(ValueError, match=r"end_points must be an integer in \[0, 20\]; "
                                          r"got -1"):
         TrajectoryOptimizer(objective="effectiveness", end_points=-1)
+
+
+ZIGZAG = dict(name="gentle zigzag", inlet=[0.0, 0.0, 8.0], outlet=[0.0, 150.0, 8.0],
+              targets=[{"position": [8.0, 30.0, 6.0]}, {"position": [-8.0, 60.0, 10.0]},
+                       {"position": [8.0, 90.0, 6.0]}, {"position": [-8.0, 120.0, 10.0]}],
+              altitude={"min": 1.0, "max": 30.0})
+
+
+def test_a_limit_swinging_within_a_grid_interval_moves_the_solve_to_a_finer_grid():
+    """The default design on a four-target zigzag: on 101 points the efficiency optimum
+    overshoots the yaw-torque limit between grid points by 3 % of its range with every
+    margin at its 0.2 cap; grid_fallback solves it again on 201 points from there, and
+    that optimum passes the independent check and flies."""
+    from uas_codesign_mdao.codesign import trajectory_settings
+    from uas_codesign_mdao.flight import TrajectoryOptimizer, solve_trajectory
+
+    with pytest.raises(ValueError, match=r"grid_fallback must be increasing grid sizes "
+                                         r"\(integers >= 11\); got \(201, 151\)"):
+        TrajectoryOptimizer(objective="effectiveness", grid_fallback=(201, 151))
+    # the default design through the co-design's aero chain (uas-codesign aero)
+    k = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613,
+             alpha_0=0.01548, kDi=0.528, suction=1.0)
+    fixed = solve_trajectory(k, ZIGZAG, "efficiency",
+                             **dict(trajectory_settings("efficiency"), grid_fallback=()))
+    assert not fixed.success
+    assert "limits exceeded between grid points by" in fixed.message
+    res = solve_trajectory(k, ZIGZAG, "efficiency", **trajectory_settings("efficiency"))
+    assert res.success, res.message
+    assert res._optimizer.num_points == 201
+    assert "on 201 grid points after 101 overshot between them" in res.guess_source
+    assert res._optimizer.relative_violation(res.check()) <= 1e-3
+    assert res.simulate()["position_error"] < 0.05

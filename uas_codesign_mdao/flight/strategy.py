@@ -57,11 +57,11 @@ class _SolveStrategy:
         raise_if_infeasible(self.mission, k, **self._precheck_options())
         if isinstance(initial_guess, TrajectoryResult):
             owner = initial_guess._optimizer
-            if (owner is not None and owner.basis.num_basis != self.basis.num_basis
-                    and owner.basis.degree == self.basis.degree):
-                # a result on a grown basis: warm starts stay on that basis
-                return self._on_basis(len(owner.basis.breakpoints)).solve(
-                    k, initial_guess, _deadline=_deadline)
+            if (owner is not None and owner.basis.degree == self.basis.degree
+                    and (owner.basis.num_basis != self.basis.num_basis
+                         or owner.num_points != self.num_points)):
+                # a result on a grown basis or a finer grid: warm starts stay there
+                return self._like(owner).solve(k, initial_guess, _deadline=_deadline)
             initial_guess = initial_guess.as_guess()
         if initial_guess is not None and initial_guess.coefficients.shape != (
                 self.basis.num_basis, 4):
@@ -137,13 +137,18 @@ class _SolveStrategy:
                 or first._optimizer.basis.num_basis != owner.basis.num_basis
                 or first._primal is None):
             return result
-        at_twin = float(owner._eval(first._primal, k)[0])
+        same_grid = first._optimizer.num_points == owner.num_points
+        # on another grid: the twin's trajectory, its jets on this grid, no multipliers
+        start = first.as_guess() if same_grid else Guess(
+            first.coefficients, first.flight_time, first.tau_targets)
+        at_twin = float(owner._eval(first._primal if same_grid else owner._primal(start),
+                                    k)[0])
         if result.objective_value <= at_twin * (1 + 1e-6) or self._out_of_time():
             return result
         guess = dataclasses.replace(
-            first.as_guess(), source=f"effectiveness optimum with its multipliers (the first "
-                                     f"optimum, {result.objective_value:.6g}, was worse on "
-                                     f"its own objective than that point, {at_twin:.6g})")
+            start, source=f"effectiveness optimum{' with its multipliers' if same_grid else ''}"
+                          f" (the first optimum, {result.objective_value:.6g}, was worse on "
+                          f"its own objective than that point, {at_twin:.6g})")
         outer, owner._deadline = owner._deadline, self._deadline
         try:
             retry = owner._solve_from(k, guess, result.solve_time, result.iterations)
@@ -258,7 +263,7 @@ class _SolveStrategy:
         if self.objective == "efficiency" and self.warmup:
             first = self._twin().cached_cold_solve(k)
             if first is not None and first.success and first._optimizer.basis.num_basis == \
-                    self.basis.num_basis:
+                    self.basis.num_basis and first._optimizer.num_points == self.num_points:
                 guess = dataclasses.replace(
                     first.as_guess(), source="effectiveness optimum with its multipliers, "
                                              "after a failed cold start")
@@ -307,17 +312,23 @@ class _SolveStrategy:
         if not first.success:
             return self._solve_from(k, self.initial_guess(k), elapsed, iterations)
         guess = Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
-        target = self._on_basis(len(first._optimizer.basis.breakpoints))
+        target = self._like(first._optimizer)
         if target is self:
             return self._solve_from(k, guess, elapsed, iterations)
-        # the warm-up converged only on a grown basis: so does this solve
+        # the warm-up converged only on a grown basis or finer grid: so does this solve
         outer, target._deadline = target._deadline, self._deadline
         try:
             result = target._solve_from(k, guess, elapsed, iterations)
         finally:
             target._deadline = outer
-        result.guess_source += f", on {target.basis.num_basis} basis functions"
+        result.guess_source += (f", on {target.basis.num_basis} basis functions and "
+                                f"{target.num_points} grid points")
         return result
+
+    def _like(self, owner):
+        """The same problem on ``owner``'s basis and grid (cached optimizers)."""
+        target = self._on_basis(len(owner.basis.breakpoints))
+        return target._on_grid(owner.num_points)
 
     def _solve_from(self, k, guess, elapsed, iterations):
         source = guess.source
@@ -343,6 +354,9 @@ class _SolveStrategy:
                 if result.budget_exhausted:
                     result.message += (f" (time budget of {self.time_budget:g} s used up: "
                                        "time_budget)")
+                elif self.fallback and self.grid_fallback:
+                    result.solve_time, result.iterations = elapsed, iterations
+                    return self._on_finer_grid(k, result, source)
                 break
             margin = self._refined_margin(margin, result)
             guess = result.as_guess()
@@ -351,6 +365,44 @@ class _SolveStrategy:
         result.margin = float(np.max(margin))
         result.guess_source = source
         return result
+
+    def _on_finer_grid(self, k, coarse, source):
+        """Solve again on the finer grids of ``grid_fallback``, from ``coarse``'s trajectory.
+
+        The first that converges and passes the check; else the least violating of
+        the failures (said so in its message).
+        """
+        elapsed, iterations = coarse.solve_time, coarse.iterations
+        best = coarse
+        best.guess_source = source
+        for num_points in self.grid_fallback:
+            finer = self._on_grid(num_points)
+            guess = Guess(coarse.coefficients.copy(), coarse.flight_time,
+                          coarse.tau_targets.copy(),
+                          source=f"{source}, on {num_points} grid points after "
+                                 f"{self.num_points} overshot between them")
+            outer, finer._deadline = finer._deadline, self._deadline
+            try:
+                retry = finer._solve_from(k, guess, elapsed, iterations)
+            finally:
+                finer._deadline = outer
+            elapsed, iterations = retry.solve_time, retry.iterations
+            if retry.success or self._out_of_time(retry):
+                return retry
+            best = self._least_violating(best, retry)
+        best.solve_time, best.iterations = elapsed, iterations
+        best.message += " (and on every finer grid)"
+        return best
+
+    def _on_grid(self, num_points):
+        """The same problem on another grid size (cached optimizer, no further fallback)."""
+        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
+
+        if num_points == self.num_points:
+            return self
+        return get_optimizer(self.mission, self.objective, **dict(
+            self._grown_options, num_breakpoints=len(self.basis.breakpoints),
+            num_points=num_points, grid_fallback=()))
 
     def _refined_margin(self, margin, result):
         """Margins per constraint row, raised where ``result`` overshoots a limit.

@@ -116,6 +116,15 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         Counts not above ``num_breakpoints`` are ignored.
         A result on a grown basis keeps its own optimizer: warm starts from it solve
         there. ``()`` keeps the basis fixed.
+    grid_fallback : tuple of int
+        Grid sizes (``num_points``) tried, in order, when a converged solve still
+        overshoots a limit between grid points after ``max_refinements`` margin
+        refinements (default ``(201,)``): the limit then swings within one grid
+        interval, which no margin at the grid points removes. The finer problem starts
+        from that solve's trajectory; its result keeps its own optimizer. Measured on a
+        four-target zigzag (docs/missions.md): the efficiency optimum overshot the
+        yaw-torque limit by 3.0 % of its range at margin 0.2 on 101 points and converged
+        on 201 (28 iterations). ``()`` keeps the grid fixed.
     end_points : int
         Extra grid points in the first and last grid interval (each split into
         ``end_points + 1``), where the level ends meet the first and last turn; the
@@ -137,7 +146,8 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
                  max_iter=500, max_time=120.0, time_budget=60.0, lifted=True,
                  limit_tolerance=1e-3, max_refinements=3,
                  check_points=1001, level_ends=True, warmup=None, derivatives="structured",
-                 fallback=True, basis_fallback=(20,), end_points=0, solver_options=None):
+                 fallback=True, basis_fallback=(20,), grid_fallback=(201,), end_points=0,
+                 solver_options=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -184,6 +194,13 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
                              f">= 2); got {basis_fallback!r}")
         # only larger bases are a fallback
         self.basis_fallback = tuple(n for n in basis_fallback if n > num_breakpoints)
+        grid_fallback = tuple(grid_fallback)
+        if any(isinstance(n, bool) or not isinstance(n, int) or n < 11
+               for n in grid_fallback) or list(grid_fallback) != sorted(set(grid_fallback)):
+            raise ValueError("grid_fallback must be increasing grid sizes (integers >= 11); "
+                             f"got {grid_fallback!r}")
+        # only finer grids are a fallback
+        self.grid_fallback = tuple(n for n in grid_fallback if n > num_points)
         if derivatives not in DERIVATIVES:
             raise ValueError(f"derivatives must be one of {DERIVATIVES}; got {derivatives!r}")
         self.derivatives = derivatives
@@ -201,7 +218,8 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
             max_iter=max_iter, max_time=max_time, time_budget=time_budget, lifted=lifted,
             limit_tolerance=limit_tolerance, max_refinements=max_refinements,
             check_points=check_points, level_ends=level_ends, derivatives=derivatives,
-            fallback=fallback, basis_fallback=basis_fallback, end_points=end_points,
+            fallback=fallback, basis_fallback=basis_fallback, grid_fallback=grid_fallback,
+            end_points=end_points,
             solver_options=dict(solver_options or {}))
         # a grown basis poses the same problem with every setting but the basis
         self._grown_options = dict(self._shared_options, warmup=warmup, basis_fallback=())
