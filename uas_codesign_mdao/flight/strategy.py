@@ -321,8 +321,9 @@ class _SolveStrategy:
             result = target._solve_from(k, guess, elapsed, iterations)
         finally:
             target._deadline = outer
-        result.guess_source += (f", on {target.basis.num_basis} basis functions and "
-                                f"{target.num_points} grid points")
+        result.guess_source += f", on {target.basis.num_basis} basis functions"
+        if target.num_points != self.num_points:
+            result.guess_source += f" and {target.num_points} grid points"
         return result
 
     def _like(self, owner):
