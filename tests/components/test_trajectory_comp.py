@@ -60,7 +60,9 @@ def test_inputs_take_units():
 
 
 def test_failed_solve_raises_analysis_error():
-    prob = _problem(objective="effectiveness", trajectory_options=dict(max_iter=100))
+    # a budget of 10 s bounds the fallback chain of this hopeless design (tens of seconds)
+    prob = _problem(objective="effectiveness",
+                    trajectory_options=dict(max_iter=100, time_budget=10.0))
     prob.set_val("kL", 0.02)
     prob.set_val("kD", 2.0)
     with pytest.raises(om.AnalysisError, match=r"effectiveness trajectory did not converge"):

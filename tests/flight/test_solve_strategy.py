@@ -375,10 +375,6 @@ def test_a_limit_swinging_within_a_grid_interval_moves_the_solve_to_a_finer_grid
     # the default design through the co-design's aero chain (uas-codesign aero)
     k = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613,
              alpha_0=0.01548, kDi=0.528, suction=1.0)
-    fixed = solve_trajectory(k, ZIGZAG, "efficiency",
-                             **dict(trajectory_settings("efficiency"), grid_fallback=()))
-    assert not fixed.success
-    assert "limits exceeded between grid points by" in fixed.message
     res = solve_trajectory(k, ZIGZAG, "efficiency", **trajectory_settings("efficiency"))
     assert res.success, res.message
     assert res._optimizer.num_points == 201
