@@ -187,20 +187,11 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
             raise ValueError("warmup='effectiveness' applies to objective='efficiency' only")
         self.warmup = warmup
         self.fallback = bool(fallback)
-        basis_fallback = tuple(basis_fallback)
-        if any(isinstance(n, bool) or not isinstance(n, int) or n < 2
-               for n in basis_fallback) or list(basis_fallback) != sorted(set(basis_fallback)):
-            raise ValueError("basis_fallback must be increasing breakpoint counts (integers "
-                             f">= 2); got {basis_fallback!r}")
-        # only larger bases are a fallback
-        self.basis_fallback = tuple(n for n in basis_fallback if n > num_breakpoints)
-        grid_fallback = tuple(grid_fallback)
-        if any(isinstance(n, bool) or not isinstance(n, int) or n < 11
-               for n in grid_fallback) or list(grid_fallback) != sorted(set(grid_fallback)):
-            raise ValueError("grid_fallback must be increasing grid sizes (integers >= 11); "
-                             f"got {grid_fallback!r}")
-        # only finer grids are a fallback
-        self.grid_fallback = tuple(n for n in grid_fallback if n > num_points)
+        # only larger bases and finer grids are fallbacks
+        self.basis_fallback = _larger("basis_fallback", basis_fallback, "breakpoint counts",
+                                      2, num_breakpoints)
+        self.grid_fallback = _larger("grid_fallback", grid_fallback, "grid sizes", 11,
+                                     num_points)
         if derivatives not in DERIVATIVES:
             raise ValueError(f"derivatives must be one of {DERIVATIVES}; got {derivatives!r}")
         self.derivatives = derivatives
@@ -225,6 +216,16 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         self._grown_options = dict(self._shared_options, warmup=warmup, basis_fallback=())
         self.solver_options = dict(solver_options or {})
         self._build()
+
+def _larger(name, sizes, what, low, current):
+    """Increasing sizes (integers >= low), checked; those above ``current`` kept."""
+    sizes = tuple(sizes)
+    if any(isinstance(n, bool) or not isinstance(n, int) or n < low
+           for n in sizes) or list(sizes) != sorted(set(sizes)):
+        raise ValueError(f"{name} must be increasing {what} (integers >= {low}); "
+                         f"got {sizes!r}")
+    return tuple(n for n in sizes if n > current)
+
 
 _OPTIMIZERS = {}
 
