@@ -75,3 +75,40 @@ def test_a_route_passes_through_every_waypoint_with_bounded_curvature():
     assert np.all(r.leg_lengths >= np.linalg.norm(np.diff(w, axis=0), axis=1) - 1e-9)
     # a tighter radius never gives a longer chain (the heading grid is shared)
     assert route(w, 10.0).length <= r.length + 1e-9
+
+
+def test_the_envelope_start_flies_the_dubins_chain_at_a_steady_turn_speed():
+    """The default aircraft on the survey: the envelope start's speed and radius obey the
+    level-turn relations, its flight time is its path over that speed, it passes the
+    targets within a metre on 25 functions; the Fourier start stays the least violating
+    there (bench_guesses: summed relative violation 0.36, thrust the worst)."""
+    import math
+
+    from uas_codesign_mdao.flight import get_optimizer
+
+    k = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613,
+             alpha_0=0.01548, kDi=0.528, suction=1.0)
+    opt = get_optimizer(objective="effectiveness", num_breakpoints=20, basis_fallback=())
+    lim, veh = opt.mission.limits, opt.vehicle
+    speed, radius = opt.envelope_turn(k, 0.6, 0.85)
+    bank, alpha = 0.6 * lim.bank_max, 0.85 * lim.alpha_max
+    lift = k["kL"] * (math.tan(alpha) - math.tan(k["alpha_0"]))
+    # the turn at alpha, no slower than 1.1 x the stall speed at that load factor
+    from uas_codesign_mdao.flight.precheck import steady_envelope
+
+    v_min = steady_envelope(k, opt.mission).v_level_min
+    assert speed == pytest.approx(max(math.sqrt(veh.mass * veh.g / (math.cos(bank) * lift)),
+                                      1.1 * v_min / math.sqrt(math.cos(bank))))
+    assert speed > 1.1 * v_min / math.sqrt(math.cos(bank)) - 1e-9
+    assert radius == pytest.approx(speed ** 2 / (veh.g * math.tan(bank)))
+    guess = opt.envelope_guess(k, 0.6, 0.85)
+    w = opt.mission.waypoints
+    plan = route(w, radius)
+    path = np.sum(np.hypot(plan.leg_lengths, np.diff(w[:, 2])))
+    assert guess.flight_time == pytest.approx(path / speed)
+    assert opt.guess_violation(guess, k)["target_miss"] < 1.0
+    fourier = opt.guess_violation(opt.fourier_guess(k), k)
+    assert max((n for n in fourier if n != "target_miss"), key=fourier.get) == "thrust"
+    assert sum(v for n, v in fourier.items() if n != "target_miss") == pytest.approx(0.36,
+                                                                                      abs=0.01)
+    assert opt.least_violation_start(k).source == "fourier"

@@ -14,7 +14,7 @@ from .dynamics import coefficient_vector
 from .precheck import steady_envelope
 
 #: the envelope start's candidate turns: (bank, angle of attack) as fractions of
-#: bank_max and alpha_max; the one whose fitted start violates the limits least is used
+#: bank_max and alpha_max, among which least_violation_start picks the least violating
 ENVELOPE_TURNS = ((0.6, 0.6), (0.8, 0.7), (0.8, 0.85), (0.9, 0.8), (0.6, 0.85))
 
 
@@ -70,7 +70,8 @@ class _InitialGuesses:
 
         The turn at ``bank_fraction`` of bank_max and ``alpha_fraction`` of alpha_max
         (lift ``kL V^2 (tan(alpha) - tan(alpha_0)) = W / cos(bank)``), its speed kept
-        inside the level-flight speeds; ``None`` when this aircraft has no such turn.
+        at least 1.1 times the stall speed at that load factor (alpha_max) and at most
+        the top level-flight speed; ``None`` when this aircraft has no steady flight.
         """
         k = coefficient_vector(coefficients)
         lim, veh = self.mission.limits, self.vehicle
