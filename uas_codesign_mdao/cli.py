@@ -641,8 +641,9 @@ def build_parser():
         description=("Multi-objective co-design of a tailless blended-wing-body UAS "
                      "(Wauters, Lefebvre, Crevecoeur): airframe and trajectory optimized "
                      "together."),
-        epilog=("The main job: 'uas-codesign run' (the paper's budget, about 10 min) or "
-                "'uas-codesign run --initial 8 --infill 4' (a minute); then look in "
+        epilog=("The main job: 'uas-codesign run' (the paper's budget, 2-3 min on two "
+                "cores) or 'uas-codesign run --initial 8 --infill 4' (half a minute); then "
+                "look in "
                 "codesign_run/ (summary.json, table1.md, *.png). 'uas-codesign COMMAND "
                 "--help' for a command's options."))
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
