@@ -24,11 +24,11 @@ import argparse
 import json
 import math
 import pathlib
-import subprocess
 import time
 import warnings
 
 import numpy as np
+from _common import git_commit
 
 from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import analyze_aircraft, trajectory_settings
@@ -48,14 +48,6 @@ def coefficients():
 
 def summed(violation):
     return float(sum(v for name, v in violation.items() if name != "target_miss"))
-
-
-def _commit():
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                              check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def main():
@@ -105,7 +97,7 @@ def main():
         print(f"basis of {num_breakpoints} breakpoints: an envelope start violates less "
               f"than the Fourier start on {wins} of {len(suite_missions())} missions")
     if args.json:
-        record = {"benchmark": "bench_guesses", "commit": _commit(),
+        record = {"benchmark": "bench_guesses", "commit": git_commit(),
                   "date": time.strftime("%Y-%m-%d %H:%M:%S"), "design": "default",
                   "envelope_turns": ENVELOPE_TURNS, "breakpoints": sizes, "rows": rows}
         pathlib.Path(args.json).write_text(json.dumps(record, indent=1, default=float) + "\n")

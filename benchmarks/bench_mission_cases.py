@@ -20,11 +20,11 @@ import json
 import math
 import pathlib
 import platform
-import subprocess
 import time
 import warnings
 
 import numpy as np
+from _common import git_commit
 
 from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import analyze_aircraft, trajectory_settings
@@ -104,14 +104,6 @@ def solve(name, objective, k):
     return row
 
 
-def _commit():
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                              check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--cases", default=";".join(CASES), help="names, separated by ';'")
@@ -139,7 +131,7 @@ def main():
                   f"({r['iterations']} iterations, {r['seconds']:.1f} s)"
                   + ("" if r["success"] else f": {r['diagnosis']}"), flush=True)
     if args.json:
-        record = {"benchmark": "bench_mission_cases", "commit": _commit(),
+        record = {"benchmark": "bench_mission_cases", "commit": git_commit(),
                   "date": datetime.datetime.now(datetime.timezone.utc).isoformat(
                       timespec="seconds"),
                   "machine": {"python": platform.python_version()},
