@@ -7,8 +7,10 @@ Part 1, wall time of a fixed co-design budget (the paper's problem and mission, 
 * ``workers=1``: the batch's designs one after the other (the baseline);
 * ``workers=2``: a local pool of two forked processes;
 * ``mpirun -n 2``: two MPI colours (procs_per_model=1);
-* ``mpirun -n 2 --procs-per-model 2``: one model on two ranks, the two trajectory
-  solves of a design in the ParallelGroup on separate ranks (batch 1: other designs).
+* ``mpirun -n 2 --procs-per-model 2``: one model on two ranks (batch 1: other
+  designs); the co-design's warm-up chains a design's two trajectory solves (the
+  efficiency solve starts from the effectiveness optimum, by a connection), so both
+  ranks run both and this measures what a model split costs, not a speed-up.
 
 and, as the machine's ceiling at the start of each round, four fixed designs evaluated
 by the model alone in one process, then in a pool of two (no driver: what two cores

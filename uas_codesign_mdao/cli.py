@@ -676,8 +676,10 @@ def build_parser():
                             f"every usable core, {usable_cores()} here; ignored under "
                             "mpirun); the results do not depend on it")
         p.add_argument("--procs-per-model", type=int, default=1,
-                       help="under mpirun: processes per model; 2 runs the two trajectory "
-                            "optimizations of a design on separate ranks (default 1)")
+                       help="under mpirun: processes per model (default 1); the "
+                            "co-design's two trajectory optimizations are chained (the "
+                            "efficiency one starts from the effectiveness optimum), so "
+                            "both run on every rank of a model: 1 is fastest")
 
     def model_args(p):
         _model_args(p)

@@ -3,8 +3,10 @@
 * :func:`build_codesign_problem`: the nested multi-objective co-design of eq. 1 and
   section IV: AeroGroup (geometry -> lattice and profile drag -> flat-model
   coefficients -> level flight; the lattice's Cm_alpha and Cn_beta are the stability
-  constraints), then a ParallelGroup of two TrajectoryComps (efficiency and
-  effectiveness), driven by the MultiObjectiveBayesianDriver: minimize J_energy
+  constraints), then the two TrajectoryComps (effectiveness, then efficiency, whose
+  warm-up starts from the effectiveness optimum by a connection; a ParallelGroup of the
+  two when the warm-up is off and they are independent), driven by the
+  MultiObjectiveBayesianDriver: minimize J_energy
   (efficiency run) and J_time (effectiveness run) subject to Cm_alpha < 0 and
   Cn_beta > 0.
 * :func:`build_sequential_problem`: the traditional sequential approach of the paper's
@@ -52,7 +54,7 @@ PERFORMANCE = ("CD0", "alpha_trim", "LD_cruise", "thrust_cruise", "LD_max", "alp
                "speed_LD_max")
 
 #: not recorded: the trajectory solutions carried between designs (the ledger has them)
-NOT_RECORDED = ["*.optimum", "*.initial_guess"]
+NOT_RECORDED = ["*.optimum", "*.initial_guess", "*.warmup"]
 #: the paper's surrogate kernel and acquisition seeding, which the co-design keeps
 #: (the driver's defaults differ: docs/departures.md, section 19)
 PAPER_DRIVER_OPTIONS = {"corr": "matern52", "front_candidates": 0}
@@ -115,14 +117,19 @@ def trajectory_settings(objective, trajectory_options=None):
 
 
 def _trajectories(model, mission, trajectory_options):
-    par = model.add_subsystem("trajectories", om.ParallelGroup(),
+    settings = {objective: trajectory_settings(objective, trajectory_options)
+                for objective in ("effectiveness", "efficiency")}
+    # with the warm-up the efficiency solve starts from the effectiveness optimum, which
+    # arrives by a connection: a chain, not independent solves (a ParallelGroup only then)
+    chained = settings["efficiency"].get("warmup") is not None
+    par = model.add_subsystem("trajectories", om.Group() if chained else om.ParallelGroup(),
                               promotes_inputs=list(COEFFICIENT_NAMES))
-    # effectiveness first: the efficiency solve then starts from its optimum (cached)
-    for objective in ("effectiveness", "efficiency"):
-        options = trajectory_settings(objective, trajectory_options)
+    for objective, options in settings.items():
         par.add_subsystem(objective, TrajectoryComp(
             objective=objective, mission=mission, trajectory_options=options),
             promotes_inputs=list(COEFFICIENT_NAMES))
+    if chained:
+        par.connect("effectiveness.optimum", "efficiency.warmup")
     model.promotes("trajectories", outputs=[("efficiency.J_energy", "J_energy"),
                                             ("effectiveness.J_time", "J_time")])
     return par

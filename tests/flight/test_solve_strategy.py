@@ -215,11 +215,8 @@ def test_a_failed_efficiency_warm_up_restarts_from_the_optimum_with_its_multipli
     real = opt._warmed_up
 
     def sabotaged(k_, elapsed, iterations, source):
-        real(k_, elapsed, iterations, source)  # the twin's cold solve stays cached
-        base = opt.initial_guess(k_)
-        bad = dataclasses.replace(base, flight_time=8.0 * base.flight_time,
-                                  coefficients=base.coefficients[::-1].copy())
-        failed = opt._solve_from(k_, bad, elapsed, iterations)
+        # the warm-up's own solve, declared failed (the twin's cold solve stays cached)
+        failed = real(k_, elapsed, iterations, source)
         failed.success = False
         return failed
 

@@ -61,9 +61,15 @@ class TrajectoryComp(om.ExplicitComponent):
     max_alpha, max_beta, max_bank, max_deflection : deg; max_thrust : N;
     max_yaw_torque : N*m; iterations, success : -
 
-    Discrete (no derivatives): input ``initial_guess``, output ``optimum``. The
-    optimum is the solution as a plain dict (spline coefficients, flight time, target
-    times, the NLP's primal point and multipliers, the basis size); given as
+    Discrete (no derivatives): input ``initial_guess``, output ``optimum``, and for
+    ``objective='efficiency'`` input ``warmup``. The optimum is the solution as a plain
+    dict (:meth:`~uas_codesign_mdao.flight.TrajectoryResult.state`: spline
+    coefficients, flight time, target times, the NLP's primal point and multipliers,
+    the basis and grid sizes); connected to the efficiency component's ``warmup``, the
+    effectiveness optimum of the same design is where the efficiency warm-up
+    (``trajectory_options`` ``warmup='effectiveness'``) and its fallbacks start (the
+    co-design connects them; unconnected, the component solves the effectiveness
+    problem itself for its warm-up); given as
     ``initial_guess`` to another design's evaluation it warm-starts that solve (the
     co-design driver's ``warm_start`` does this across designs). Measured on a paper
     co-design run: from the nearest evaluated design's optimum, 7-21 IPOPT iterations
@@ -111,6 +117,10 @@ class TrajectoryComp(om.ExplicitComponent):
                                 desc="warm start: another design's 'optimum' (None: cold)")
         self.add_discrete_output("optimum", val=None,
                                  desc="the solution as a warm start for other designs")
+        if self.options["objective"] == "efficiency":
+            self.add_discrete_input("warmup", val=None,
+                                    desc="the effectiveness optimum of this design (its "
+                                         "'optimum'), where the warm-up starts")
         self._optimizer = get_optimizer(self.options["mission"], self.options["objective"],
                                         **(self.options["trajectory_options"] or {}))
         self._last = None
@@ -137,12 +147,14 @@ class TrajectoryComp(om.ExplicitComponent):
         else:
             given = self._given_guess(discrete_inputs["initial_guess"])
             guess = given or (self._last if self.options["warm_start"] else None)
+        warmup = (discrete_inputs["warmup"]
+                  if self.options["objective"] == "efficiency" and not perturbed else None)
         try:
-            result = self._optimizer.solve(k, initial_guess=guess)
+            result = self._optimizer.solve(k, initial_guess=guess, warmup=warmup)
             if given is not None and not result.success:
                 # the other design's optimum led nowhere: the cold start, fallbacks and all
                 warm = result
-                result = self._optimizer.solve(k)
+                result = self._optimizer.solve(k, warmup=warmup)
                 result.guess_source = (f"{result.guess_source} (after a failed warm start "
                                        f"from another design's optimum: {warm.message})")
         except ValueError as exc:  # bad coefficients: name them
@@ -158,24 +170,13 @@ class TrajectoryComp(om.ExplicitComponent):
         if not perturbed:
             self._base = result
             self.last_result = result
-        discrete_outputs["optimum"] = self._state_of(result)
+        discrete_outputs["optimum"] = result.state()
         outputs["J_energy"] = result.J_energy
         outputs["J_time"] = result.flight_time
         outputs["objective_value"] = result.objective_value
         for name, (key, angle) in _MAXIMA.items():
             value = result.maxima[key]
             outputs[name] = np.degrees(value) if angle else value
-
-    def _state_of(self, result):
-        """``result`` as a plain dict (a warm start that pickles and goes in a ledger)."""
-        guess = result.as_guess()
-        return {"num_basis": int(result._optimizer.basis.num_basis),
-                "coefficients": np.asarray(guess.coefficients, float),
-                "flight_time": float(guess.flight_time),
-                "tau_targets": np.asarray(guess.tau_targets, float),
-                "x": None if guess.x is None else np.asarray(guess.x, float),
-                "lam_x": None if guess.lam_x is None else np.asarray(guess.lam_x, float),
-                "lam_g": None if guess.lam_g is None else np.asarray(guess.lam_g, float)}
 
     def _given_guess(self, state):
         """A warm start from another design's ``optimum``, or None to start cold.
@@ -189,6 +190,7 @@ class TrajectoryComp(om.ExplicitComponent):
         C = np.asarray(state.get("coefficients"))
         x = state.get("x")
         if (state.get("num_basis") != opt.basis.num_basis or C.shape != (opt.basis.num_basis, 4)
+                or state.get("num_points", opt.num_points) != opt.num_points
                 or x is None or np.asarray(x).shape != opt._lbx.shape
                 or not np.all(np.isfinite(np.asarray(x, float)))):
             return None

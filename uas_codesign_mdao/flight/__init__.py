@@ -24,6 +24,7 @@ from .precheck import (
     steady_envelope,
     suite_missions,
 )
+from .result import OptimumState
 from .trajectory import (
     OBJECTIVES,
     PAPER_WEIGHTS,
@@ -38,8 +39,9 @@ __all__ = [
     "Envelope", "Finding", "InfeasibleMissionError", "precheck", "raise_if_infeasible",
     "steady_envelope", "suite_missions",
     "BSplineBasis", "COEFFICIENT_NAMES", "FLAT_OUTPUTS", "Guess", "Limits", "Mission",
-    "MissionError", "OBJECTIVES", "PAPER_WEIGHTS", "Ridge", "Target", "TrajectoryOptimizer",
-    "TrajectoryResult", "Vehicle", "YAW_MODELS", "casadi_dynamics", "coefficient_vector",
-    "flat_map", "get_optimizer", "load_mission", "simulate", "solve_trajectory",
-    "state_derivative", "FlatPerformance", "flat_performance", "sanity_findings",
+    "MissionError", "OBJECTIVES", "OptimumState", "PAPER_WEIGHTS", "Ridge", "Target",
+    "TrajectoryOptimizer", "TrajectoryResult", "Vehicle", "YAW_MODELS", "casadi_dynamics",
+    "coefficient_vector", "flat_map", "get_optimizer", "load_mission", "simulate",
+    "solve_trajectory", "state_derivative", "FlatPerformance", "flat_performance",
+    "sanity_findings",
 ]

@@ -88,6 +88,30 @@ class TrajectoryResult:
         return Guess(self.coefficients.copy(), self.flight_time, self.tau_targets.copy(),
                      source="warm", x=self._primal, lam_x=self._lam_x, lam_g=self._lam_g)
 
+    def state(self):
+        """Return the solution as plain data: a warm start that pickles and goes in a ledger.
+
+        Returns
+        -------
+        dict
+            ``num_basis``, ``num_points`` (the basis and grid it was found on),
+            ``design_coefficients``, ``coefficients``, ``flight_time``, ``tau_targets``,
+            and the NLP's primal point ``x`` with its multipliers ``lam_x``, ``lam_g``
+            (None where absent). :class:`OptimumState` reads it back.
+        """
+        guess = self.as_guess()
+
+        def array(value):
+            return None if value is None else np.asarray(value, float)
+
+        return {"num_basis": int(self._optimizer.basis.num_basis),
+                "num_points": int(self._optimizer.num_points),
+                "design_coefficients": array(self.design_coefficients),
+                "coefficients": np.asarray(guess.coefficients, float),
+                "flight_time": float(guess.flight_time),
+                "tau_targets": np.asarray(guess.tau_targets, float),
+                "x": array(guess.x), "lam_x": array(guess.lam_x), "lam_g": array(guess.lam_g)}
+
     def check(self, num_points=1001):
         """Worst limit violations on a grid independent of the solver's (0 = none).
 
@@ -350,3 +374,62 @@ class _Results:
                 "position_error": pos_err if sol.success else np.inf,
                 "attitude_error": att_err if sol.success else np.inf,
                 "integrator_success": bool(sol.success)}
+
+
+@dataclass(frozen=True)
+class OptimumState:
+    """A converged optimum as plain data: what a warm-up or a warm start needs of it.
+
+    Built from a :class:`TrajectoryResult` or from its :meth:`~TrajectoryResult.state`
+    dict (what ``TrajectoryComp``'s discrete output ``optimum`` carries, so that the
+    efficiency component receives the effectiveness optimum by a connection).
+    """
+
+    num_basis: int
+    num_points: int
+    design_coefficients: np.ndarray
+    coefficients: np.ndarray
+    flight_time: float
+    tau_targets: np.ndarray
+    x: np.ndarray = None
+    lam_x: np.ndarray = None
+    lam_g: np.ndarray = None
+    success: bool = True
+
+    @classmethod
+    def of(cls, optimum):
+        """``optimum`` (a TrajectoryResult or its ``state()`` dict) as an OptimumState.
+
+        Raises
+        ------
+        ValueError
+            When a dict lacks a field (``num_points`` and ``design_coefficients``
+            are required: without them the optimum cannot be matched to a problem).
+        """
+        if isinstance(optimum, cls):
+            return optimum
+        if isinstance(optimum, TrajectoryResult):
+            state, success = optimum.state(), bool(optimum.success)
+        elif isinstance(optimum, dict):
+            state, success = optimum, True
+        else:
+            raise ValueError(f"an optimum must be a TrajectoryResult or its state() dict; "
+                             f"got {type(optimum).__name__}")
+        missing = [name for name in ("num_basis", "num_points", "design_coefficients",
+                                     "coefficients", "flight_time", "tau_targets")
+                   if state.get(name) is None]
+        if missing:
+            raise ValueError(f"the optimum's state lacks {', '.join(missing)} "
+                             "(TrajectoryResult.state() gives every field)")
+        return cls(int(state["num_basis"]), int(state["num_points"]),
+                   np.asarray(state["design_coefficients"], float),
+                   np.asarray(state["coefficients"], float), float(state["flight_time"]),
+                   np.asarray(state["tau_targets"], float),
+                   state.get("x"), state.get("lam_x"), state.get("lam_g"), success)
+
+    def as_guess(self, source="warm", multipliers=True):
+        """A warm start from this optimum (its primal point and, if asked, multipliers)."""
+        return Guess(self.coefficients.copy(), self.flight_time, self.tau_targets.copy(),
+                     source=source, x=self.x,
+                     lam_x=self.lam_x if multipliers else None,
+                     lam_g=self.lam_g if multipliers else None)

@@ -12,7 +12,7 @@ from .dynamics import coefficient_vector
 from .guesses import Guess
 from .nlp import _ipopt
 from .precheck import precheck, raise_if_infeasible
-from .result import TrajectoryResult
+from .result import OptimumState, TrajectoryResult
 
 #: largest miss [m] of the targets by the guess fitted onto the basis before a larger
 #: basis of ``basis_fallback`` is used from the start (see guess_target_miss)
@@ -27,7 +27,7 @@ _LIMIT_ROWS = {"alpha": ["alpha"], "beta": ["beta"], "thrust": ["thrust"], "bank
 class _SolveStrategy:
     """Mixin of TrajectoryOptimizer: the solve strategy around IPOPT."""
 
-    def solve(self, coefficients, initial_guess=None, *, _deadline=None):
+    def solve(self, coefficients, initial_guess=None, *, warmup=None, _deadline=None):
         """Optimize the trajectory for one set of design coefficients.
 
         Parameters
@@ -37,6 +37,12 @@ class _SolveStrategy:
             (optional: 0, the paper's eq. 6a).
         initial_guess : Guess or TrajectoryResult, optional
             Warm start (default: the checked Fourier guess).
+        warmup : TrajectoryResult or dict, optional
+            Efficiency only: the effectiveness optimum of these coefficients (a result
+            or its :meth:`~.result.TrajectoryResult.state`), from which the warm-up
+            (``warmup='effectiveness'``) and the efficiency fallbacks start. Without it
+            they solve the effectiveness problem here (with every other setting of
+            this one) or reuse this process's last cold solve of it.
 
         Returns
         -------
@@ -51,8 +57,12 @@ class _SolveStrategy:
         InfeasibleMissionError
             When the pre-check finds the mission impossible for these coefficients
             (a :class:`~.mission.MissionError`, one line per finding, with numbers).
+        ValueError
+            When ``warmup`` is given to an effectiveness problem, or is the optimum of
+            other coefficients or another mission's problem size.
         """
         k = coefficient_vector(coefficients)
+        given = self._given_warmup(warmup, k)
         # what cannot be flown for certain is refused before any solve (0.2 ms)
         raise_if_infeasible(self.mission, k, **self._precheck_options())
         if isinstance(initial_guess, TrajectoryResult):
@@ -61,20 +71,22 @@ class _SolveStrategy:
                     and (owner.basis.num_basis != self.basis.num_basis
                          or owner.num_points != self.num_points)):
                 # a result on a grown basis or a finer grid: warm starts stay there
-                return self._like(owner).solve(k, initial_guess, _deadline=_deadline)
+                return self._like(owner).solve(k, initial_guess, warmup=given,
+                                               _deadline=_deadline)
             initial_guess = initial_guess.as_guess()
         if initial_guess is not None and initial_guess.coefficients.shape != (
                 self.basis.num_basis, 4):
             raise ValueError(f"initial_guess has {initial_guess.coefficients.shape[0]} basis "
                              f"functions; this optimizer's basis has {self.basis.num_basis}")
-        outer = self._deadline
+        outer, outer_given = self._deadline, self._warmup_optimum
         # one budget for the whole call: warm-up, fallbacks and refinements included
         self._deadline = (_deadline if _deadline is not None
                           else time.perf_counter() + self.time_budget)
+        self._warmup_optimum = given
         try:
             result = self._solve_budgeted(k, initial_guess)
         finally:
-            self._deadline = outer
+            self._deadline, self._warmup_optimum = outer, outer_given
         if not result.success and not result.diagnosis:
             result.diagnosis = result.diagnose()  # on its own basis (maybe a grown one)
             # what makes the mission hard for this aircraft, if anything (20 ms)
@@ -83,6 +95,45 @@ class _SolveStrategy:
                 result.diagnosis += "; likely why: " + "; ".join(f.message for f in hard)
             result.message = f"{result.message}; {result.diagnosis}"
         return result
+
+    def _given_warmup(self, warmup, k):
+        """``warmup`` checked against this problem, as an OptimumState (or None)."""
+        if warmup is None:
+            return None
+        if self.objective != "efficiency":
+            raise ValueError("warmup (the effectiveness optimum) applies to "
+                             "objective='efficiency' only")
+        state = OptimumState.of(warmup)
+        if not np.array_equal(state.design_coefficients, k):
+            raise ValueError("warmup is the effectiveness optimum of other coefficients "
+                             f"({state.design_coefficients.tolist()}, not {k.tolist()})")
+        if state.coefficients.shape != (state.num_basis, 4) or (
+                state.num_basis - self.basis.degree + 1 < 2):
+            raise ValueError(f"warmup has {state.coefficients.shape[0]} spline coefficients "
+                             f"on a basis of {state.num_basis} functions of degree "
+                             f"{self.basis.degree}")
+        if len(state.tau_targets) != len(self.mission.targets):
+            raise ValueError(f"warmup touches {len(state.tau_targets)} targets; this "
+                             f"mission has {len(self.mission.targets)}")
+        return state
+
+    def _effectiveness_optimum(self, k):
+        """The effectiveness optimum of ``k`` given to this call, else the twin's last one.
+
+        The twin's last cold solve of ``k`` in this process; None when neither.
+        """
+        if self._warmup_optimum is not None:
+            return self._warmup_optimum
+        first = self._twin().cached_cold_solve(k)
+        return None if first is None else OptimumState.of(first)
+
+    def _cache_key(self, k):
+        """The cold-solve cache's key: the coefficients and the warm-up given, if any."""
+        key = coefficient_vector(k).tobytes()
+        given = self._warmup_optimum
+        if given is not None:
+            key += given.coefficients.tobytes() + np.float64(given.flight_time).tobytes()
+        return key
 
     def _precheck_options(self):
         return dict(num_points=self.num_points, margin=self.margin,
@@ -102,11 +153,11 @@ class _SolveStrategy:
                 grown = self._on_basis(num_breakpoints)
                 if grown.guess_target_miss(k) <= BASIS_FIT_TOLERANCE:
                     break
-            result = grown.solve(k, _deadline=self._deadline)
+            result = grown.solve(k, warmup=self._warmup_optimum, _deadline=self._deadline)
             result.guess_source += (f", on {grown.basis.num_basis} basis functions (the "
                                     f"{self.basis.num_basis}-function basis misses the "
                                     f"targets by {self.guess_target_miss(k):.2g} m)")
-            self._cold_cache = (k.tobytes(), result)
+            self._cold_cache = (self._cache_key(k), result)
             return result
         if self.warmup:
             result = self._warmed_up(k, 0.0, 0, "effectiveness optimum")
@@ -118,7 +169,7 @@ class _SolveStrategy:
             result = self._grow_basis(k, result)
         if result.success and self.warmup and self.fallback:
             result = self._no_worse_than_twin(k, result)
-        self._cold_cache = (k.tobytes(), result)
+        self._cold_cache = (self._cache_key(k), result)
         return result
 
     def _no_worse_than_twin(self, k, result):
@@ -131,18 +182,16 @@ class _SolveStrategy:
         solve is repeated from the effectiveness optimum with its multipliers, and the
         better of the two converged results returned.
         """
-        first = self._twin().cached_cold_solve(k)
+        first = self._effectiveness_optimum(k)
         owner = result._optimizer
         if (first is None or not first.success or owner is None
-                or first._optimizer.basis.num_basis != owner.basis.num_basis
-                or first._primal is None):
+                or first.num_basis != owner.basis.num_basis or first.x is None):
             return result
-        same_grid = first._optimizer.num_points == owner.num_points
+        same_grid = first.num_points == owner.num_points
         # on another grid: the twin's trajectory, its jets on this grid, no multipliers
         start = first.as_guess() if same_grid else Guess(
             first.coefficients, first.flight_time, first.tau_targets)
-        at_twin = float(owner._eval(first._primal if same_grid else owner._primal(start),
-                                    k)[0])
+        at_twin = float(owner._eval(first.x if same_grid else owner._primal(start), k)[0])
         if result.objective_value <= at_twin * (1 + 1e-6) or self._out_of_time():
             return result
         guess = dataclasses.replace(
@@ -197,7 +246,7 @@ class _SolveStrategy:
         elapsed, iterations = failed.solve_time, failed.iterations
         for num_breakpoints in self.basis_fallback:
             grown = self._on_basis(num_breakpoints)
-            retry = grown.solve(k, _deadline=self._deadline)
+            retry = grown.solve(k, warmup=self._warmup_optimum, _deadline=self._deadline)
             elapsed, iterations = elapsed + retry.solve_time, iterations + retry.iterations
             retry.guess_source = (f"{retry.guess_source}, on {grown.basis.num_basis} basis "
                                   f"functions after {self.basis.num_basis} failed")
@@ -261,12 +310,11 @@ class _SolveStrategy:
         elapsed, iterations = failed.solve_time, failed.iterations
         best = failed  # when every start fails: the least-violating iterate
         if self.objective == "efficiency" and self.warmup:
-            first = self._twin().cached_cold_solve(k)
-            if first is not None and first.success and first._optimizer.basis.num_basis == \
-                    self.basis.num_basis and first._optimizer.num_points == self.num_points:
-                guess = dataclasses.replace(
-                    first.as_guess(), source="effectiveness optimum with its multipliers, "
-                                             "after a failed cold start")
+            first = self._effectiveness_optimum(k)
+            if first is not None and first.success and first.num_basis == \
+                    self.basis.num_basis and first.num_points == self.num_points:
+                guess = first.as_guess("effectiveness optimum with its multipliers, after a "
+                                       "failed cold start")
                 retry = self._solve_from(k, guess, elapsed, iterations)
                 if retry.success or self._out_of_time(retry):
                     return retry
@@ -299,20 +347,20 @@ class _SolveStrategy:
         the effectiveness component of the same design) costs nothing.
         """
         cache = getattr(self, "_cold_cache", None)
-        key = coefficient_vector(k).tobytes()
-        return cache[1] if cache is not None and cache[0] == key else None
+        return cache[1] if cache is not None and cache[0] == self._cache_key(k) else None
 
     def _warmed_up(self, k, elapsed, iterations, source):
-        fast = self._twin()
-        first = fast.cached_cold_solve(k)
+        first = self._effectiveness_optimum(k)
         if first is None:
-            first = fast.solve(k, _deadline=self._deadline)
+            solved = self._twin().solve(k, _deadline=self._deadline)
             # the warm-up is part of this solve's cost
-            elapsed, iterations = elapsed + first.solve_time, iterations + first.iterations
+            elapsed, iterations = elapsed + solved.solve_time, iterations + solved.iterations
+            first = OptimumState.of(solved)
         if not first.success:
             return self._solve_from(k, self.initial_guess(k), elapsed, iterations)
+        # the trajectory only: the primal point follows from it on this problem's grid
         guess = Guess(first.coefficients, first.flight_time, first.tau_targets, source=source)
-        target = self._like(first._optimizer)
+        target = self._like_sizes(first.num_basis, first.num_points)
         if target is self:
             return self._solve_from(k, guess, elapsed, iterations)
         # the warm-up converged only on a grown basis or finer grid: so does this solve
@@ -328,8 +376,12 @@ class _SolveStrategy:
 
     def _like(self, owner):
         """The same problem on ``owner``'s basis and grid (cached optimizers)."""
-        target = self._on_basis(len(owner.basis.breakpoints))
-        return target._on_grid(owner.num_points)
+        return self._like_sizes(owner.basis.num_basis, owner.num_points)
+
+    def _like_sizes(self, num_basis, num_points):
+        """The same problem on a basis of ``num_basis`` functions and ``num_points``."""
+        target = self._on_basis(num_basis - self.basis.degree + 1)
+        return target._on_grid(num_points)
 
     def _solve_from(self, k, guess, elapsed, iterations):
         source = guess.source

@@ -215,6 +215,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         # a grown basis poses the same problem with every setting but the basis
         self._grown_options = dict(self._shared_options, warmup=warmup, basis_fallback=())
         self.solver_options = dict(solver_options or {})
+        self._warmup_optimum = None  # the effectiveness optimum given to solve()
         self._build()
 
 def _larger(name, sizes, what, low, current):
