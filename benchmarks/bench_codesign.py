@@ -34,7 +34,7 @@ import time
 from uas_codesign_mdao import components, study
 from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import evaluate_design
-from uas_codesign_mdao.flight import trajectory as _trajectory
+from uas_codesign_mdao.flight import OPTIMIZERS
 
 # compute seconds per kind, shared with the forked workers (fork inherits the mapping)
 TIMES = {"aero chain": multiprocessing.Value("d", 0.0),
@@ -58,8 +58,7 @@ def _timed(cls, label):
 def cold_evaluation():
     """Seconds of one cold evaluation of the default design (NLPs built beforehand)."""
     evaluate_design(NAMED_DESIGNS["default"])  # builds the NLPs
-    for opt in _trajectory._OPTIMIZERS.values():
-        opt._cold_cache = None  # a real cold solve, not the cached one
+    OPTIMIZERS.forget_solves()  # a real cold solve, not the cached one
     t0 = time.perf_counter()
     result = evaluate_design(NAMED_DESIGNS["default"])
     elapsed = time.perf_counter() - t0

@@ -55,8 +55,13 @@ from threadpoolctl import threadpool_limits
 import uas_codesign_mdao
 from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import analyze_aircraft, trajectory_settings
-from uas_codesign_mdao.flight import Guess, TrajectoryOptimizer, get_optimizer, solve_trajectory
-from uas_codesign_mdao.flight import trajectory as _trajectory
+from uas_codesign_mdao.flight import (
+    OPTIMIZERS,
+    Guess,
+    TrajectoryOptimizer,
+    get_optimizer,
+    solve_trajectory,
+)
 from uas_codesign_mdao.flight.precheck import SUITE_SURVEY, suite_missions
 
 OBJECTIVES = ("effectiveness", "efficiency")  # the co-design's order (warm-up reuses the first)
@@ -98,7 +103,7 @@ ISSUE_SURVEY_TIMES = {"effectiveness": 0.52, "efficiency": 1.28}  # the earlier 
 def _signature_defaults():
     params = inspect.signature(TrajectoryOptimizer.__init__).parameters
     return {name: p.default for name, p in params.items()
-            if name not in ("self", "mission", "objective")}
+            if name not in ("self", "mission", "objective", "cache")}
 
 
 def _validated(options, where):
@@ -164,26 +169,15 @@ def design_coefficients(name):
 
 # ---------------------------------------------------------------- caches
 
-def _optimizers():
-    try:
-        return _trajectory._OPTIMIZERS
-    except AttributeError:
-        raise SystemExit("uas_codesign_mdao.flight.trajectory._OPTIMIZERS is gone: update "
-                         "bench_missions._optimizers to the optimizers' new cache") from None
-
-
 def forget_cold_solves(k):
-    """Empty every built optimizer's cold-solve cache (the NLPs stay built).
+    """Forget every built optimizer's last cold solve (the NLPs stay built).
 
-    Checked through the public ``cached_cold_solve``: if the cache moved, this stops
-    the run instead of timing cached answers.
+    Checked through the public ``cached_cold_solve``: a solve still cached stops the
+    run instead of timing cached answers.
     """
-    for opt in _optimizers().values():
-        if hasattr(opt, "_cold_cache"):
-            opt._cold_cache = None
-        if opt.cached_cold_solve(k) is not None:
-            raise SystemExit("cannot empty the cold-solve cache (TrajectoryOptimizer."
-                             "_cold_cache): update bench_missions.forget_cold_solves")
+    OPTIMIZERS.forget_solves()
+    if any(opt.cached_cold_solve(k) is not None for opt in OPTIMIZERS):
+        raise SystemExit("OPTIMIZERS.forget_solves() left a cold solve cached")
 
 
 # ---------------------------------------------------------------- one solve
@@ -228,11 +222,11 @@ def summarize(opt, result, wall=None, built=False):
 
 def timed_solve(k, path, objective, options):
     """One solve_trajectory call: the result and the call's wall time."""
-    before = len(_optimizers())
+    before = len(OPTIMIZERS)
     t0 = time.perf_counter()
     result = solve_trajectory(k, path, objective, **options)
     wall = time.perf_counter() - t0
-    return result, wall, len(_optimizers()) > before
+    return result, wall, len(OPTIMIZERS) > before
 
 
 def exact_value(k, path, objective, options, other):

@@ -69,3 +69,61 @@ def test_api_reexports_the_cores_and_components():
     for name in uas.__all__:
         source = next(m for m in (aero, components, flight, drivers) if hasattr(m, name))
         assert getattr(uas, name) is getattr(source, name), name
+
+
+def _imports(path, module, is_package):
+    """Modules of the package that ``path`` imports (module level or inside functions)."""
+    import ast
+
+    package = module if is_package else module.rsplit(".", 1)[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                parts = package.split(".")
+                base = ".".join(parts[:len(parts) - node.level + 1])
+                target = f"{base}.{node.module}" if node.module else base
+            else:
+                target = node.module or ""
+            found.add(target)
+            found.update(f"{target}.{alias.name}" for alias in node.names)
+        elif isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+    return found
+
+
+def test_the_package_has_no_import_cycles():
+    """No module imports (at any depth, in any function) a module that imports it back;
+    a module's own parent packages, which Python has already started importing, aside."""
+    import pathlib
+
+    import uas_codesign_mdao
+
+    root = pathlib.Path(uas_codesign_mdao.__file__).parent
+    modules = {}
+    for path in root.rglob("*.py"):
+        parts = list(path.relative_to(root.parent).with_suffix("").parts)
+        is_package = parts[-1] == "__init__"
+        modules[".".join(parts[:-1] if is_package else parts)] = (path, is_package)
+    assert "uas_codesign_mdao.flight.strategy" in modules and len(modules) > 30
+    graph = {}
+    for name, (path, is_package) in modules.items():
+        ancestors = {".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 1)}
+        graph[name] = {m for m in _imports(path, name, is_package)
+                       if m in modules and m != name and m not in ancestors}
+    cycles = []
+
+    def walk(node, stack, done):
+        if node in stack:
+            cycles.append(stack[stack.index(node):] + [node])
+            return
+        if node in done:
+            return
+        for nxt in sorted(graph[node]):
+            walk(nxt, stack + [node], done)
+        done.add(node)
+
+    done = set()
+    for name in sorted(graph):
+        walk(name, [], done)
+    assert not cycles, "import cycles: " + "; ".join(" -> ".join(c) for c in cycles[:5])

@@ -13,14 +13,16 @@ Which exceptions are a failed design is the caller's ``failures`` (a tuple of
 classes): those are recorded as failed cases; any other exception is recorded as a
 failed case too (with its traceback) and then raised, so that the run stops.
 
-One behaviour of OpenMDAO is changed, on its error path only:
-:func:`restore_after_failed_steps` makes a finite-difference or complex step that
+One behaviour of OpenMDAO is changed on request (never at import), on its error path
+only: :func:`restoring_failed_steps` (a block) or :func:`restore_after_failed_steps`
+(the rest of the process) makes a finite-difference or complex step that
 raises put the stepped system's vectors back before the exception leaves OpenMDAO
 (OpenMDAO 3.45 leaves the stepped value in the model, so every later run would start
 from it), and a ``check_totals`` that raises put the model's own derivative settings
 back (3.45 leaves the model approximating its totals with the check's step).
 """
 
+import contextlib
 import functools
 import pickle
 import traceback
@@ -266,18 +268,62 @@ def _restoring_check(check_totals):
     return wrapper
 
 
-def restore_after_failed_steps():
-    """Make OpenMDAO's finite-difference and complex-step schemes undo a failed step.
+#: the methods :func:`restore_after_failed_steps` wraps, and how
+_WRAPPED = ((FiniteDifference, "compute_approx_col_iter", _restoring),
+            (ComplexStep, "compute_approx_col_iter", _restoring),
+            (Problem, "check_totals", _restoring_check))
+#: how many :func:`restoring_failed_steps` blocks are open, and whether
+#: :func:`restore_after_failed_steps` installed the wrappers for good
+_STATE = {"open": 0, "permanent": False}
 
-    A step that raises (a design past its bound, a solver that did not converge) leaves
-    the stepped value in OpenMDAO 3.45's vectors: the next ``run_model`` starts from
-    it. Wrapped here, the scheme restores the system's inputs, outputs and residuals
-    before the exception propagates, and ``Problem.check_totals`` restores the model's
-    derivative settings; nothing changes when they succeed. Idempotent.
-    """
-    for owner, name, wrap in ((FiniteDifference, "compute_approx_col_iter", _restoring),
-                              (ComplexStep, "compute_approx_col_iter", _restoring),
-                              (Problem, "check_totals", _restoring_check)):
+
+def _install():
+    for owner, name, wrap in _WRAPPED:
         method = getattr(owner, name)
         if not getattr(method, "restores_after_failure", False):
             setattr(owner, name, wrap(method))
+
+
+def _uninstall():
+    for owner, name, _ in _WRAPPED:
+        method = getattr(owner, name)
+        if getattr(method, "restores_after_failure", False):
+            setattr(owner, name, method.__wrapped__)
+
+
+def restore_after_failed_steps():
+    """Make OpenMDAO's finite-difference and complex-step schemes undo a failed step.
+
+    For the rest of the process (opt-in: importing this package changes nothing in
+    OpenMDAO; :func:`restoring_failed_steps` does the same for one block). A step that
+    raises (a design past its bound, a solver that did not converge) leaves the stepped
+    value in OpenMDAO 3.45's vectors: the next ``run_model`` starts from it. Wrapped
+    here, the scheme restores the system's inputs, outputs and residuals before the
+    exception propagates, and ``Problem.check_totals`` restores the model's derivative
+    settings; nothing changes when they succeed. Idempotent.
+    """
+    _STATE["permanent"] = True
+    _install()
+
+
+def restoring():
+    """True while failed steps are undone (a block open, or installed for good)."""
+    return _STATE["permanent"] or _STATE["open"] > 0
+
+
+@contextlib.contextmanager
+def restoring_failed_steps():
+    """Undo failed finite-difference and complex steps within the block.
+
+    A failed step leaves the model as it was (:func:`restore_after_failed_steps`);
+    OpenMDAO's own methods are back after the block. Blocks nest; the co-design's own
+    gradient-based run (the sequential baseline) uses one.
+    """
+    _STATE["open"] += 1
+    _install()
+    try:
+        yield
+    finally:
+        _STATE["open"] -= 1
+        if not restoring():
+            _uninstall()

@@ -1,5 +1,6 @@
 """Public API, used as ``import uas_codesign_mdao.api as uas``."""
 
+from ._om_compat import restore_after_failed_steps, restoring_failed_steps
 from .aero import (
     DESIGN_BOUNDS,
     NAMED_DESIGNS,
@@ -49,4 +50,5 @@ __all__ = [
     "BSplineBasis", "Mission", "MissionError", "TrajectoryOptimizer", "TrajectoryResult",
     "Vehicle", "load_mission", "simulate", "solve_trajectory",
     "MultiObjectiveBayesianDriver",
+    "restore_after_failed_steps", "restoring_failed_steps",
 ]

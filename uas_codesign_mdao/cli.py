@@ -554,12 +554,14 @@ def cmd_sequential(args):
     to stability (SLSQP), then that design's two trajectory optimizations: the same
     aircraft model (drag, zero-lift angle, coefficients) in both steps.
     """
+    from ._om_compat import restoring_failed_steps
     from .codesign import build_sequential_problem, design_of, evaluate_design
 
     _check_model_args(args)
     settings = _model_settings(args)
     prob = build_sequential_problem(mission=args.mission, **settings)
-    ok = prob.run_driver().success
+    with restoring_failed_steps():  # a failed step of SLSQP's derivatives leaves no trace
+        ok = prob.run_driver().success
     design = design_of(prob)
     print(f"step 1 (airframe, max L/D at 22 m/s): {'converged' if ok else 'NOT converged'}; "
           f"flat-model L/D {prob.get_val('LD_cruise')[0]:.3f} at alpha "

@@ -136,7 +136,7 @@ def test_a_warm_start_that_fails_falls_back_to_the_cold_start(objective, monkeyp
         return result
 
     monkeypatch.setattr(opt, "solve", failing)
-    opt._cold_cache = None  # a real cold solve behind it
+    opt.forget_solve()  # a real cold solve behind it
     prob.run_model()
     result = prob.model.traj.last_result
     assert result.success
@@ -150,7 +150,7 @@ def test_a_warm_start_that_fails_falls_back_to_the_cold_start(objective, monkeyp
     for bad in (dict(optimum, x=np.full_like(optimum["x"], np.nan)),
                 dict(optimum, num_basis=25), dict(optimum, x=optimum["x"][:-1]), "junk"):
         prob.set_val("traj.initial_guess", bad)
-        opt._cold_cache = None
+        opt.forget_solve()
         prob.run_model()
         assert prob.model.traj.last_result.guess_source.startswith(cold_source)
         assert prob.get_val("traj.J_energy")[0] == pytest.approx(cold[0], rel=1e-9)

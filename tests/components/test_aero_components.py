@@ -20,6 +20,7 @@ from uas_codesign_mdao.aero import (
 )
 from uas_codesign_mdao.aero.coefficients import COEFFICIENT_NAMES, PAPER_REFERENCE_COEFFICIENTS
 from uas_codesign_mdao.aero.drag import profile_drag
+from uas_codesign_mdao.api import restoring_failed_steps
 from uas_codesign_mdao.codesign import DESIGN_UNITS, set_design
 
 COARSE = dict(num_chordwise=4, num_spanwise=12)
@@ -446,7 +447,8 @@ def test_a_finite_difference_step_past_the_tolerance_says_so_and_restores(level)
     before = {name: prob.get_val(name).copy() for name in ("taper", "kD", "Cm_alpha")}
     message = (r"taper must lie in \[0\.05, 1\.0\]; got 1\.01 "
                r"\(a finite-difference step past the bound")
-    with pytest.raises(ValueError, match=message):
+    message += r".*the model keeps the design it had before the step"
+    with restoring_failed_steps(), pytest.raises(ValueError, match=message):
         if level == "totals":
             prob.check_totals(of=["kD"], wrt=["taper"], method="fd", step=1e-2,
                               out_stream=None)
@@ -469,3 +471,12 @@ def test_a_finite_difference_step_past_the_tolerance_says_so_and_restores(level)
                              step=1e-2, out_stream=None)
     assert data["kD", "taper"]["J_fd"][0, 0] == pytest.approx(
         fresh["kD", "taper"][0, 0], rel=0.05)
+
+
+def test_without_the_restore_the_step_error_says_how_to_keep_the_design():
+    prob = _bound_problem(ON_BOUNDS[0])
+    with pytest.raises(ValueError, match=r"OpenMDAO leaves the stepped value in the model: "
+                                         r"run inside uas_codesign_mdao\.api\."
+                                         r"restoring_failed_steps\(\)"):
+        prob.check_partials(includes=["*geometry*"], method="fd", step=1e-2,
+                            out_stream=None)

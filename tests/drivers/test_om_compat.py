@@ -142,10 +142,8 @@ def _picky_problem(approx):
 def test_a_failed_total_step_leaves_the_model_as_it_was(method, dz_dx):
     """OpenMDAO 3.45 leaves the stepped value in the model; restored, the next run and
     the next (valid) derivative start from the design that was set."""
-    import uas_codesign_mdao.components  # noqa: F401 - installs the restore
-
     prob = _picky_problem(dict(method=method, step=0.1))
-    with pytest.raises(om.AnalysisError, match="past 1"):
+    with compat.restoring_failed_steps(), pytest.raises(om.AnalysisError, match="past 1"):
         prob.compute_totals()
     assert prob.get_val("x")[0] == 1.0
     assert prob.get_val("y")[0] == 1.0 and prob.get_val("z")[0] == 2.0
@@ -158,22 +156,59 @@ def test_a_failed_total_step_leaves_the_model_as_it_was(method, dz_dx):
 
 
 def test_a_failed_partial_step_leaves_the_component_as_it_was():
-    import uas_codesign_mdao.components  # noqa: F401 - installs the restore
-
     prob = _picky_problem(None)
-    with pytest.raises(om.AnalysisError, match="past 1"):
+    with compat.restoring_failed_steps(), pytest.raises(om.AnalysisError, match="past 1"):
         prob.check_partials(method="fd", step=0.1, out_stream=None)
     comp = prob.model._get_subsystem("c")
     assert comp._inputs["x"][0] == 1.0 and comp._outputs["y"][0] == 1.0
 
 
-def test_restoring_is_installed_once_and_changes_nothing_on_success():
+def test_restoring_is_opt_in_installed_once_and_changes_nothing_on_success():
+    import subprocess
+    import sys
+
     from openmdao.approximation_schemes.finite_difference import FiniteDifference
 
-    compat.restore_after_failed_steps()
-    method = FiniteDifference.compute_approx_col_iter
-    compat.restore_after_failed_steps()
-    assert FiniteDifference.compute_approx_col_iter is method
-    assert method.restores_after_failure
-    prob = _picky_problem(dict(method="fd", step=-1e-3))
-    assert prob.compute_totals()["z", "x"][0, 0] == pytest.approx(2 * (2 - 1e-3), rel=1e-9)
+    # importing the package (its components, the co-design, the driver) changes nothing
+    # in OpenMDAO
+    code = ("import uas_codesign_mdao.api, uas_codesign_mdao.codesign, uas_codesign_mdao.cli\n"
+            "from openmdao.approximation_schemes.finite_difference import FiniteDifference\n"
+            "from openmdao.approximation_schemes.complex_step import ComplexStep\n"
+            "from openmdao.core.problem import Problem\n"
+            "print(any(hasattr(m, 'restores_after_failure') for m in (\n"
+            "    FiniteDifference.compute_approx_col_iter,\n"
+            "    ComplexStep.compute_approx_col_iter, Problem.check_totals)))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
+    # without it OpenMDAO 3.45 leaves the stepped value in the model (the reproducer
+    # of docs/openmdao_behaviours.md)
+    original = FiniteDifference.compute_approx_col_iter
+    assert not compat.restoring()
+    prob = _picky_problem(dict(method="fd", step=0.1))
+    with pytest.raises(om.AnalysisError, match="past 1"):
+        prob.compute_totals()
+    assert prob.get_val("x")[0] == pytest.approx(1.1)
+    # a block installs it and takes it out again; blocks nest
+    with compat.restoring_failed_steps():
+        with compat.restoring_failed_steps():
+            assert FiniteDifference.compute_approx_col_iter.restores_after_failure
+        assert compat.restoring()
+        prob = _picky_problem(dict(method="fd", step=-1e-3))
+        assert prob.compute_totals()["z", "x"][0, 0] == pytest.approx(2 * (2 - 1e-3),
+                                                                       rel=1e-9)
+    assert FiniteDifference.compute_approx_col_iter is original and not compat.restoring()
+    # for good: idempotent, and a block does not take it out
+    try:
+        compat.restore_after_failed_steps()
+        method = FiniteDifference.compute_approx_col_iter
+        compat.restore_after_failed_steps()
+        assert FiniteDifference.compute_approx_col_iter is method
+        assert method.restores_after_failure
+        with compat.restoring_failed_steps():
+            pass
+        assert FiniteDifference.compute_approx_col_iter is method
+    finally:
+        compat._STATE["permanent"] = False
+        compat._uninstall()
+    assert FiniteDifference.compute_approx_col_iter is original

@@ -338,10 +338,17 @@ def _named_coefficients(design):
     return dict(k, alpha_0=math.radians(craft["alpha_0"][0]))
 
 
+#: the suite's hard findings, each on a pair that does fail (benchmarks/bench_missions.py,
+#: benchmarks/results/missions_new.json): design 3's sustained turn is the widest (22.2 m),
+#: so the gentle zigzag's 31-34 m legs make it circle; both its solves fail there
+EXPECTED_FINDINGS = {("zigzag_gentle", "design3"): [("loop", "mission")]}
+
+
 @pytest.mark.parametrize("design", sorted(NAMED_DESIGNS))
 def test_no_false_alarms_on_the_suite(design):
     k = _named_coefficients(NAMED_DESIGNS[design])
     env = steady_envelope(k)
     assert 19.0 < env.r_bank < 22.5 and 19.0 < env.r_sustained < 22.5   # mission headers
     for name, path in suite_missions().items():
-        assert precheck(path, k, hard=True) == [], name
+        found = [(f.kind, f.where) for f in precheck(path, k, hard=True)]
+        assert found == EXPECTED_FINDINGS.get((name, design), []), name

@@ -19,11 +19,12 @@ def budget(opt, seconds):
     """The cached optimizer with another time budget (read at each call), restored after;
     a new optimizer would cost an NLP build."""
     saved, opt.time_budget = opt.time_budget, seconds
-    cache, opt._cold_cache = getattr(opt, "_cold_cache", None), None
+    opt.forget_solve()
     try:
         yield opt
     finally:
-        opt.time_budget, opt._cold_cache = saved, cache
+        opt.time_budget = saved
+        opt.forget_solve()  # a solve under this budget is no answer for later calls
 
 
 def test_the_time_budget_stops_ipopt_and_every_fallback():
@@ -34,6 +35,8 @@ def test_the_time_budget_stops_ipopt_and_every_fallback():
     assert full.success and full.iterations > 15 and opt.fallback
     with budget(opt, 1e-3):
         res = opt.solve(AERO)
+        # a solve the budget cut short is not cached: the next call solves again
+        assert opt.cached_cold_solve(AERO) is None
     assert not res.success and res.budget_exhausted
     assert "time budget of 0.001 s used up (time_budget" in res.message
     # stopped in the first iterations (the callback runs once per iteration) and the
@@ -58,6 +61,8 @@ def test_the_budget_covers_the_efficiency_warm_up():
             opt.warmup = saved
     assert not res.success and res.budget_exhausted
     assert res.iterations < 10
+    # neither the warm-up's cut-short solve nor this one is kept as a cold solve
+    assert get_optimizer(objective="effectiveness").cached_cold_solve(AERO) is None
 
 
 def _guess_result(opt):
@@ -125,7 +130,7 @@ def test_an_impossible_mission_is_refused_before_any_solve():
     opt = get_optimizer(mission, "effectiveness", fallback=False)
     with pytest.raises(InfeasibleMissionError, match=r"inlet .*1\.2 m.*margin"):
         opt.solve(AERO)
-    assert not hasattr(opt, "_cold_cache") or opt._cold_cache is None
+    assert opt.cached_cold_solve(KV) is None
     prob = om.Problem(reports=False)
     prob.model.add_subsystem("t", TrajectoryComp(objective="effectiveness", mission=mission,
                                                  trajectory_options=dict(fallback=False)),
@@ -208,10 +213,10 @@ def test_a_failed_efficiency_warm_up_restarts_from_the_optimum_with_its_multipli
     finds the warm-up's own optimum."""
     k = dict(AERO, kL=1.02 * AERO["kL"])  # not a cached cold solve
     opt = get_optimizer(objective="efficiency", warmup="effectiveness")
-    opt._cold_cache = None
+    opt.forget_solve()
     honest = opt.solve(k)
     assert honest.success and honest.guess_source == "effectiveness optimum"
-    opt._cold_cache = None
+    opt.forget_solve()
     real = opt._warmed_up
 
     def sabotaged(k_, elapsed, iterations, source):

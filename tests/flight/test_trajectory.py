@@ -315,7 +315,8 @@ def test_efficiency_warm_up_poses_the_same_problem():
                     solver_options={"ipopt.tol": 1e-7})
     opt = TrajectoryOptimizer(objective="efficiency", warmup="effectiveness", **settings)
     every = set(inspect.signature(TrajectoryOptimizer.__init__).parameters)
-    assert set(opt._shared_options) == every - {"self", "mission", "objective", "warmup"}
+    assert set(opt._shared_options) == every - {"self", "mission", "objective", "warmup",
+                                                "cache"}
     res = opt.solve(AERO)
     assert res.success, res.message
     twin = get_optimizer(opt.mission, "effectiveness", **opt._shared_options)

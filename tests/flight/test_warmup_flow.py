@@ -9,7 +9,13 @@ import pytest
 
 from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import build_codesign_problem, set_design
-from uas_codesign_mdao.flight import OptimumState, TrajectoryOptimizer, get_optimizer, load_mission
+from uas_codesign_mdao.flight import (
+    OPTIMIZERS,
+    OptimumState,
+    TrajectoryOptimizer,
+    get_optimizer,
+    load_mission,
+)
 
 #: the co-design's default-design coefficients (profile drag, lattice zero-lift angle,
 #: polar): kL, kD, k_l, k_m, k_n, alpha_0 [rad], kDi, suction
@@ -32,8 +38,10 @@ def test_a_given_warmup_is_used_and_the_twin_never_solves(effectiveness):
     eff = TrajectoryOptimizer(mission, "efficiency", warmup="effectiveness")
     given = eff.solve(K, warmup=effectiveness.state())
     assert given.success and given.guess_source.startswith("effectiveness optimum")
-    # the twin of this mission (every other setting the same) was never asked to solve
-    twin = get_optimizer(mission, "effectiveness", **eff._shared_options)
+    # the twin of this mission (every other setting the same: the defaults) was never
+    # asked to solve
+    assert eff.cache is OPTIMIZERS
+    twin = get_optimizer(mission, "effectiveness")
     assert twin.cached_cold_solve(K) is None
     # the same optimum as the warm-up solved here: the given optimum is the twin's
     alone = TrajectoryOptimizer(mission, "efficiency", warmup="effectiveness").solve(K)
@@ -79,3 +87,29 @@ def test_the_codesign_connects_the_effectiveness_optimum_into_the_efficiency_war
     # without the warm-up they are independent: a ParallelGroup
     independent = build_codesign_problem(trajectory_options=dict(warmup=None))
     assert isinstance(independent.model.trajectories, om.ParallelGroup)
+
+
+def test_an_optimizer_cache_of_ones_own():
+    """Optimizers of a cache of one's own find their related problems there."""
+    from uas_codesign_mdao.flight import OptimizerCache
+
+    mine = OptimizerCache()
+    mission = _mission("warmup_flow_own_cache")
+    eff = mine.get(mission, "efficiency", warmup="effectiveness")
+    assert eff.cache is mine and mine.get(mission, "efficiency", warmup="effectiveness") is eff
+    assert len(mine) == 1
+    result = eff.solve(K)
+    assert result.success and result.guess_source == "effectiveness optimum"
+    # the warm-up's twin was built and solved in this cache, not in the process's
+    assert len(mine) == 2 and all(opt.cache is mine for opt in mine)
+    twin = mine.get(mission, "effectiveness")
+    assert twin.cached_cold_solve(K) is not None
+    assert eff.cached_cold_solve(K) is result
+    mine.forget_solves()
+    assert twin.cached_cold_solve(K) is None and eff.cached_cold_solve(K) is None
+    mine.clear()
+    assert len(mine) == 0
+    with pytest.raises(TypeError, match=r"unknown TrajectoryOptimizer options \['num_point'\]"):
+        mine.get(mission, "efficiency", num_point=11)
+    with pytest.raises(ValueError, match="cache must be an OptimizerCache"):
+        TrajectoryOptimizer(mission, "efficiency", cache={})

@@ -9,6 +9,7 @@ import dataclasses
 
 import numpy as np
 
+from .. import _om_compat as compat
 from ..aero.designs import DEFAULT_X_CG
 from ..aero.geometry import BOUND_TOLERANCE, TWIST_LAWS, PlanformOptions, check_design
 
@@ -100,9 +101,12 @@ def design_values(comp, inputs):
     except ValueError as exc:
         if not comp.under_finite_difference:
             raise
-        # the model is put back by _om_compat.restore_after_failed_steps
+        # the model is put back only where _om_compat's restore is on (opt-in)
+        after = ("the model keeps the design it had before the step" if compat.restoring()
+                 else "OpenMDAO leaves the stepped value in the model: run inside "
+                      "uas_codesign_mdao.api.restoring_failed_steps() to keep the design")
         raise ValueError(
             f"{exc} (a finite-difference step past the bound by more than {BOUND_TOLERANCE:g} "
-            "of the range: use a smaller step, or form='backward' at an upper bound; the "
-            "model keeps the design it had before the step)") from None
+            f"of the range: use a smaller step, or form='backward' at an upper bound; "
+            f"{after})") from None
     return values

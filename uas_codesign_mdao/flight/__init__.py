@@ -27,8 +27,10 @@ from .precheck import (
 from .result import OptimumState
 from .trajectory import (
     OBJECTIVES,
+    OPTIMIZERS,
     PAPER_WEIGHTS,
     Guess,
+    OptimizerCache,
     TrajectoryOptimizer,
     TrajectoryResult,
     get_optimizer,
@@ -39,7 +41,8 @@ __all__ = [
     "Envelope", "Finding", "InfeasibleMissionError", "precheck", "raise_if_infeasible",
     "steady_envelope", "suite_missions",
     "BSplineBasis", "COEFFICIENT_NAMES", "FLAT_OUTPUTS", "Guess", "Limits", "Mission",
-    "MissionError", "OBJECTIVES", "OptimumState", "PAPER_WEIGHTS", "Ridge", "Target",
+    "MissionError", "OBJECTIVES", "OPTIMIZERS", "OptimizerCache", "OptimumState",
+    "PAPER_WEIGHTS", "Ridge", "Target",
     "TrajectoryOptimizer", "TrajectoryResult", "Vehicle", "YAW_MODELS", "casadi_dynamics",
     "coefficient_vector", "flat_map", "get_optimizer", "load_mission", "simulate",
     "solve_trajectory", "state_derivative", "FlatPerformance", "flat_performance",

@@ -157,7 +157,7 @@ class _SolveStrategy:
             result.guess_source += (f", on {grown.basis.num_basis} basis functions (the "
                                     f"{self.basis.num_basis}-function basis misses the "
                                     f"targets by {self.guess_target_miss(k):.2g} m)")
-            self._cold_cache = (self._cache_key(k), result)
+            self._remember(k, result)
             return result
         if self.warmup:
             result = self._warmed_up(k, 0.0, 0, "effectiveness optimum")
@@ -169,8 +169,16 @@ class _SolveStrategy:
             result = self._grow_basis(k, result)
         if result.success and self.warmup and self.fallback:
             result = self._no_worse_than_twin(k, result)
-        self._cold_cache = (self._cache_key(k), result)
+        self._remember(k, result)
         return result
+
+    def _remember(self, k, result):
+        """Cache a cold solve, unless the time budget cut it short.
+
+        A later call, with a budget of its own, must solve again rather than return it.
+        """
+        if not result.budget_exhausted:
+            self._cold_cache = (self._cache_key(k), result)
 
     def _no_worse_than_twin(self, k, result):
         """The efficiency optimum, no worse on its own objective than the effectiveness one.
@@ -225,17 +233,13 @@ class _SolveStrategy:
 
     def _twin(self):
         """The effectiveness problem with every other setting of this one (warm-up)."""
-        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
-
-        return get_optimizer(self.mission, "effectiveness", **self._shared_options)
+        return self.cache.get(self.mission, "effectiveness", **self._shared_options)
 
     def _on_basis(self, num_breakpoints):
         """The same problem on another number of breakpoints (cached optimizer)."""
-        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
-
         if num_breakpoints == len(self.basis.breakpoints):
             return self
-        return get_optimizer(self.mission, self.objective,
+        return self.cache.get(self.mission, self.objective,
                              **dict(self._grown_options, num_breakpoints=num_breakpoints))
 
     def _grow_basis(self, k, failed):
@@ -339,6 +343,10 @@ class _SolveStrategy:
         best.solve_time, best.iterations = elapsed, iterations
         best.message = f"{best.message} (and from every fallback start)"
         return best
+
+    def forget_solve(self):
+        """Forget the last cold solve: the next cold solve is a real one (benchmarks)."""
+        self._cold_cache = None
 
     def cached_cold_solve(self, k):
         """The last cold solve's result if it was for exactly these coefficients.
@@ -449,11 +457,9 @@ class _SolveStrategy:
 
     def _on_grid(self, num_points):
         """The same problem on another grid size (cached optimizer, no further fallback)."""
-        from .trajectory import get_optimizer  # the optimizers' cache (circular import)
-
         if num_points == self.num_points:
             return self
-        return get_optimizer(self.mission, self.objective, **dict(
+        return self.cache.get(self.mission, self.objective, **dict(
             self._grown_options, num_breakpoints=len(self.basis.breakpoints),
             num_points=num_points, grid_fallback=()))
 

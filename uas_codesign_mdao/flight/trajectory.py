@@ -49,7 +49,8 @@ from .result import TrajectoryError, TrajectoryResult, _Results
 from .strategy import _SolveStrategy
 
 __all__ = ["DERIVATIVES", "OBJECTIVES", "PAPER_WEIGHTS", "Guess", "TrajectoryError",
-           "TrajectoryOptimizer", "TrajectoryResult", "get_optimizer", "solve_trajectory"]
+           "TrajectoryOptimizer", "TrajectoryResult", "OptimizerCache", "OPTIMIZERS",
+           "get_optimizer", "solve_trajectory"]
 
 
 class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveStrategy,
@@ -138,6 +139,10 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         NLP, interpreted. The same numbers; 'structured' is several times faster.
     solver_options : dict, optional
         Extra IPOPT options (``print_level``, ``tol``, ...) or CasADi nlpsol options.
+    cache : OptimizerCache, optional
+        Where this optimizer finds the related problems it solves (the warm-up's
+        effectiveness twin, the larger bases, the finer grids): default the process's
+        :data:`OPTIMIZERS`; :meth:`OptimizerCache.get` passes itself.
     """
 
     def __init__(self, mission=None, objective="efficiency", num_points=101, degree=6,
@@ -147,7 +152,7 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
                  limit_tolerance=1e-3, max_refinements=3,
                  check_points=1001, level_ends=True, warmup=None, derivatives="structured",
                  fallback=True, basis_fallback=(20,), grid_fallback=(201,), end_points=0,
-                 solver_options=None):
+                 solver_options=None, cache=None):
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}; got {objective!r}")
         if yaw_model not in YAW_MODELS:
@@ -216,6 +221,12 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         self._grown_options = dict(self._shared_options, warmup=warmup, basis_fallback=())
         self.solver_options = dict(solver_options or {})
         self._warmup_optimum = None  # the effectiveness optimum given to solve()
+        self._cold_cache = None
+        # where the warm-up's effectiveness twin and the grown-basis and finer-grid
+        # problems are found (built once per settings there)
+        self.cache = OPTIMIZERS if cache is None else cache
+        if not isinstance(self.cache, OptimizerCache):
+            raise ValueError(f"cache must be an OptimizerCache; got {type(cache).__name__}")
         self._build()
 
 def _larger(name, sizes, what, low, current):
@@ -228,27 +239,72 @@ def _larger(name, sizes, what, low, current):
     return tuple(n for n in sizes if n > current)
 
 
-_OPTIMIZERS = {}
+class OptimizerCache:
+    """TrajectoryOptimizers by their settings: each NLP is built once.
+
+    An optimizer finds its warm-up's effectiveness twin and its grown-basis and
+    finer-grid problems in the cache it belongs to (:attr:`TrajectoryOptimizer.cache`).
+    :data:`OPTIMIZERS` is the process's default (what :func:`get_optimizer` and the
+    OpenMDAO components use); a cache of one's own keeps optimizers and their cached
+    cold solves apart.
+    """
+
+    def __init__(self):
+        self._optimizers = {}
+
+    def get(self, mission=None, objective="efficiency", **options):
+        """The optimizer of these settings, built on first use.
+
+        Options equal to their defaults are the same settings (one optimizer), and so
+        are ``solver_options`` None and ``{}``.
+
+        Raises
+        ------
+        TypeError
+            For an option TrajectoryOptimizer does not have (named).
+        """
+        m = load_mission(mission)
+        unknown = set(options) - set(_OPTION_DEFAULTS) - {"cache"}
+        if unknown:
+            raise TypeError(f"unknown TrajectoryOptimizer options {sorted(unknown)}")
+        options.pop("cache", None)  # this cache is the optimizer's
+        full = {name: options.get(name, default) for name, default in _OPTION_DEFAULTS.items()}
+        # None and {} are the same solver options (an effectiveness twin passes {}): one
+        # optimizer, so that the twin finds the component's cached solve
+        full["solver_options"] = dict(full["solver_options"] or {})
+        key = (m, objective, tuple(sorted((k, repr(v)) for k, v in full.items())))
+        if key not in self._optimizers:
+            self._optimizers[key] = TrajectoryOptimizer(m, objective, cache=self, **options)
+        return self._optimizers[key]
+
+    def forget_solves(self):
+        """Forget every optimizer's last cold solve: the next ones are real solves."""
+        for optimizer in self._optimizers.values():
+            optimizer.forget_solve()
+
+    def clear(self):
+        """Drop every optimizer (their NLPs are built again when asked for)."""
+        self._optimizers.clear()
+
+    def __len__(self):
+        return len(self._optimizers)
+
+    def __iter__(self):
+        return iter(list(self._optimizers.values()))
+
+
+#: TrajectoryOptimizer's options and their defaults (what makes two optimizers the same)
+_OPTION_DEFAULTS = {name: p.default for name, p in
+                    inspect.signature(TrajectoryOptimizer.__init__).parameters.items()
+                    if name not in ("self", "mission", "objective", "cache")}
+
+#: the process's default cache of optimizers
+OPTIMIZERS = OptimizerCache()
 
 
 def get_optimizer(mission=None, objective="efficiency", **options):
-    """A cached TrajectoryOptimizer (the NLP is built once per settings per process)."""
-    m = load_mission(mission)
-    # options equal to their defaults do not make another optimizer
-    defaults = {name: p.default for name, p in
-                inspect.signature(TrajectoryOptimizer.__init__).parameters.items()}
-    unknown = set(options) - set(defaults)
-    if unknown:
-        raise TypeError(f"unknown TrajectoryOptimizer options {sorted(unknown)}")
-    full = {name: options.get(name, default) for name, default in defaults.items()
-            if name not in ("self", "mission", "objective")}
-    # None and {} are the same solver options (an effectiveness twin passes {}): one
-    # optimizer, so that the twin finds the component's cached solve
-    full["solver_options"] = dict(full["solver_options"] or {})
-    key = (m, objective, tuple(sorted((k, repr(v)) for k, v in full.items())))
-    if key not in _OPTIMIZERS:
-        _OPTIMIZERS[key] = TrajectoryOptimizer(m, objective, **options)
-    return _OPTIMIZERS[key]
+    """A TrajectoryOptimizer of :data:`OPTIMIZERS` (its NLP built once per settings)."""
+    return OPTIMIZERS.get(mission, objective, **options)
 
 
 def solve_trajectory(coefficients, mission=None, objective="efficiency", initial_guess=None,
