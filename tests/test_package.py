@@ -127,3 +127,22 @@ def test_the_package_has_no_import_cycles():
     for name in sorted(graph):
         walk(name, [], done)
     assert not cycles, "import cycles: " + "; ".join(" -> ".join(c) for c in cycles[:5])
+
+
+def test_importing_the_package_chooses_no_matplotlib_backend(tmp_path):
+    """The plots draw without pyplot: a user's backend stays theirs, and they write PNGs."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import matplotlib\n"
+            "import uas_codesign_mdao.api, uas_codesign_mdao.cli, uas_codesign_mdao.plots as p\n"
+            "import uas_codesign_mdao.study\n"
+            "assert matplotlib.rcParams['backend'] == 'svg', matplotlib.rcParams['backend']\n"
+            "import sys; assert 'matplotlib.pyplot' not in sys.modules\n"
+            f"p.hypervolume_plot({str(tmp_path / 'hv.png')!r}, [0.1, 0.2, 0.25])\n")
+    env = dict(os.environ, MPLBACKEND="svg")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert (tmp_path / "hv.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

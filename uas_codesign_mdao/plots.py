@@ -11,14 +11,21 @@
 * :func:`hypervolume_plot`: hypervolume per iteration.
 """
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+from matplotlib.ticker import MaxNLocator
 
-matplotlib.use("Agg")  # files only; never a window
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from .aero.geometry import planform_outline
 
-from .aero.geometry import planform_outline  # noqa: E402
+
+def _figure(figsize, *grid, **kwargs):
+    """A figure and its axes, without pyplot: no backend chosen, no window opened.
+
+    ``savefig`` draws it with the file writer of the file's format.
+    """
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*grid, **kwargs)
 
 _PHASE_STYLE = {"doe": dict(marker="o", color="0.6", label="DoE"),
                 "infill": dict(marker=".", color="tab:blue", label="infill"),
@@ -42,7 +49,7 @@ def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=N
     chosen : dict of name -> (float, float), optional
         Designs to label (extremes, knee).
     """
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = _figure((7, 5))
     for phase, style in _PHASE_STYLE.items():
         F = np.array([e["F"] for e in evaluations if e["phase"] == phase and e["success"]
                       and e["feasible"]]).reshape(-1, 2)
@@ -72,7 +79,6 @@ def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=N
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def _terrain_extent(points, pad=0.15):
@@ -106,7 +112,7 @@ def trajectory_plot(path, trajectories, targets, inlet, outlet, title="trajector
         ``'altitude_max'``, ``'terrain_floor'``, ``'path'``; target circles
         ``'target_radius'``.
     """
-    fig, (top, side) = plt.subplots(1, 2, figsize=(13, 5.2))
+    fig, (top, side) = _figure((13, 5.2), 1, 2)
     if mission is not None:
         radii = [t.radius for t in mission.targets]
         targets = [t.position for t in mission.targets]
@@ -151,7 +157,7 @@ def trajectory_plot(path, trajectories, targets, inlet, outlet, title="trajector
                 label="targets")
     for i, (tgt, r) in enumerate(zip(targets, radii)):
         if r > 0:
-            top.add_patch(plt.Circle(tgt[:2], r, fill=False, ls="--", color="k", lw=0.9,
+            top.add_patch(Circle(tgt[:2], r, fill=False, ls="--", color="k", lw=0.9,
                                      gid="target_radius"))
         text = f"{i + 1}: z {tgt[2]:g} m" + (f", r {r:g} m" if r > 0 else "")
         top.annotate(text, tgt[:2], textcoords="offset points", xytext=(6, 4), fontsize=8)
@@ -188,7 +194,6 @@ def trajectory_plot(path, trajectories, targets, inlet, outlet, title="trajector
     side.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return fig
 
 
@@ -251,7 +256,7 @@ def trajectory_history_plot(path, trajectories, limits, title="time histories",
         thrust, r_z, delta1, delta2; limit lines have ``gid='limit'``, target times
         ``gid='target_time'``.
     """
-    fig, axes = plt.subplots(4, 2, figsize=(12, 10), sharex=True)
+    fig, axes = _figure((12, 10), 4, 2, sharex=True)
     axes = axes.ravel()
     bounds = history_limits(limits)
     peaks = {}
@@ -283,7 +288,6 @@ def trajectory_history_plot(path, trajectories, limits, title="time histories",
     # fixed margins: tight_layout of eight panels costs more than the drawing
     fig.subplots_adjust(left=0.07, right=0.98, bottom=0.06, top=0.93, hspace=0.3, wspace=0.18)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return fig
 
 
@@ -295,7 +299,7 @@ def planform_plot(path, designs):
     designs : dict of label -> dict(taper, sweep_le, control_fraction, ...)
     """
     n = len(designs)
-    fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.4), squeeze=False)
+    fig, axes = _figure((3.2 * n, 3.4), 1, n, squeeze=False)
     for ax, (label, d) in zip(axes[0], designs.items()):
         shapes = planform_outline(d["taper"], d["sweep_le"], d["control_fraction"])
         for sign in (1.0, -1.0):
@@ -309,16 +313,14 @@ def planform_plot(path, designs):
         ax.axis("off")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def hypervolume_plot(path, history):
     """Hypervolume of the evaluated feasible front after the DoE and every iteration."""
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = _figure((6, 4))
     ax.plot(np.arange(len(history)), history, "-o", ms=3)
     ax.set_xlabel("iteration (0: DoE; last: validation)")
     ax.set_ylabel("hypervolume [N s^2]")
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)

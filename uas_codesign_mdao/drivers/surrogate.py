@@ -16,6 +16,8 @@ import warnings
 import numpy as np
 from scipy.linalg import LinAlgError, cholesky, qr, solve_triangular
 
+from .._smt_compat import NoValidStart, krg_class, smt_options, splits_starts
+
 _SQRT3 = np.sqrt(3.0)
 _SQRT5 = np.sqrt(5.0)
 
@@ -159,16 +161,16 @@ class KrigingSurrogate:
             else:
                 options.update(n_start=self.n_start)
             if parts == 1:
-                model = KRG(**_smt_options(KRG, options))
+                model = KRG(**smt_options(KRG, options))
             else:
-                model = _krg_class()(**_smt_options(KRG, options))
+                model = krg_class()(**smt_options(KRG, options))
                 model.starts = (part, parts)
             model.set_training_values(X, ys)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 try:
                     model.train()
-                except _NoValidStart:
+                except NoValidStart:
                     # none of this part's starts gave a finite likelihood: another
                     # part's best is the fit (as the whole multistart skips them)
                     self.rlf, self.first_best = -np.inf, part
@@ -190,7 +192,7 @@ class KrigingSurrogate:
 
         1 if this SMT cannot run a part of them (before 2.15: no ``_create_optimizer``).
         """
-        if not _splits_starts():
+        if not splits_starts():
             return 1
         # SMT starts from theta0 and one random point, plus an LHS of n_start if > 1
         n = 1 if self.theta is not None else self.n_start
@@ -332,14 +334,6 @@ def predict_all(models, X):
     return out
 
 
-def _smt_options(cls, options):
-    # SMT renamed random_state to seed; pass whichever this version declares
-    declared = set(cls().options._dict)
-    if "random_state" not in declared and "seed" in declared:
-        options["seed"] = options.pop("random_state")
-    return {k: v for k, v in options.items() if k in declared}
-
-
 def fitted(model, X, y, full, part=0, parts=1):
     """``model.fit(X, y, full, part, parts)``, returned: a task for an evaluator's map.
 
@@ -361,56 +355,6 @@ def best_fit(parts):
         raise ValueError("Kriging likelihood optimization: no start gave a finite "
                          "likelihood")
     return best
-
-
-class _NoValidStart(Exception):
-    """A part of the likelihood starts found no finite likelihood."""
-
-
-def _splits_starts():
-    from smt.surrogate_models import KRG
-
-    return hasattr(KRG, "_create_optimizer")
-
-
-_KRG = None
-
-
-def _krg_class():
-    """SMT's KRG whose likelihood optimizer can run a part of the starts."""
-    global _KRG
-    if _KRG is not None:
-        return _KRG
-    from smt.surrogate_models import KRG
-
-    class _Part:
-        """Run the starts ``part::parts`` of SMT's optimizer; note the first best."""
-
-        def __init__(self, base, model, part, parts):
-            self.base, self.model, self.part, self.parts = base, model, part, parts
-
-        def optimize(self, objective, theta_starts, *args, **kwargs):
-            mine = np.arange(len(theta_starts))[self.part::self.parts]
-            best, first = {"fun": np.inf}, None
-            for k in mine:  # the base optimizer's multistart, one start at a time
-                result = self.base.optimize(objective, theta_starts[k:k + 1], *args, **kwargs)
-                if result is not None and result.get("fun", np.inf) < best["fun"]:
-                    best, first = result, int(k)
-            if "x" not in best:
-                raise _NoValidStart()
-            self.model.first_best = first
-            return best
-
-    class _Parts(KRG):
-        starts = (0, 1)
-
-        def _create_optimizer(self):
-            base = super()._create_optimizer()
-            part, parts = self.starts
-            return base if parts == 1 else _Part(base, self, part, parts)
-
-    _KRG = _Parts
-    return _KRG
 
 
 def loo_log_density(model, y):
