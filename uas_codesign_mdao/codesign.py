@@ -30,7 +30,7 @@ import warnings
 import numpy as np
 import openmdao.api as om
 
-from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
+from .aero import DESIGN_BOUNDS, DESIGN_UNITS, NAMED_DESIGNS
 from .aero.coefficients import check_model
 from .components import AeroGroup, ProfileDragComp, TrajectoryComp
 from .drivers import MultiObjectiveBayesianDriver
@@ -38,8 +38,6 @@ from .flight.dynamics import COEFFICIENT_NAMES
 from .flight.mission import load_mission
 from .flight.performance import CRUISE_SPEED, FlatPerformance, sanity_findings
 
-#: design variables: name -> units at the interface (paper's bounds in DESIGN_BOUNDS)
-DESIGN_UNITS = {"taper": None, "sweep_le": "deg", "twist_tip": "deg", "control_fraction": None}
 #: stability margins imposed as Cm_alpha <= -margin, Cn_beta >= margin [1/rad]
 STABILITY_MARGIN = 1e-3
 #: outputs recorded with every case (scalars only: the mesh stays out of the database)

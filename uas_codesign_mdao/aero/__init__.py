@@ -14,6 +14,7 @@ from .drag import ProfileDragOptions, profile_drag
 from .geometry import (
     BOUND_TOLERANCE,
     DESIGN_BOUNDS,
+    DESIGN_UNITS,
     DesignOutOfBoundsWarning,
     PlanformOptions,
     build_lattice,
@@ -85,7 +86,7 @@ def analyze_design(taper, sweep_le, twist_tip, control_fraction, num_chordwise=1
 
 __all__ = [
     "BACKENDS", "BOUND_TOLERANCE", "CALIBRATIONS", "COEFFICIENT_MODELS", "DEFAULT_X_CG",
-    "DESIGN_BOUNDS", "NAMED_DESIGNS",
+    "DESIGN_BOUNDS", "DESIGN_UNITS", "NAMED_DESIGNS",
     "PAPER_REFERENCE_COEFFICIENTS", "VLM_OUTPUTS", "DesignOutOfBoundsWarning",
     "PlanformOptions", "analyze_design", "build_lattice", "check_design",
     "flat_model_coefficients", "planform_properties", "solve_vlm", "ProfileDragOptions",
