@@ -58,12 +58,40 @@ def test_geometry_comp_partials_and_values():
     prob.set_val("control_fraction", 0.55)
     check_component_partials(prob)
     assert_near_equal(prob.get_val("S"), 0.06 + 0.12 * 1.47, 1e-14)
+    # the lattice is no output of the geometry (the vortex lattice builds its own)
+    with pytest.raises(KeyError, match="mesh"):
+        prob.get_val("mesh")
+
+
+def test_lattice_mesh_comp_partials_and_values():
+    prob = _problem(uas.LatticeMeshComp(**COARSE))
+    prob.set_val("sweep_le", 30.0, units="deg")
+    prob.set_val("control_fraction", 0.55)
+    check_component_partials(prob)
     assert prob.get_val("mesh").shape == (5, 13, 3)
     assert prob.get_val("elevon_mask").shape == (12, 4)
+    # the lattice the vortex lattice solves
+    lat = uas.build_lattice(0.47, 30.0, -4.5, 0.55, uas.PlanformOptions(**COARSE))
+    np.testing.assert_array_equal(prob.get_val("mesh"), lat.mesh)
     # units are honoured at the interface: sweep in radians gives the same planform
     prob.set_val("sweep_le", np.radians(30.0), units="rad")
     prob.run_model()
     assert_near_equal(prob.get_val("mesh")[0, -1, 0], 0.4 * np.tan(np.radians(30.0)), 1e-12)
+
+
+def test_the_aero_group_outputs_the_lattice_only_when_asked():
+    plain = om.Problem(reports=False)
+    plain.model.add_subsystem("aero", uas.AeroGroup(**COARSE), promotes=["*"])
+    plain.setup()
+    for name in ("mesh", "elevon_mask"):
+        with pytest.raises(KeyError, match=name):
+            plain.get_val(name)
+    asked = om.Problem(reports=False)
+    asked.model.add_subsystem("aero", uas.AeroGroup(**COARSE, lattice_outputs=True),
+                              promotes=["*"])
+    asked.setup()
+    asked.run_model()
+    assert asked.get_val("mesh").shape == (5, 13, 3)
 
 
 def test_vlm_comp_partials_and_values():

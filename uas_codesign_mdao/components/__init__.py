@@ -2,7 +2,7 @@
 
 from .aero_coefficients import AeroCoefficientsComp
 from .aero_group import AeroGroup
-from .geometry import GeometryComp
+from .geometry import GeometryComp, LatticeMeshComp
 from .performance import FlatPerformanceComp
 from .profile_drag import ProfileDragComp
 from .stability import StabilityComp
@@ -10,4 +10,5 @@ from .trajectory import TrajectoryComp
 from .vlm import VortexLatticeComp
 
 __all__ = ["AeroCoefficientsComp", "AeroGroup", "FlatPerformanceComp", "GeometryComp",
-           "ProfileDragComp", "StabilityComp", "TrajectoryComp", "VortexLatticeComp"]
+           "LatticeMeshComp", "ProfileDragComp", "StabilityComp", "TrajectoryComp",
+           "VortexLatticeComp"]

@@ -13,7 +13,7 @@ from ..aero.designs import DEFAULT_X_CG
 from ..flight.dynamics import PAPER_MASS
 from ._options import declare_planform_options, pass_planform_options
 from .aero_coefficients import AeroCoefficientsComp
-from .geometry import GeometryComp
+from .geometry import GeometryComp, LatticeMeshComp
 from .performance import FlatPerformanceComp
 from .profile_drag import DRAG_FIELDS, ProfileDragComp, declare_drag_options, drag_options
 from .vlm import VortexLatticeComp
@@ -26,7 +26,8 @@ class AeroGroup(om.Group):
     ``control_fraction`` and ``x_cg`` [m], the centre of gravity aft of the root
     leading edge (default 0.13, the CG rule; set, connect or optimize it); with
     ``drag_model='profile'`` and a given ``cd0``, also ``CD0`` (set, connect or
-    optimize it). Promoted outputs: the geometry (``S``, ``MAC``, ``mesh``, ...), every
+    optimize it). Promoted outputs: the planform (``S``, ``MAC``, ..., and with
+    ``lattice_outputs=True`` the lattice ``mesh`` and ``elevon_mask``), every
     lattice output of :class:`VortexLatticeComp`, among them the stability constraints
     ``Cm_alpha`` (< 0) and ``Cn_beta`` (> 0), the build-up's ``CD0``, ``S_wet`` and
     ``Re_wing`` (:class:`ProfileDragComp`), the flat-model coefficients ``kL``, ``kD``,
@@ -76,6 +77,9 @@ class AeroGroup(om.Group):
                              desc="vehicle mass of the level-flight trim [kg]")
         self.options.declare("g", default=9.81, types=float, lower=0.0,
                              desc="gravity [m/s**2]")
+        self.options.declare("lattice_outputs", default=False, types=bool,
+                             desc="also output the lattice (mesh, elevon_mask) for "
+                                  "inspection (LatticeMeshComp; nothing consumes it)")
         # the build-up's assumptions; its speed and density are the group's (one cruise
         # point)
         declare_drag_options(self.options, exclude=("velocity", "density"))
@@ -89,6 +93,8 @@ class AeroGroup(om.Group):
         drag.update(velocity=o["velocity"], density=o["density"])
         design = ["taper", "sweep_le", "twist_tip", "control_fraction"]
         self.add_subsystem("geometry", GeometryComp(**planform), promotes=["*"])
+        if o["lattice_outputs"]:
+            self.add_subsystem("lattice_mesh", LatticeMeshComp(**planform), promotes=["*"])
         self.add_subsystem(
             "vlm",
             VortexLatticeComp(alpha=o["alpha"], velocity=o["velocity"], density=o["density"],
