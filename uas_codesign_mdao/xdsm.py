@@ -70,7 +70,10 @@ def model_graph(prob):
             source = "driver"
         elif source not in paths:
             continue
-        edges.setdefault((source, target), set()).add(meta["prom_name"])
+        # an input promoted nowhere is labelled by what arrives: the source's name
+        prom = meta["prom_name"]
+        edges.setdefault((source, target), set()).add(
+            prom if "." not in prom else source_abs.rsplit(".", 1)[1])
     responses = list(model.get_objectives(recurse=True, use_prom_ivc=True).items()) + list(
         model.get_constraints(recurse=True, use_prom_ivc=True).items())
     for name, meta in responses:

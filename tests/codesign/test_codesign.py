@@ -121,6 +121,8 @@ def test_xdsm_shows_every_component_and_connection(tmp_path):
     # the drag build-up feeds kD; the zero-lift angle reaches the trajectories
     assert edges["aero.profile_drag", "aero.coefficients"] == ["CD0"]
     assert "alpha_0" in edges["aero.coefficients", "trajectories.effectiveness"]
+    # the efficiency solve starts from the effectiveness optimum: a connection
+    assert edges["trajectories.effectiveness", "trajectories.efficiency"] == ["optimum"]
     written = write_diagrams(tmp_path / "xdsm", pdf=True)
     assert (tmp_path / "xdsm" / "codesign.tex").exists()
     assert (tmp_path / "xdsm" / "sequential.tex").exists()
