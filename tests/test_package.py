@@ -61,13 +61,15 @@ def test_cores_do_not_import_openmdao():
 
 
 def test_api_reexports_the_cores_and_components():
+    import uas_codesign_mdao._om_compat as compat
     import uas_codesign_mdao.aero as aero
     import uas_codesign_mdao.components as components
     import uas_codesign_mdao.drivers as drivers
     import uas_codesign_mdao.flight as flight
 
     for name in uas.__all__:
-        source = next(m for m in (aero, components, flight, drivers) if hasattr(m, name))
+        source = next(m for m in (aero, components, flight, drivers, compat)
+                      if hasattr(m, name))
         assert getattr(uas, name) is getattr(source, name), name
 
 
