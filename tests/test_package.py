@@ -131,17 +131,24 @@ def test_the_package_has_no_import_cycles():
     assert not cycles, "import cycles: " + "; ".join(" -> ".join(c) for c in cycles[:5])
 
 
-def test_importing_the_package_chooses_no_matplotlib_backend(tmp_path):
-    """The plots draw without pyplot: a user's backend stays theirs, and they write PNGs."""
+def test_importing_the_package_changes_nothing_outside_it(tmp_path):
+    """No OpenMDAO method is wrapped and no matplotlib backend chosen at import; the plots
+    draw without pyplot, so a user's backend stays theirs, and they write PNGs."""
     import os
     import subprocess
     import sys
 
-    code = ("import matplotlib\n"
+    code = ("import sys, matplotlib\n"
             "import uas_codesign_mdao.api, uas_codesign_mdao.cli, uas_codesign_mdao.plots as p\n"
-            "import uas_codesign_mdao.study\n"
+            "import uas_codesign_mdao.study, uas_codesign_mdao.codesign\n"
+            "from openmdao.approximation_schemes.finite_difference import FiniteDifference\n"
+            "from openmdao.approximation_schemes.complex_step import ComplexStep\n"
+            "from openmdao.core.problem import Problem\n"
+            "assert not any(hasattr(m, 'restores_after_failure') for m in (\n"
+            "    FiniteDifference.compute_approx_col_iter,\n"
+            "    ComplexStep.compute_approx_col_iter, Problem.check_totals))\n"
             "assert matplotlib.rcParams['backend'] == 'svg', matplotlib.rcParams['backend']\n"
-            "import sys; assert 'matplotlib.pyplot' not in sys.modules\n"
+            "assert 'matplotlib.pyplot' not in sys.modules\n"
             f"p.hypervolume_plot({str(tmp_path / 'hv.png')!r}, [0.1, 0.2, 0.25])\n")
     env = dict(os.environ, MPLBACKEND="svg")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -164,23 +164,10 @@ def test_a_failed_partial_step_leaves_the_component_as_it_was():
 
 
 def test_restoring_is_opt_in_installed_once_and_changes_nothing_on_success():
-    import subprocess
-    import sys
-
     from openmdao.approximation_schemes.finite_difference import FiniteDifference
 
-    # importing the package (its components, the co-design, the driver) changes nothing
-    # in OpenMDAO
-    code = ("import uas_codesign_mdao.api, uas_codesign_mdao.codesign, uas_codesign_mdao.cli\n"
-            "from openmdao.approximation_schemes.finite_difference import FiniteDifference\n"
-            "from openmdao.approximation_schemes.complex_step import ComplexStep\n"
-            "from openmdao.core.problem import Problem\n"
-            "print(any(hasattr(m, 'restores_after_failure') for m in (\n"
-            "    FiniteDifference.compute_approx_col_iter,\n"
-            "    ComplexStep.compute_approx_col_iter, Problem.check_totals)))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
-    assert out.stdout.strip() == "False"
+    # (that importing the package changes nothing in OpenMDAO is
+    # tests/test_package.py::test_importing_the_package_changes_nothing_outside_it)
     # without it OpenMDAO 3.45 leaves the stepped value in the model (the reproducer
     # of docs/openmdao_behaviours.md)
     original = FiniteDifference.compute_approx_col_iter

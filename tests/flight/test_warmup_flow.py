@@ -111,5 +111,7 @@ def test_an_optimizer_cache_of_ones_own():
     assert len(mine) == 0
     with pytest.raises(TypeError, match=r"unknown TrajectoryOptimizer options \['num_point'\]"):
         mine.get(mission, "efficiency", num_point=11)
+    with pytest.raises(TypeError, match="call get\\(\\) on the cache wanted"):
+        mine.get(mission, "efficiency", cache=OPTIMIZERS)
     with pytest.raises(ValueError, match="cache must be an OptimizerCache"):
         TrajectoryOptimizer(mission, "efficiency", cache={})

@@ -2,7 +2,6 @@
 
 Usage: mpirun -n 2 python mpi_script.py analytic OUT
        mpirun -n 2 python mpi_script.py codesign OUT   (procs_per_model=2)
-       mpirun -n 2 python mpi_script.py independent OUT   (the same, no warm-up)
 """
 
 import json
@@ -40,10 +39,7 @@ if kind == "analytic":
 else:
     options = dict(n_initial=6, max_infill=1, n_validate=0, seed=3, procs_per_model=2,
                    ledger_file=f"{out}/ledger.jsonl")
-    # without the warm-up the two trajectories are independent: a ParallelGroup
-    trajectory_options = dict(warmup=None) if kind == "independent" else None
-    prob = build_codesign_problem(driver_options=options, recorder=f"{out}/cases.sql",
-                                  trajectory_options=trajectory_options)
+    prob = build_codesign_problem(driver_options=options, recorder=f"{out}/cases.sql")
     driver = prob.driver
     par = prob.model.trajectories
     owners = {s.name: rank for s in par._subsystems_myproc}

@@ -1,7 +1,7 @@
 """MPI runs (``mpirun -n 2``, OpenMPI): designs spread over colours give the serial run's
-results; with procs_per_model=2 a design's two trajectory solves run on separate ranks
-when they are independent (no warm-up), on every rank of the model when the efficiency
-solve starts from the effectiveness optimum (a connection)."""
+results; with procs_per_model=2 a design's two trajectory solves run on every rank of
+the model, since the efficiency solve starts from the effectiveness optimum (a
+connection)."""
 
 import json
 import os
@@ -63,20 +63,14 @@ def test_colours_reproduce_the_serial_run_and_record_per_colour(tmp_path):
     assert sorted(r["index"] for r in ledger if r["event"] == "done") == list(range(16))
 
 
-@pytest.mark.parametrize("kind", ["codesign", "independent"])
-def test_procs_per_model_two_and_the_trajectory_solves(tmp_path, kind):
-    proc = mpirun(2, sys.executable, str(HERE / "mpi_script.py"), kind, str(tmp_path))
+def test_procs_per_model_two_and_the_chained_trajectory_solves(tmp_path):
+    proc = mpirun(2, sys.executable, str(HERE / "mpi_script.py"), "codesign", str(tmp_path))
     assert proc.returncode == 0, proc.stderr[-3000:]
     result = json.loads((tmp_path / "result.json").read_text())
     assert result["colors"] == 1 and result["model_comm_size"] == 2
-    owners = result["owners"]
-    if kind == "independent":
-        # each rank owns one of the ParallelGroup's trajectory components
-        assert sorted(sum((list(o) for o in owners), [])) == ["effectiveness", "efficiency"]
-        assert all(len(o) == 1 for o in owners)
-    else:
-        # the efficiency solve needs the effectiveness optimum: both on every rank
-        assert all(sorted(o) == ["effectiveness", "efficiency"] for o in owners)
+    # the efficiency solve needs the effectiveness optimum: both on every rank (with the
+    # warm-up off they are a ParallelGroup, tests/flight/test_warmup_flow.py)
+    assert all(sorted(o) == ["effectiveness", "efficiency"] for o in result["owners"])
     assert len(result["x"]) == 7
     # a design's objectives equal the serial evaluation of that design
     from uas_codesign_mdao.aero import DESIGN_BOUNDS
@@ -85,8 +79,7 @@ def test_procs_per_model_two_and_the_trajectory_solves(tmp_path, kind):
     hi = np.array([DESIGN_BOUNDS[n][1] for n in names])
     index = next(i for i, ok in enumerate(result["success"]) if ok)
     x = lo + np.array(result["x"][index]) * (hi - lo)
-    options = dict(warmup=None) if kind == "independent" else None
-    serial = evaluate_design(dict(zip(names, x)), trajectory_options=options)
+    serial = evaluate_design(dict(zip(names, x)))
     np.testing.assert_allclose(result["F"][index], [serial["J_energy"], serial["J_time"]],
                                rtol=1e-9)
 

@@ -240,7 +240,7 @@ class _SolveStrategy:
         if num_breakpoints == len(self.basis.breakpoints):
             return self
         return self.cache.get(self.mission, self.objective,
-                             **dict(self._grown_options, num_breakpoints=num_breakpoints))
+                              **dict(self._grown_options, num_breakpoints=num_breakpoints))
 
     def _grow_basis(self, k, failed):
         """Cold solves on the larger bases of ``basis_fallback``; the first success.

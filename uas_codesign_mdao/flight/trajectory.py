@@ -264,10 +264,12 @@ class OptimizerCache:
             For an option TrajectoryOptimizer does not have (named).
         """
         m = load_mission(mission)
-        unknown = set(options) - set(_OPTION_DEFAULTS) - {"cache"}
+        if "cache" in options:
+            raise TypeError("an OptimizerCache's optimizers belong to it: call get() on the "
+                            "cache wanted instead of passing cache=")
+        unknown = set(options) - set(_OPTION_DEFAULTS)
         if unknown:
             raise TypeError(f"unknown TrajectoryOptimizer options {sorted(unknown)}")
-        options.pop("cache", None)  # this cache is the optimizer's
         full = {name: options.get(name, default) for name, default in _OPTION_DEFAULTS.items()}
         # None and {} are the same solver options (an effectiveness twin passes {}): one
         # optimizer, so that the twin finds the component's cached solve
