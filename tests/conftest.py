@@ -92,7 +92,7 @@ def reference_design_inputs(entry):
 #: with this set to 1 a missing tool fails the test that needs it (CI: nothing may skip)
 REQUIRE_ALL = os.environ.get("UAS_CODESIGN_REQUIRE_ALL") == "1"
 
-CLUSTER_SECTION = "README, 'Parallel evaluation, batches and clusters'"
+CLUSTER_SECTION = "docs/parallel.md, 'Installing the MPI layer'"
 
 # Run in a child process (a broken MPI stack can abort the process that loads it): which
 # MPI library mpi4py loads, and whether petsc4py and OpenMDAO's PETScVector import with it.

@@ -276,7 +276,7 @@ def around_front(rng, front_X, n, sigma):
     ``sample_around_best`` for several incumbents). An acquisition peak in a thin
     feasible sliver next to the front is rarely hit by random candidates, and often by
     these (tested). On the benchmark problems it pays together with ``corr='auto'``
-    (the driver's defaults; OSY is the one problem that loses, README).
+    (the driver's defaults; OSY is the one problem that loses, docs/mobo.md).
     """
     if n <= 0 or front_X is None or not len(front_X):
         return np.zeros((0, front_X.shape[1] if front_X is not None else 0))
