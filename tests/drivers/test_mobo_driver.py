@@ -32,16 +32,18 @@ def _sweep_hv(F, ref):
     return hv
 
 
-@pytest.mark.parametrize("name", ["zdt1", "branin_currin"])
-def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name):
+@pytest.mark.parametrize("name, infill", [("zdt1", 20), ("branin_currin", 50)])
+def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name, infill):
     dim, ref, _ = PROBLEMS[name]
-    # batches of 2 (Kriging believer): half the surrogate fits and acquisitions of
-    # q = 1 at the same 100 infills, the same assertion (README: q = 2 loses <= 0.1 %)
-    driver = _driver(tmp_path, max_infill=100, batch_size=2, seed=0, ref_point=ref,
+    # batches of 2 (Kriging believer): half the surrogate fits and acquisitions of q = 1
+    # (docs/departures.md: q = 2 loses <= 0.1 %). A fifth and a half of the benchmark's 100
+    # infills (measured, seed 0: 0.9998 after 20 on ZDT1, 0.9883 after 50 on
+    # Branin-Currin; 1.0000 and 0.9947 after 100)
+    driver = _driver(tmp_path, max_infill=infill, batch_size=2, seed=0, ref_point=ref,
                      n_validate=0)
     prob, comp = build_problem(name, driver)
     assert prob.run_driver().success
-    assert len(driver.evaluations) == comp.evaluations == 11 * dim - 5 + 100
+    assert len(driver.evaluations) == comp.evaluations == 11 * dim - 5 + infill
     F = np.column_stack([driver.pareto["F"]["f1"], driver.pareto["F"]["f2"]])
     ratio = _sweep_hv(F, np.array(ref)) / true_hypervolume(name)
     assert ratio >= 0.98, ratio
@@ -51,11 +53,11 @@ def test_reaches_98_percent_of_the_true_front_hypervolume(tmp_path, name):
     X = np.array([driver.layout.to_physical(e["x"]) for e in driver.evaluations])
     F_all = np.array([evaluate(name, x) for x in X])
     n_doe = 11 * dim - 5
-    expected = [_sweep_hv(F_all[:n_doe + k], np.array(ref)) for k in range(0, 101, 2)]
+    expected = [_sweep_hv(F_all[:n_doe + k], np.array(ref)) for k in range(0, infill + 1, 2)]
     expected.append(expected[-1])  # after the validation phase (no designs here)
     np.testing.assert_allclose(driver.hv_history, expected, rtol=1e-12, atol=0)
     phases = [e["phase"] for e in driver.evaluations]
-    assert phases.count("doe") == 11 * dim - 5 and phases.count("infill") == 100
+    assert phases.count("doe") == 11 * dim - 5 and phases.count("infill") == infill
 
 
 def test_constrained_srn_reports_only_feasible_designs_and_validates_the_front(tmp_path):

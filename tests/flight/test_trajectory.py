@@ -91,18 +91,9 @@ def test_without_suction_eq_6a_flies_its_own_trajectories_at_more_energy(solutio
     sim = res.simulate(num_points=101)
     assert sim["position_error"] < 1e-3 and np.degrees(sim["attitude_error"]) < 1e-3
     # the forward model with full suction does not fly these inputs
-    from uas_codesign_mdao.flight import simulate
-
-    def at(t, key):
-        return res.sample([min(max(t, 0.0), res.flight_time)])[key][0]
-
-    start = res.sample([0.0])
-    x0 = np.concatenate([start["position"][0], start["attitude"][0], start["velocity"][0],
-                         start["body_rates"][0]])
-    end = simulate(x0, lambda t: [at(t, "omega"), at(t, "delta1"), at(t, "delta2")],
-                   (0.0, res.flight_time), AERO, r_z_of_t=lambda t: at(t, "yaw_torque"),
-                   t_eval=[res.flight_time]).y[:3, -1]
-    assert np.linalg.norm(end - res.sample([res.flight_time])["position"][0]) > 1.0
+    other = res.simulate(num_points=2, coefficients=AERO)
+    assert other["integrator_success"]
+    assert np.linalg.norm(other["states"][:3, -1] - other["reference"][:3, -1]) > 1.0
     # without suction the cruise drag more than doubles: far more energy (measured 109.6
     # against 39.8 N s for the efficiency optimum)
     assert res.J_energy > 1.6 * solutions[objective, "aero"].J_energy

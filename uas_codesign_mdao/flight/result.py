@@ -127,8 +127,18 @@ class TrajectoryResult:
         """One line naming the worst violated limit or target: where and by how much."""
         return self._optimizer.diagnose(self, num_points)
 
-    def simulate(self, num_points=201, with_yaw_torque=True):
+    def simulate(self, num_points=201, with_yaw_torque=True, coefficients=None):
         """Integrate the forward model with this trajectory's inputs (flyability).
+
+        Parameters
+        ----------
+        num_points : int
+            Output times, uniform over the flight (the errors are their maxima).
+        with_yaw_torque : bool
+            Apply the virtual yaw torque r_z (False: the elevons and thrust alone).
+        coefficients : mapping or sequence, optional
+            The aircraft that flies the inputs (default: the one they were optimized
+            for), e.g. to see that another flat model does not fly them.
 
         Returns
         -------
@@ -136,7 +146,7 @@ class TrajectoryResult:
             ``t``, simulated ``states`` (12, n) and the flat map's ``reference`` (12, n),
             ``position_error`` [m] and ``attitude_error`` [rad] (max over the flight).
         """
-        return self._optimizer.simulate(self, num_points, with_yaw_torque)
+        return self._optimizer.simulate(self, num_points, with_yaw_torque, coefficients)
 
 
 def _iterations(stats, max_iter):
@@ -345,7 +355,7 @@ class _Results:
             "altitude": self.altitude_span,
         }
 
-    def simulate(self, result, num_points=201, with_yaw_torque=True):
+    def simulate(self, result, num_points=201, with_yaw_torque=True, coefficients=None):
         """Forward simulation of a result's inputs (see TrajectoryResult.simulate)."""
         Tf = result.flight_time
 
@@ -354,16 +364,27 @@ class _Results:
             return np.column_stack([smp["position"], smp["attitude"], smp["velocity"],
                                     smp["body_rates"]]).T
 
+        last = [None, None]  # the integrator asks for u and r_z at the same t in turn
+
+        def inputs(t):
+            t = min(max(t, 0.0), Tf)
+            if last[0] != t:
+                last[:] = t, self._evaluate_grid(result.coefficients, Tf,
+                                                 result.design_coefficients,
+                                                 [t * self.basis.tau_end / Tf])
+            return last[1]
+
         def u_of_t(t):
-            smp = result.sample([min(max(t, 0.0), Tf)])
-            return np.array([smp["omega"][0], smp["delta1"][0], smp["delta2"][0]])
+            out = inputs(t)
+            return np.array([out["omega"][0], out["delta1"][0], out["delta2"][0]])
 
         def rz_of_t(t):
-            return result.sample([min(max(t, 0.0), Tf)])["yaw_torque"][0]
+            return inputs(t)["yaw_torque"][0]
 
         t_eval = np.linspace(0.0, Tf, num_points)
         reference = state(t_eval)
-        sol = simulate(reference[:, 0], u_of_t, (0.0, Tf), result.design_coefficients,
+        flier = result.design_coefficients if coefficients is None else coefficients
+        sol = simulate(reference[:, 0], u_of_t, (0.0, Tf), flier,
                        self.vehicle, rz_of_t if with_yaw_torque else None, t_eval)
         states = sol.y
         n = states.shape[1]
