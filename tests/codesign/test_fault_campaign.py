@@ -7,6 +7,7 @@ import pathlib
 import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import openmdao.api as om
@@ -24,6 +25,13 @@ N = 6 + 5 + 1
 
 def _evaluations(folder):
     return json.loads((pathlib.Path(folder) / "driver.json").read_text())["evaluations"]
+
+
+def _processes_naming(folder):
+    """Processes whose command line names ``folder`` (a killed run's orphans)."""
+    out = subprocess.run(["ps", "-eo", "pid=,args="], capture_output=True, text=True,
+                         check=True).stdout
+    return [line for line in out.splitlines() if str(folder) in line]
 
 
 def _kill_after(cmd, seconds):
@@ -54,6 +62,12 @@ def test_sigkill_at_ten_random_moments_then_resume_gives_the_uninterrupted_front
             killed.append(_kill_after(cli + ["resume", str(folder), "--quiet", "--no-figures"],
                                       t))
     assert sum(killed) >= 6  # the campaign really interrupted the run (10 here)
+    # the killed runs' forked workers (two per run) exit on their own, within about a
+    # second of their parent's death (PARENT_CHECK_INTERVAL)
+    deadline = time.monotonic() + 10.0
+    while _processes_naming(folder) and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert not _processes_naming(folder)
     if not (folder / "settings.json").exists():
         subprocess.run([sys.executable, "-c", START, str(folder)], check=True)
     final = subprocess.run(cli + ["resume", str(folder), "--quiet", "--no-figures"],

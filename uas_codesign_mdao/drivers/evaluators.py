@@ -32,12 +32,18 @@ finished in.
 
 import concurrent.futures as cf
 import multiprocessing
+import os
+import threading
+import time
 
 import numpy as np
 
 from .. import _om_compat as compat
 
 _WORKER_DRIVER = None  # the driver a forked worker evaluates with
+_PARENT_PID = None  # the process that forked the workers
+#: how often [s] a worker checks that the process that forked it still runs
+PARENT_CHECK_INTERVAL = 1.0
 
 
 class RemoteTraceback(Exception):
@@ -96,7 +102,22 @@ def _work(x, carry):
     return compat.evaluate_model(driver, driver.model_io.read_responses, driver.model_io.failures)
 
 
+def _watch_parent(parent):
+    """Exit when ``parent`` is gone (killed: nobody will read what this worker computes).
+
+    A forked worker holds both ends of the pool's pipes, so a SIGKILLed parent never
+    closes them: without this the workers of a killed run wait for work forever
+    (measured: six idle workers of 240-350 MB each, orphaned by a fault campaign).
+    """
+    while True:
+        time.sleep(PARENT_CHECK_INTERVAL)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
 def _init_worker():
+    threading.Thread(target=_watch_parent, args=(_PARENT_PID,), daemon=True,
+                     name="uas-codesign parent watch").start()
     # one BLAS thread per worker: the workers already fill the cores
     from threadpoolctl import threadpool_limits
 
@@ -106,6 +127,9 @@ def _init_worker():
 
 class PoolEvaluator:
     """Evaluate in ``workers`` forked processes (Linux, macOS with fork).
+
+    A worker exits on its own within PARENT_CHECK_INTERVAL of its parent's death (a
+    killed run leaves no process behind).
 
     Parameters
     ----------
@@ -122,8 +146,8 @@ class PoolEvaluator:
         self._pool = None
 
     def _executor(self, workers):
-        global _WORKER_DRIVER
-        _WORKER_DRIVER = self.driver
+        global _WORKER_DRIVER, _PARENT_PID
+        _WORKER_DRIVER, _PARENT_PID = self.driver, os.getpid()
         return cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
                                       initializer=_init_worker)
 
