@@ -112,3 +112,7 @@ def test_citation_and_license_match_the_package():
     assert paper["title"] in bibtex
     for author in paper["authors"]:
         assert f"{author['family-names']}, {author['given-names']}" in bibtex
+    # the driver's citation (OpenMDAO's `cite` attribute) names the same paper
+    from uas_codesign_mdao.drivers.mobo_driver import MultiObjectiveBayesianDriver
+
+    assert paper["title"] in " ".join(MultiObjectiveBayesianDriver().cite.split())

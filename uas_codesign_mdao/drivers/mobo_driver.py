@@ -93,7 +93,11 @@ class MultiObjectiveBayesianDriver(Driver):
         self.layout = self.surrogates = None
         self._problem_comm = None
         self._color, self._n_colors = 0, 1
-        self.cite = ("Multi-objective Bayesian optimization with expected hypervolume "
+        # OpenMDAO's convention: printed by `openmdao cite script.py` (print_citations)
+        self.cite = ("The method: J. Wauters, T. Lefebvre and G. Crevecoeur, "
+                     "Multi-Objective Co-Design for Mission-Specific Development of Unmanned "
+                     "Aerial Systems (EHVI times probability of feasibility). "
+                     "Multi-objective Bayesian optimization with expected hypervolume "
                      "improvement (Emmerich et al. 2006), universal Kriging by SMT "
                      "(Saves et al. 2024), GA and NSGA-II by pymoo (Blank & Deb 2020).")
 
