@@ -24,7 +24,7 @@ import numpy as np
 from _common import git_commit
 
 import uas_codesign_mdao.api as uas
-from uas_codesign_mdao.flight import simulate
+from uas_codesign_mdao.flight import get_optimizer, simulate
 
 #: the default design through the co-design's aero chain (uas-codesign aero)
 K_DEFAULT = dict(kL=0.5178, kD=0.001909, k_l=0.1257, k_m=0.0855, k_n=0.00613,
@@ -46,8 +46,9 @@ def baseline(res, num_points=201):
     def rz_of_t(t):
         return res.sample([min(max(t, 0.0), Tf)])["yaw_torque"][0]
 
-    sol = simulate(reference[:, 0], u_of_t, (0.0, Tf), res.design_coefficients,
-                   res._optimizer.vehicle, rz_of_t, t_eval)
+    vehicle = get_optimizer(objective=res.objective).vehicle  # the survey's (public)
+    sol = simulate(reference[:, 0], u_of_t, (0.0, Tf), res.design_coefficients, vehicle,
+                   rz_of_t, t_eval)
     return sol.y
 
 
