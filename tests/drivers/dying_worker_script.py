@@ -64,7 +64,7 @@ def dying_run(folder):
     doe[3, 0] = 0.01
     driver = MultiObjectiveBayesianDriver(
         n_initial=8, max_infill=2, batch_size=2, seed=2, ref_point=(11.0, 11.0),
-        n_validate=0, front_generations=20, workers=2, doe_points=doe,
+        n_validate=0, front_generations=20, workers=2, doe_points=doe, corr="matern52",
         ledger_file=os.path.join(folder, "ledger.jsonl"))
     prob, _ = build_problem("zdt1", driver, setup=False)
     prob.driver.add_recorder(om.SqliteRecorder(os.path.join(folder, "cases.sql")))

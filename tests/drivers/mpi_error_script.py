@@ -24,8 +24,9 @@ def buggy(self, inputs, outputs):
     compute(self, inputs, outputs)
 
 
+# test_model_errors.OPTIONS
 options = dict(n_initial=8, max_infill=6, batch_size=2, seed=9, ref_point=(11.0, 11.0),
-               n_validate=2, front_generations=20)
+               n_validate=2, front_generations=20, corr="matern52")
 if resume:
     options["restart_from"] = f"{out}/ledger.jsonl"
 else:

@@ -28,8 +28,9 @@ def dying_compute(self, inputs, outputs):
 
 
 AnalyticComp.compute = dying_compute
+# the paper's kernel alone (test_mobo_driver.ONE_KERNEL): a test of bookkeeping
 options = dict(n_initial=8, max_infill=6, seed=11, ref_point=(11.0, 11.0), n_validate=2,
-               front_generations=20)
+               front_generations=20, corr="matern52")
 if resume:
     options["restart_from"] = ledger
 else:

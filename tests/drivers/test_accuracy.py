@@ -159,8 +159,9 @@ def test_the_driver_reports_leave_one_out_accuracy(tmp_path, capsys):
 
 @pytest.mark.parametrize("fail_region", [None, (0.3, 0.5)])
 def test_the_success_model_is_reported_when_designs_failed(tmp_path, fail_region):
+    # the paper's kernel alone ("auto" fits three): what is reported, not how well
     driver = MultiObjectiveBayesianDriver(n_initial=10, max_infill=4, batch_size=2, seed=3,
-                                          n_validate=0,
+                                          n_validate=0, corr="matern52",
                                           ledger_file=str(tmp_path / "ledger.jsonl"))
     prob, _ = build_problem("zdt1", driver, fail_region=fail_region)
     prob.run_driver()

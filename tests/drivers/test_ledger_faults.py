@@ -9,8 +9,9 @@ from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.ledger import LedgerError
 from uas_codesign_mdao.drivers.problems import build_problem
 
+# the paper's kernel alone (corr='auto' fits three): a test of bookkeeping, not of search
 OPTIONS = dict(n_initial=8, max_infill=3, seed=5, ref_point=(11.0, 11.0), n_validate=0,
-               front_generations=10)
+               front_generations=10, corr="matern52")
 
 
 def _run(**options):

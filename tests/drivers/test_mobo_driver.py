@@ -15,6 +15,12 @@ from uas_codesign_mdao.drivers.problems import (
     true_hypervolume,
 )
 
+#: for the tests of bookkeeping (records, resume, seeds, batches), not of search quality:
+#: the paper's kernel alone, which the co-design uses, instead of the default "auto",
+#: which fits three kernels per response (twice the run time; the search tests and
+#: test_kernel_choice.py keep "auto")
+ONE_KERNEL = dict(corr="matern52")
+
 
 def _driver(tmp_path, **options):
     options.setdefault("ledger_file", str(tmp_path / "ledger.jsonl"))
@@ -87,7 +93,8 @@ def test_constrained_srn_reports_only_feasible_designs_and_validates_the_front(t
 
 
 def test_failed_evaluations_are_recorded_and_avoided(tmp_path):
-    driver = _driver(tmp_path, max_infill=12, seed=2, ref_point=(11.0, 11.0), n_validate=0)
+    driver = _driver(tmp_path, max_infill=12, seed=2, ref_point=(11.0, 11.0), n_validate=0,
+                     **ONE_KERNEL)
     prob, _ = build_problem("zdt1", driver, fail_region=(0.6, 1.0))
     recorder = om.SqliteRecorder(str(tmp_path / "cases.sql"))
     driver.add_recorder(recorder)
@@ -109,7 +116,7 @@ def test_failed_evaluations_are_recorded_and_avoided(tmp_path):
 
 def test_recorder_round_trip_and_case_names(tmp_path):
     driver = _driver(tmp_path, max_infill=3, seed=3, n_initial=6, ref_point=(11.0, 11.0),
-                     n_validate=2)
+                     n_validate=2, **ONE_KERNEL)
     prob, _ = build_problem("zdt1", driver)
     driver.add_recorder(om.SqliteRecorder(str(tmp_path / "cases.sql")))
     driver.recording_options["includes"] = ["*"]
@@ -140,7 +147,7 @@ def test_same_seed_same_run_different_seed_different_run(tmp_path):
     def run(seed, sub):
         (tmp_path / sub).mkdir()
         d = MultiObjectiveBayesianDriver(max_infill=3, seed=seed, n_initial=8, n_validate=0,
-                                         ref_point=(11.0, 11.0),
+                                         ref_point=(11.0, 11.0), **ONE_KERNEL,
                                          ledger_file=str(tmp_path / sub / "l.jsonl"))
         prob, _ = build_problem("zdt1", d)
         prob.run_driver()
@@ -153,7 +160,7 @@ def test_same_seed_same_run_different_seed_different_run(tmp_path):
 
 def test_batches_propose_distinct_designs(tmp_path):
     driver = _driver(tmp_path, max_infill=7, batch_size=3, seed=6, n_initial=8, n_validate=0,
-                     ref_point=(11.0, 11.0))
+                     ref_point=(11.0, 11.0), **ONE_KERNEL)
     prob, comp = build_problem("zdt1", driver)
     prob.run_driver()
     infill = [e for e in driver.evaluations if e["phase"] == "infill"]
@@ -241,11 +248,12 @@ def test_killed_run_resumes_without_repeating_evaluations(tmp_path):
 
 
 def test_restart_from_a_different_problem_is_refused(tmp_path):
-    first = _driver(tmp_path, max_infill=1, n_initial=6, n_validate=0, ref_point=(11.0, 11.0))
+    first = _driver(tmp_path, max_infill=1, n_initial=6, n_validate=0, ref_point=(11.0, 11.0),
+                    **ONE_KERNEL)
     prob, _ = build_problem("zdt1", first)
     prob.run_driver()
     other = MultiObjectiveBayesianDriver(max_infill=2, n_initial=6, n_validate=0,
-                                         ref_point=(11.0, 11.0),
+                                         ref_point=(11.0, 11.0), **ONE_KERNEL,
                                          restart_from=str(tmp_path / "ledger.jsonl"))
     prob, _ = build_problem("zdt1", other)
     with pytest.raises(RuntimeError, match=r"different problem or settings \(differs in: "
@@ -259,7 +267,7 @@ def test_duplicate_and_near_duplicate_doe_designs_are_named_and_the_run_complete
     doe[5] = doe[2] + 1e-12  # near-duplicate
     doe[7] = doe[3]  # exact duplicate
     driver = _driver(tmp_path, doe_points=doe, max_infill=4, batch_size=2, seed=8,
-                     ref_point=(11.0, 11.0), n_validate=2, front_generations=20)
+                     ref_point=(11.0, 11.0), n_validate=2, front_generations=20, **ONE_KERNEL)
     with pytest.warns(UserWarning, match=r"doe_points rows 2 and 5, 3 and 7 are the same "
                                          r"design"):
         prob, _ = build_problem("zdt1", driver)

@@ -16,8 +16,9 @@ from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.evaluators import RemoteTraceback
 from uas_codesign_mdao.drivers.problems import AnalyticComp, build_problem
 
+# the paper's kernel alone (corr='auto' fits three): a test of bookkeeping, not of search
 OPTIONS = dict(n_initial=8, max_infill=6, batch_size=2, seed=9, ref_point=(11.0, 11.0),
-               n_validate=2, front_generations=20)
+               n_validate=2, front_generations=20, corr="matern52")
 BAD = 10  # the evaluation the bug hits: the first design of the second infill batch
 
 

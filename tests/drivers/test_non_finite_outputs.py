@@ -24,7 +24,7 @@ def test_nan_and_inf_outputs_are_failed_evaluations(tmp_path, monkeypatch, worke
     monkeypatch.setattr(AnalyticComp, "compute", corrupt)
     driver = MultiObjectiveBayesianDriver(n_initial=10, max_infill=4, batch_size=2, seed=3,
                                           ref_point=(11.0, 11.0), n_validate=0,
-                                          workers=workers,
+                                          workers=workers, corr="matern52",
                                           ledger_file=str(tmp_path / "ledger.jsonl"))
     prob, _ = build_problem("zdt1", driver)
     prob.run_driver()

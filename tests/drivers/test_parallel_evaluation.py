@@ -14,8 +14,9 @@ import pytest
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, evaluators, infill
 from uas_codesign_mdao.drivers.problems import build_problem
 
+# the paper's kernel alone (corr='auto' fits three): a test of bookkeeping, not of search
 OPTIONS = dict(n_initial=8, max_infill=6, batch_size=3, seed=2, ref_point=(11.0, 11.0),
-               n_validate=3, front_generations=20)
+               n_validate=3, front_generations=20, corr="matern52")
 
 
 def _run(tmp_path, sub, problem="zdt1", **options):

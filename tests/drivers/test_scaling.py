@@ -22,6 +22,11 @@ def _sweep_hv(P, ref):
     return hv
 
 
+#: for the tests of bookkeeping, not of search quality: a short front search and the
+#: paper's kernel alone ("auto", the default, fits three per response)
+QUICK = dict(front_generations=5, corr="matern52")
+
+
 def _problem(tmp_path, h1_scaler=-1.0, **options):
     """Maximize h1 = -(x1^2 + x2^2) (scaler -1), minimize f2 = (x1 - 2)^2 + x2^2 (ref/ref0),
     subject to c = x1 >= 0.5 (scaler -2, adder 1) and s = x1 + x2 <= 2.5 (ref -5, ref0 1).
@@ -106,7 +111,7 @@ def test_a_maximized_objective_finds_the_known_front_and_reports_model_units(tmp
 
 
 def test_the_derived_reference_point_is_the_doe_worst_in_the_sense_optimized(tmp_path):
-    prob = _problem(tmp_path, max_infill=1, seed=4, n_validate=0, front_generations=5)
+    prob = _problem(tmp_path, max_infill=1, seed=4, n_validate=0, **QUICK)
     prob.run_driver()
     d = prob.driver
     doe = [e for e in d.evaluations if e["phase"] == "doe"]
@@ -124,12 +129,12 @@ def test_the_derived_reference_point_is_the_doe_worst_in_the_sense_optimized(tmp
 
 
 def test_a_resume_with_other_scaling_is_refused(tmp_path):
-    prob = _problem(tmp_path, max_infill=1, seed=4, n_validate=0, front_generations=5)
+    prob = _problem(tmp_path, max_infill=1, seed=4, n_validate=0, **QUICK)
     prob.run_driver()
     ledger = tmp_path / "ledger.jsonl"
     # the same problem with h1 minimized now
     other = _problem(tmp_path, h1_scaler=None, max_infill=1, seed=4, n_validate=0,
-                     front_generations=5, ledger_file=None, restart_from=str(ledger))
+                     **QUICK, ledger_file=None, restart_from=str(ledger))
     with pytest.raises(LedgerError, match=r"differs in: scaling"):
         other.run_driver()
     # a ledger from before scaling was honoured (no scaling in its signature) is refused
@@ -137,7 +142,7 @@ def test_a_resume_with_other_scaling_is_refused(tmp_path):
     header = json.loads(lines[0])
     del header["signature"]["scaling"]
     ledger.write_text("\n".join([json.dumps(header)] + lines[1:]) + "\n")
-    again = _problem(tmp_path, max_infill=1, seed=4, n_validate=0, front_generations=5,
+    again = _problem(tmp_path, max_infill=1, seed=4, n_validate=0, **QUICK,
                      ledger_file=None, restart_from=str(ledger))
     with pytest.raises(LedgerError, match=r"differs in: scaling"):
         again.run_driver()
@@ -153,7 +158,7 @@ class _Doubling(om.Autoscaler):
 
 
 def test_a_scaling_other_than_the_declared_one_stops_the_run(tmp_path):
-    prob = _problem(tmp_path, max_infill=1, n_validate=0)
+    prob = _problem(tmp_path, max_infill=1, n_validate=0, corr=QUICK["corr"])
     prob.driver.autoscaler = _Doubling()
     prob.setup()
     with pytest.raises(RuntimeError, match=r"driver-scaled value of 'h1' is .* not \(value "

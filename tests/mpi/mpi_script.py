@@ -30,7 +30,7 @@ infill.fitted = counted
 if kind == "analytic":
     driver = MultiObjectiveBayesianDriver(n_initial=8, max_infill=6, batch_size=2, seed=4,
                                           ref_point=(11.0, 11.0), n_validate=2,
-                                          front_generations=20,
+                                          front_generations=20, corr="matern52",
                                           ledger_file=f"{out}/ledger.jsonl")
     prob, _ = build_problem("zdt1", driver)
     driver.add_recorder(om.SqliteRecorder(f"{out}/cases.sql"))

@@ -42,7 +42,7 @@ def test_colours_reproduce_the_serial_run_and_record_per_colour(tmp_path):
     assert result["colors"] == 2 and result["model_comm_size"] == 1
     serial = MultiObjectiveBayesianDriver(n_initial=8, max_infill=6, batch_size=2, seed=4,
                                           ref_point=(11.0, 11.0), n_validate=2,
-                                          front_generations=20,
+                                          front_generations=20, corr="matern52",
                                           ledger_file=str(tmp_path / "serial.jsonl"))
     prob, _ = build_problem("zdt1", serial)
     prob.run_driver()
