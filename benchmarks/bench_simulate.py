@@ -3,10 +3,14 @@
 ``TrajectoryResult.simulate`` integrates the forward model (eqs. 5-6, DOP853 at
 rtol = atol = 1e-10) with the optimum's inputs. The integrator asks for the inputs
 (omega, delta1, delta2) and the virtual yaw torque r_z at the same time, one after the
-other; the package evaluates the flat map once per time for both. The baseline, built
-here in the same run, is the way the package did it before: one full ``sample`` (states,
-inputs and angles) for the inputs and another for r_z. Both must give the same
-trajectory to the last bit (checked), so the ratio is the speed-up alone.
+other and one time at a time; the package evaluates the flat map once per time for
+both, with the basis from its piecewise-polynomial form
+(``BSplineBasis.polynomial_matrices``, ~3x cheaper for one time than de Boor's
+recursion, which the NLP's grids keep). The baseline, built here in the same run, is
+the way the package did it first: one full ``sample`` (states, inputs and angles, the
+basis by de Boor) for the inputs and another for r_z. Both must give the same
+trajectory to rounding (the largest state difference is printed and recorded), so the
+ratio is the speed-up alone.
 
 Run from the repository root: ``PYTHONPATH=. python3 benchmarks/bench_simulate.py
 [--repeat 3] [--json benchmarks/results/simulate.json]``.
@@ -73,13 +77,14 @@ def main():
         assert res.success, res.message
         t_new, sim = timed(res.simulate, args.repeat)
         t_old, y_old = timed(lambda: baseline(res), args.repeat)
-        same = bool(np.array_equal(sim["states"], y_old))
+        diff = float(np.max(np.abs(sim["states"] - y_old)))
         rows.append(dict(objective=objective, simulate_s=t_new, baseline_s=t_old,
-                         speedup=t_old / t_new, bitwise_same=same,
+                         speedup=t_old / t_new, max_state_difference=diff,
                          position_error_m=sim["position_error"]))
         print(f"{objective:13s} simulate {t_new:6.2f} s   baseline {t_old:6.2f} s   "
-              f"{t_old / t_new:4.2f}x   same states: {same}   position error "
-              f"{sim['position_error']:.2e} m")
+              f"{t_old / t_new:4.2f}x   largest state difference {diff:.1e}   position "
+              f"error {sim['position_error']:.2e} m")
+        assert diff < 1e-6, "the simulation changed, not only its speed"
     if args.json:
         payload = dict(commit=git_commit(), date=datetime.date.today().isoformat(),
                        machine=dict(cpus=os.cpu_count(), load_average=os.getloadavg(),

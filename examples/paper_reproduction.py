@@ -11,7 +11,7 @@ front improves on the default design, the design trends (taper, sweep, f_C), and
 co-design against sequential design.
 
 Run: ``python3 examples/paper_reproduction.py [--initial 39] [--infill 100]
-[--out paper_runs]`` (about 10 minutes per coefficient model at the paper's budget).
+[--out paper_runs] [--no-figures]`` (about 10 minutes per coefficient model at the paper's budget).
 """
 
 import argparse
@@ -36,16 +36,18 @@ def main():
     parser.add_argument("--validate", type=int, default=5)
     parser.add_argument("--out", default="paper_runs")
     parser.add_argument("--models", default="paper,vlm")
+    parser.add_argument("--no-figures", action="store_true",
+                        help="skip the figures (pareto.png, trajectories_*.png, ...)")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     for model in args.models.split(","):
         folder = out / model
         if (folder / "summary.json").exists():
-            summary = study.report(folder, figures=False)
+            summary = study.report(folder, figures=not args.no_figures)
         else:
             summary = study.run(folder, n_initial=args.initial, max_infill=args.infill,
                                 n_validate=args.validate, coefficient_model=model,
-                                progress=False)
+                                progress=False, figures=not args.no_figures)
         d = summary["default"]
         best_e = min(p["J_energy"] for p in summary["pareto"])
         best_t = min(p["J_time"] for p in summary["pareto"])

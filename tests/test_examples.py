@@ -34,9 +34,10 @@ def test_survey_trajectory_example():
 def test_paper_reproduction_example_small_budget(tmp_path):
     out = subprocess.run([sys.executable, str(ROOT / "examples" / "paper_reproduction.py"),
                           "--initial", "6", "--infill", "1", "--validate", "1", "--models",
-                          "paper", "--out", str(tmp_path)], capture_output=True, text=True,
-                         check=True).stdout
+                          "paper", "--no-figures", "--out", str(tmp_path)],
+                         capture_output=True, text=True, check=True).stdout
     assert "[paper] 8 designs" in out
     assert re.search(r"\[paper\] front: best J1 [\d.]+ N s", out)
     assert "| default | 0.470 | 37.50 | -4.50 | 0.700 |" in out
     assert re.search(r"\[paper\] sequential \(max L/D\) design taper", out)
+    assert not list(tmp_path.rglob("*.png"))  # --no-figures

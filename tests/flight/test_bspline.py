@@ -42,6 +42,26 @@ def test_symbolic_evaluation_equals_numeric_everywhere():
                                        rtol=1e-12, atol=1e-10)
 
 
+@pytest.mark.parametrize("degree, num_breakpoints", [(4, 2), (6, 8), (6, 20), (8, 12)])
+def test_the_polynomial_form_gives_de_boors_values_at_any_time(degree, num_breakpoints):
+    b = BSplineBasis(degree, num_breakpoints)
+    rng = np.random.default_rng(3)
+    # inside the intervals, on every breakpoint (the right interval's), both ends
+    tau = np.concatenate([rng.uniform(0.0, 5.0, 200), b.breakpoints, [1e-13, 5.0 - 1e-13]])
+    fast = b.polynomial_matrices(tau, degree)
+    assert len(fast) == degree + 1
+    for d, matrix in enumerate(fast):
+        exact = b.matrix(tau, d)
+        np.testing.assert_allclose(matrix, exact, rtol=0,
+                                   atol=1e-13 * max(1.0, np.max(np.abs(exact))))
+    one = b.polynomial_matrices(2.5, 2)  # a scalar time, as the integrator asks
+    assert [m.shape for m in one] == [(1, b.num_basis)] * 3
+    with pytest.raises(ValueError, match=r"tau must lie in \[0, 5.0\]"):
+        b.polynomial_matrices([-0.1])
+    with pytest.raises(ValueError, match=rf"max_derivative must lie in \[0, {degree}\]"):
+        b.polynomial_matrices([1.0], degree + 1)
+
+
 def test_fit_reproduces_a_spline_exactly():
     b = BSplineBasis()
     c = np.random.default_rng(2).normal(size=(13, 4))

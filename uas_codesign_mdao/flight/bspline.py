@@ -59,6 +59,13 @@ class BSplineBasis:
         taylor = np.array([self._spline(left, nu=k - m) / math.factorial(k - m)
                            for m in range(k + 1)])  # (k + 1, intervals, num_basis)
         self._ppoly = [PPoly(taylor[:, :, j], self.breakpoints) for j in range(self.num_basis)]
+        # the same Taylor coefficients by power of the local time, for every derivative:
+        # _powers[i, d, p, j] multiplies (tau - breakpoint i)^p in derivative d of basis j
+        by_power = taylor[::-1].transpose(1, 0, 2)  # (intervals, k + 1, num_basis)
+        self._powers = np.zeros((len(left), k + 1, k + 1, self.num_basis))
+        for d in range(k + 1):
+            falling = np.array([math.perm(p + d, d) for p in range(k + 1 - d)], dtype=float)
+            self._powers[:, d, :k + 1 - d] = by_power[:, d:, :] * falling[None, :, None]
 
     def matrix(self, tau, derivative=0):
         """Basis values (or a derivative in tau) at times tau.
@@ -86,6 +93,39 @@ class BSplineBasis:
     def matrices(self, tau, max_derivative=4):
         """``[matrix(tau, 0), ..., matrix(tau, max_derivative)]``."""
         return [self.matrix(tau, d) for d in range(max_derivative + 1)]
+
+    def polynomial_matrices(self, tau, max_derivative=4):
+        """:meth:`matrices` from the piecewise-polynomial form, in one pass.
+
+        The same values to rounding (Taylor polynomials about each interval's left
+        breakpoint instead of de Boor's recursion), at a fraction of the cost for a few
+        times: what an integrator asking for the inputs one time at a time needs. The
+        NLP's grids keep :meth:`matrices`.
+
+        Parameters
+        ----------
+        tau : array_like
+            Normalized times in ``[0, tau_end]``.
+        max_derivative : int
+            Highest derivative order, 0..degree.
+
+        Returns
+        -------
+        list of ndarray (len(tau), num_basis)
+        """
+        tau = np.atleast_1d(np.asarray(tau, dtype=float))
+        if np.any(tau < -1e-12) or np.any(tau > self.tau_end + 1e-12):
+            raise ValueError(f"tau must lie in [0, {self.tau_end}]")
+        if not 0 <= max_derivative <= self.degree:
+            raise ValueError(f"max_derivative must lie in [0, {self.degree}]; "
+                             f"got {max_derivative}")
+        tau = np.clip(tau, 0.0, self.tau_end)
+        bps = self.breakpoints
+        # an interior breakpoint belongs to the interval on its right (as matrix's)
+        i = np.clip(np.searchsorted(bps, tau, side="right") - 1, 0, len(bps) - 2)
+        local = (tau - bps[i])[:, None] ** np.arange(self.degree + 1)
+        out = np.einsum("np,ndpj->dnj", local, self._powers[i, :max_derivative + 1])
+        return list(out)
 
     def symbolic(self, tau, coefficients, derivative=0):
         """Exact spline value at a symbolic time (CasADi SX or MX).

@@ -298,9 +298,10 @@ class _NLP:
             (mats[d] @ C[:, 3])[:, None] for d in range(3)]
         return np.hstack(rows)  # (n, 15)
 
-    def _evaluate_grid(self, C, Tf, k, tau=None):
+    def _evaluate_grid(self, C, Tf, k, tau=None, mats=None):
         k = coefficient_vector(k)
-        mats = self._mats if tau is None else self.basis.matrices(tau, 4)
+        if mats is None:
+            mats = self._mats if tau is None else self.basis.matrices(tau, 4)
         jet = self._jet_numeric(C, mats)
         F = numeric_flat_map(self.vehicle)
         out = np.array(F.map(jet.shape[0])(jet.T, self.basis.tau_end / Tf, k))

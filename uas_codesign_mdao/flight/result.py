@@ -369,9 +369,10 @@ class _Results:
         def inputs(t):
             t = min(max(t, 0.0), Tf)
             if last[0] != t:
+                # one time per call: the polynomial form is ~3x cheaper than de Boor's
+                mats = self.basis.polynomial_matrices([t * self.basis.tau_end / Tf], 4)
                 last[:] = t, self._evaluate_grid(result.coefficients, Tf,
-                                                 result.design_coefficients,
-                                                 [t * self.basis.tau_end / Tf])
+                                                 result.design_coefficients, mats=mats)
             return last[1]
 
         def u_of_t(t):
