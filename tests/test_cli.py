@@ -13,6 +13,23 @@ from uas_codesign_mdao.aero import NAMED_DESIGNS, analyze_design
 from uas_codesign_mdao.cli import main
 
 
+def test_help_loads_no_numerical_stack():
+    # the parser's bounds and defaults come from light modules; a command loads the rest
+    script = ("import sys; from uas_codesign_mdao.cli import main\n"
+              "for argv in ([], ['run', '--help'], ['trajectory', '--help']):\n"
+              "    try:\n"
+              "        main(argv)\n"
+              "    except SystemExit:\n"
+              "        pass\n"
+              "heavy = ('openmdao', 'scipy', 'casadi', 'matplotlib', 'smt', 'pymoo', 'yaml')\n"
+              "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy))")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True).stdout
+    assert "--num-points NUM_POINTS" in out and "(default 101)" in out
+    assert "IPOPT iterations per solve, in [1, 100000] (default 200" in " ".join(out.split())
+    assert out.strip().splitlines()[-1] == "[]"
+
+
 def test_designs_prints_the_named_designs_table(capsys):
     assert main(["designs", "--chordwise", "6", "--spanwise", "16"]) == 0
     out = capsys.readouterr().out

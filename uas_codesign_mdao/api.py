@@ -34,6 +34,7 @@ from .flight import (
     MissionError,
     TrajectoryOptimizer,
     TrajectoryResult,
+    TrajectorySettings,
     Vehicle,
     flat_performance,
     load_mission,
@@ -50,7 +51,7 @@ __all__ = [
     "ProfileDragComp", "StabilityComp", "TrajectoryComp", "VortexLatticeComp",
     "FlatPerformance", "flat_performance",
     "BSplineBasis", "Mission", "MissionError", "TrajectoryOptimizer", "TrajectoryResult",
-    "Vehicle", "load_mission", "simulate", "solve_trajectory",
+    "TrajectorySettings", "Vehicle", "load_mission", "simulate", "solve_trajectory",
     "MultiObjectiveBayesianDriver",
     "restore_after_failed_steps", "restoring_failed_steps",
 ]

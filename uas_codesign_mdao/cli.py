@@ -22,7 +22,8 @@ import warnings
 
 import numpy as np
 
-from .aero import NAMED_DESIGNS, analyze_design
+# light imports only (the parser's bounds and defaults): the numerical stack, OpenMDAO
+# and CasADi load when a command runs, so '--help' answers at once
 from .aero.coefficients import (
     CALIBRATIONS,
     CD0_RANGE,
@@ -31,11 +32,11 @@ from .aero.coefficients import (
     DRAG_MODELS,
     ZERO_LIFT_ANGLES,
 )
+from .aero.designs import NAMED_DESIGNS
 from .aero.geometry import DESIGN_BOUNDS
-from .drivers.evaluation import AllDesignsFailedError
-from .drivers.ledger import LedgerError
-from .flight.mission import MissionError
-from .study import BATCH_SIZE, FlatModelWarning, StudyError, StudyWarning, usable_cores
+from .codesign_settings import codesign_defaults, trajectory_settings
+from .execution import BATCH_SIZE, usable_cores
+from .flight.settings import TrajectorySettings, bounds
 
 _TABLE_COLUMNS = [
     # key, header, format
@@ -178,6 +179,8 @@ def _unit(units):
 
 def cmd_designs(args):
     """Analyse the paper's four named designs and print a table."""
+    from .aero import analyze_design
+
     opts = dict(num_chordwise=args.chordwise, num_spanwise=args.spanwise,
                 twist_law=args.twist_law)
     rows, avl_rows, payload = [], [], {}
@@ -343,26 +346,10 @@ def cmd_report(args):
     return 0
 
 
-#: ``trajectory`` solver flags: TrajectoryOptimizer option -> (type, lower, upper, what)
-_TRAJECTORY_FLAGS = {
-    "num_points": (int, 11, 2001, "grid points of the limits and the objective"),
-    "degree": (int, 4, 8, "B-spline degree (snap continuous; the range the basis is "
-                          "tested on)"),
-    "num_breakpoints": (int, 2, 50, "B-spline breakpoints"),
-    "max_iter": (int, 1, 100000, "IPOPT iterations per solve"),
-    "max_time": (float, 1e-3, 3600.0, "wall-time cap of one IPOPT solve [s]"),
-    "time_budget": (float, 1e-3, 36000.0, "wall-time budget of one trajectory, every "
-                                          "fallback start and refinement included [s]"),
-}
-
-
-def _optimizer_defaults():
-    import inspect
-
-    from .flight import TrajectoryOptimizer
-
-    params = inspect.signature(TrajectoryOptimizer.__init__).parameters
-    return {name: p.default for name, p in params.items() if name not in ("self",)}
+#: the trajectory settings the solver flags set (``trajectory``, ``run``, ``check-mission``);
+#: their ranges and descriptions are TrajectorySettings'
+_SOLVER_FLAGS = ("num_points", "degree", "num_breakpoints", "max_iter", "max_time",
+                 "time_budget")
 
 
 def _check_design_args(args):
@@ -376,19 +363,20 @@ def _check_design_args(args):
 
 def _check_solver_flags(args):
     """The trajectory solver's flags (``trajectory``, ``run``): one line naming flag and range."""
-    for name, (kind, low, high, _) in _TRAJECTORY_FLAGS.items():
+    for name in _SOLVER_FLAGS:
         value = getattr(args, name, None)
         if value is None:
             continue
-        if not (np.isfinite(value) and low <= value <= high):
-            raise ValueError(f"--{name.replace('_', '-')} must be "
-                             f"{'an integer' if kind is int else 'a number'} in "
-                             f"[{low:g}, {high:g}]; got {value:g}")
+        try:
+            TrajectorySettings.of(**{name: value})
+        except ValueError as exc:
+            raise ValueError(f"--{name.replace('_', '-')} {str(exc).split(' ', 1)[1]}") \
+                from None
 
 
 def _solver_options(args):
     """The trajectory solver's flags that were given, as TrajectoryOptimizer options."""
-    return {name: getattr(args, name) for name in _TRAJECTORY_FLAGS
+    return {name: getattr(args, name) for name in _SOLVER_FLAGS
             if getattr(args, name, None) is not None}
 
 
@@ -403,8 +391,6 @@ def _check_trajectory_args(args):
 
 def _trajectory_settings(objective, args):
     """TrajectoryOptimizer options of one objective: the co-design's, where no flag is set."""
-    from .codesign import trajectory_settings
-
     return trajectory_settings(objective, _solver_options(args))
 
 
@@ -453,13 +439,12 @@ def cmd_trajectory(args):
     # effectiveness first: the efficiency warm-up then reuses its cached optimum
     objectives = (("effectiveness", "efficiency") if args.objective == "both"
                   else (args.objective,))
-    defaults = _optimizer_defaults()
     failed = 0
     for objective in objectives:
         options = _trajectory_settings(objective, args)
-        result = get_optimizer(mission, objective, **options).solve(k)
-        settings = {name: options.get(name, default) for name, default in defaults.items()
-                    if name not in ("mission", "objective")}
+        optimizer = get_optimizer(mission, objective, **options)
+        result = optimizer.solve(k)
+        settings = optimizer.settings.as_dict()
         settings["num_basis"] = settings["num_breakpoints"] - 1 + settings["degree"]
         extra = {"design": design, **_model_settings(args), "stability": stability}
         stem = out / f"trajectory_{objective}"
@@ -516,10 +501,9 @@ def cmd_check_mission(args):
           f"bank {np.degrees(env.bank_sustained):.0f} deg; steepest steady climb "
           f"{np.degrees(env.climb_max):.1f} deg at {env.v_climb:.1f} m/s")
     options = {obj: _trajectory_settings(obj, args) for obj in ("effectiveness", "efficiency")}
-    grid = {name: options["effectiveness"][name] if name in options["effectiveness"]
-            else default for name, default in _optimizer_defaults().items()
-            if name in ("num_points", "margin", "limit_tolerance", "check_points",
-                        "max_flight_time")}
+    every = TrajectorySettings.of(**options["effectiveness"]).as_dict()
+    grid = {name: every[name] for name in ("num_points", "margin", "limit_tolerance",
+                                           "check_points", "max_flight_time")}
     findings = precheck(mission, k, hard=True, **grid)
     if not findings:
         print("pre-check: no finding")
@@ -611,29 +595,23 @@ def _trajectory_args(p):
 
 def _solver_args(p):
     """The trajectory solver's flags (``trajectory``, ``run``): default the co-design's."""
-    from .codesign import trajectory_settings
+    defaults = codesign_defaults()
 
-    defaults = {**_optimizer_defaults(), **trajectory_settings("effectiveness")}
+    def what(name):
+        low, high, description = bounds(name)
+        return f"{description}, in [{low:g}, {high:g}] (default {defaults[name]:g}"
 
-    def bounds(name):
-        kind, low, high, what = _TRAJECTORY_FLAGS[name]
-        return f"{what}, in [{low:g}, {high:g}]"
-
-    p.add_argument("--num-points", type=int, default=None,
-                   help=f"{bounds('num_points')} (default {defaults['num_points']})")
+    p.add_argument("--num-points", type=int, default=None, help=what("num_points") + ")")
     p.add_argument("--num-breakpoints", type=int, default=None,
-                   help=f"{bounds('num_breakpoints')} (default {defaults['num_breakpoints']});"
-                        " the basis has num_breakpoints - 1 + degree functions per flat "
-                        f"output (default {defaults['num_breakpoints'] - 1 + defaults['degree']})")
-    p.add_argument("--degree", type=int, default=None,
-                   help=f"{bounds('degree')} (default {defaults['degree']})")
+                   help=what("num_breakpoints") + "); the basis has num_breakpoints - 1 + "
+                        "degree functions per flat output (default "
+                        f"{defaults['num_breakpoints'] - 1 + defaults['degree']})")
+    p.add_argument("--degree", type=int, default=None, help=what("degree") + ")")
     p.add_argument("--max-iter", type=int, default=None,
-                   help=f"{bounds('max_iter')} (default {defaults['max_iter']}, the "
-                        "co-design's; then the fallback starts take over)")
-    p.add_argument("--max-time", type=float, default=None,
-                   help=f"{bounds('max_time')} (default {defaults['max_time']:g})")
-    p.add_argument("--time-budget", type=float, default=None,
-                   help=f"{bounds('time_budget')} (default {defaults['time_budget']:g})")
+                   help=what("max_iter") + ", the co-design's; then the fallback starts "
+                                           "take over)")
+    p.add_argument("--max-time", type=float, default=None, help=what("max_time") + ")")
+    p.add_argument("--time-budget", type=float, default=None, help=what("time_budget") + ")")
 
 
 def build_parser():
@@ -752,6 +730,11 @@ def main(argv=None):
     if args.command is None:
         parser.print_help()
         return 0
+    from .drivers.evaluation import AllDesignsFailedError
+    from .drivers.ledger import LedgerError
+    from .flight.mission import MissionError
+    from .study import FlatModelWarning, StudyError, StudyWarning
+
     show = warnings.showwarning
 
     def one_line(message, category, filename, lineno, file=None, line=None):

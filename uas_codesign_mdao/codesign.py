@@ -32,6 +32,7 @@ import openmdao.api as om
 
 from .aero import DESIGN_BOUNDS, DESIGN_UNITS, NAMED_DESIGNS
 from .aero.coefficients import check_model
+from .codesign_settings import trajectory_settings
 from .components import AeroGroup, ProfileDragComp, TrajectoryComp
 from .drivers import MultiObjectiveBayesianDriver
 from .flight.dynamics import COEFFICIENT_NAMES
@@ -93,25 +94,6 @@ def _design_variables(model, names=tuple(DESIGN_UNITS)):
 def _stability(model):
     model.add_constraint("Cm_alpha", upper=-STABILITY_MARGIN, units="1/rad")
     model.add_constraint("Cn_beta", lower=STABILITY_MARGIN, units="1/rad")
-
-
-def trajectory_settings(objective, trajectory_options=None):
-    """The co-design's TrajectoryOptimizer options for one objective.
-
-    ``trajectory_options`` (the user's) win over the co-design's own defaults.
-    """
-    options = dict(trajectory_options or {})
-    # a normal solve takes 30-85 iterations (0.3-3 s); a start that wanders is cut
-    # at 200 and the fallback starts take over (TrajectoryOptimizer's fallback).
-    # An iteration cap, not a wall-time one, keeps runs deterministic on any
-    # machine; the time cap is only a safety net
-    options.setdefault("max_iter", 200)
-    options.setdefault("max_time", 60.0)
-    if objective == "efficiency":
-        # measured on the co-design DoE: 68-85 iterations from the effectiveness
-        # optimum on every design, against 42-500 (and failures) from the guess
-        options.setdefault("warmup", "effectiveness")
-    return options
 
 
 def _trajectories(model, mission, trajectory_options):

@@ -62,6 +62,7 @@ from .drivers import MultiObjectiveBayesianDriver
 from .drivers.evaluators import root_first, world_comm
 from .drivers.ledger import decode_value, write_checkpoint
 from .drivers.pareto import hypervolume, non_dominated
+from .execution import BATCH_SIZE, usable_cores
 from .flight.mission import load_mission
 
 DESIGN_NAMES = tuple(DESIGN_UNITS)
@@ -72,9 +73,6 @@ OBJECTIVES = ("J_energy", "J_time")
 FORMAT = 3
 #: packages whose versions a study records (with Python's)
 PACKAGES = ("uas-codesign-mdao", "openmdao", "numpy", "scipy", "casadi", "smt", "pymoo")
-#: designs proposed per infill iteration (Kriging believer beyond the first): fixed,
-#: so that a study's designs never depend on the machine's core count (workers)
-BATCH_SIZE = 2
 #: seconds a resume waits for a case file another process holds locked
 LOCK_WAIT = 2.0
 #: the case files a study writes (not SQLite's -journal files beside them)
@@ -326,14 +324,6 @@ class _FolderLock:
 
 
 # ------------------------------------------------------------- run, resume
-def usable_cores():
-    """Cores this process may run on (its affinity mask), the default ``workers``."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # no affinity masks (macOS)
-        return os.cpu_count() or 1
-
-
 def _workers(workers):
     return usable_cores() if workers is None else workers
 

@@ -4,6 +4,7 @@ seed alone (not on the workers, nor on a crash and resume), and a warm start tha
 falls back to the cold start."""
 
 import json
+import os
 import shutil
 
 import numpy as np
@@ -173,7 +174,7 @@ def test_carried_values_round_trip_the_ledger_bit_for_bit():
 
 
 def test_the_default_worker_count_follows_the_affinity_mask(monkeypatch):
-    monkeypatch.setattr(study.os, "sched_getaffinity", lambda pid: {0, 3, 5}, raising=False)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 3, 5}, raising=False)
     assert study.usable_cores() == 3
     seen = {}
 

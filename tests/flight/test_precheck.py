@@ -323,9 +323,9 @@ def test_path_too_long_or_climb_too_high_for_the_flight_time():
 
 
 def test_bad_options_name_the_option():
-    with pytest.raises(ValueError, match="num_points must be an integer >= 11"):
+    with pytest.raises(ValueError, match=r"num_points must be an integer in \[11, 2001\]; got 5"):
         precheck(None, K, num_points=5)
-    with pytest.raises(ValueError, match="margin must lie in"):
+    with pytest.raises(ValueError, match=r"margin must be a number in \[0, 0.5\); got 0.7"):
         precheck(None, K, margin=0.7)
 
 

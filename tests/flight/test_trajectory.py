@@ -213,8 +213,13 @@ def test_bad_options_and_coefficients():
         TrajectoryOptimizer(objective="fastest")
     with pytest.raises(ValueError, match=r"yaw_model must be one of"):
         TrajectoryOptimizer(yaw_model="rudder")
-    with pytest.raises(ValueError, match=r"num_points must be an integer >= 11"):
+    with pytest.raises(ValueError, match=r"num_points must be an integer in \[11, 2001\]; "
+                                         r"got 5"):
         TrajectoryOptimizer(num_points=5)
+    with pytest.raises(TypeError, match=r"unknown trajectory settings \['grid'\]"):
+        TrajectoryOptimizer(grid=5)
+    with pytest.raises(ValueError, match=r"settings must be a TrajectorySettings; got dict"):
+        TrajectoryOptimizer(settings={"num_points": 51})
     opt = get_optimizer(objective="effectiveness")
     with pytest.raises(ValueError, match=r"coefficient kD must be positive"):
         opt.solve(dict(AERO, kD=0.0))
@@ -298,20 +303,21 @@ def test_a_failed_cold_start_falls_back_to_other_starts(monkeypatch):
 
 def test_efficiency_warm_up_poses_the_same_problem():
     """The effectiveness twin of a warm-up takes every setting but objective and warm-up."""
-    import inspect
-
     # settings other than the defaults, each of which the old twin dropped or kept
     settings = dict(margin=0.015, limit_tolerance=2e-3, max_refinements=2,
                     check_points=801, fallback=False, max_iter=300,
                     solver_options={"ipopt.tol": 1e-7})
     opt = TrajectoryOptimizer(objective="efficiency", warmup="effectiveness", **settings)
-    every = set(inspect.signature(TrajectoryOptimizer.__init__).parameters)
-    assert set(opt._shared_options) == every - {"self", "mission", "objective", "warmup",
-                                                "cache"}
+    assert opt.settings.changed() == dict(settings, warmup="effectiveness")
     res = opt.solve(AERO)
     assert res.success, res.message
-    twin = get_optimizer(opt.mission, "effectiveness", **opt._shared_options)
-    for name, value in settings.items():
-        assert getattr(twin, name) == value, name
-    # the warm-up's own solve is the twin's cached cold solve, with those settings
+    # the warm-up's own solve is the cached cold solve of the effectiveness problem with
+    # every one of those settings (an optimizer of other settings has none)
+    twin = get_optimizer(opt.mission, "effectiveness", **settings)
+    assert twin.settings == opt.settings.replace(warmup=None)
     assert twin.cached_cold_solve(AERO) is not None
+    for name in ("margin", "max_iter", "solver_options"):
+        other = dict(settings)
+        del other[name]
+        assert get_optimizer(opt.mission, "effectiveness", **other).cached_cold_solve(
+            AERO) is None, name

@@ -109,7 +109,7 @@ def test_an_optimizer_cache_of_ones_own():
     assert twin.cached_cold_solve(K) is None and eff.cached_cold_solve(K) is None
     mine.clear()
     assert len(mine) == 0
-    with pytest.raises(TypeError, match=r"unknown TrajectoryOptimizer options \['num_point'\]"):
+    with pytest.raises(TypeError, match=r"unknown trajectory settings \['num_point'\]"):
         mine.get(mission, "efficiency", num_point=11)
     with pytest.raises(TypeError, match="call get\\(\\) on the cache wanted"):
         mine.get(mission, "efficiency", cache=OPTIMIZERS)

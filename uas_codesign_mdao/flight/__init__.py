@@ -1,50 +1,51 @@
 """Flight core: forward model, B-splines, flat map, missions, trajectory optimization.
 
-Pure numpy/CasADi/SciPy; nothing here imports OpenMDAO.
+Pure numpy/CasADi/SciPy; nothing here imports OpenMDAO. Each name loads its module on
+first use (PEP 562), so that reading a mission or a setting does not load CasADi.
 """
 
-from .bspline import BSplineBasis
-from .dynamics import (
-    COEFFICIENT_NAMES,
-    Vehicle,
-    casadi_dynamics,
-    coefficient_vector,
-    simulate,
-    state_derivative,
-)
-from .flatness import FLAT_OUTPUTS, YAW_MODELS, flat_map
-from .mission import Limits, Mission, MissionError, Ridge, Target, load_mission
-from .performance import FlatPerformance, flat_performance, sanity_findings
-from .precheck import (
-    Envelope,
-    Finding,
-    InfeasibleMissionError,
-    precheck,
-    raise_if_infeasible,
-    steady_envelope,
-    suite_missions,
-)
-from .result import OptimumState
-from .trajectory import (
-    OBJECTIVES,
-    OPTIMIZERS,
-    PAPER_WEIGHTS,
-    Guess,
-    OptimizerCache,
-    TrajectoryOptimizer,
-    TrajectoryResult,
-    get_optimizer,
-    solve_trajectory,
-)
+from .._lazy import lazy_exports
 
-__all__ = [
-    "Envelope", "Finding", "InfeasibleMissionError", "precheck", "raise_if_infeasible",
-    "steady_envelope", "suite_missions",
-    "BSplineBasis", "COEFFICIENT_NAMES", "FLAT_OUTPUTS", "Guess", "Limits", "Mission",
-    "MissionError", "OBJECTIVES", "OPTIMIZERS", "OptimizerCache", "OptimumState",
-    "PAPER_WEIGHTS", "Ridge", "Target",
-    "TrajectoryOptimizer", "TrajectoryResult", "Vehicle", "YAW_MODELS", "casadi_dynamics",
-    "coefficient_vector", "flat_map", "get_optimizer", "load_mission", "simulate",
-    "solve_trajectory", "state_derivative", "FlatPerformance", "flat_performance",
-    "sanity_findings",
-]
+#: public name -> the module of this package that defines it
+_EXPORTS = {
+    "BSplineBasis": "bspline",
+    "COEFFICIENT_NAMES": "dynamics",
+    "Vehicle": "dynamics",
+    "casadi_dynamics": "dynamics",
+    "coefficient_vector": "dynamics",
+    "simulate": "dynamics",
+    "state_derivative": "dynamics",
+    "FLAT_OUTPUTS": "flatness",
+    "YAW_MODELS": "settings",
+    "flat_map": "flatness",
+    "Limits": "mission",
+    "Mission": "mission",
+    "MissionError": "mission",
+    "Ridge": "mission",
+    "Target": "mission",
+    "load_mission": "mission",
+    "FlatPerformance": "performance",
+    "flat_performance": "performance",
+    "sanity_findings": "performance",
+    "Envelope": "precheck",
+    "Finding": "precheck",
+    "InfeasibleMissionError": "precheck",
+    "precheck": "precheck",
+    "raise_if_infeasible": "precheck",
+    "steady_envelope": "precheck",
+    "suite_missions": "precheck",
+    "OptimumState": "result",
+    "Guess": "trajectory",
+    "OBJECTIVES": "settings",
+    "OPTIMIZERS": "trajectory",
+    "OptimizerCache": "trajectory",
+    "PAPER_WEIGHTS": "settings",
+    "TrajectoryOptimizer": "trajectory",
+    "TrajectoryResult": "trajectory",
+    "get_optimizer": "trajectory",
+    "solve_trajectory": "trajectory",
+    "TrajectorySettings": "settings",
+}
+
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

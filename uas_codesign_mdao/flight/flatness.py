@@ -44,8 +44,6 @@ import numpy as np
 
 from .dynamics import NUM_COEFFICIENTS, Vehicle, axial_force, body_rates, coefficient_vector
 
-YAW_MODELS = ("augmented", "paper")
-
 #: Outputs of the flat map, in order.
 FLAT_OUTPUTS = (
     "psi", "phi", "theta",            # attitude [rad]

@@ -16,10 +16,6 @@ from .dynamics import NUM_COEFFICIENTS, coefficient_vector
 from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, flat_map, numeric_flat_map
 from .mission import altitude_span
 
-OBJECTIVES = ("efficiency", "effectiveness")
-PAPER_WEIGHTS = (1e-4, 1e-2, 1e-3, 1e-1)
-DERIVATIVES = ("structured", "casadi")
-
 _CASADI_NLPSOL_OPTIONS = {"print_time", "expand", "error_on_fail", "verbose", "record_time"}
 
 

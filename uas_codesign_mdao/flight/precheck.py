@@ -73,6 +73,7 @@ from scipy.optimize import minimize_scalar
 
 from .dynamics import coefficient_vector
 from .mission import MissionError, altitude_span, load_mission
+from .settings import TrajectorySettings
 
 __all__ = ["SEVERITIES", "SUITE_SURVEY", "Envelope", "Finding", "InfeasibleMissionError",
            "precheck", "raise_if_infeasible", "steady_envelope", "suite_missions"]
@@ -620,15 +621,9 @@ def _target_margin(m, margin):
 
 
 def _check_options(num_points, check_points, margin, limit_tolerance, max_flight_time):
-    for name, value, low in (("num_points", num_points, 11), ("check_points", check_points, 2)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-            raise ValueError(f"{name} must be an integer >= {low}; got {value!r}")
-    if not 0.0 <= margin < 0.5:
-        raise ValueError(f"margin must lie in [0, 0.5); got {margin!r}")
-    if not limit_tolerance >= 0:
-        raise ValueError(f"limit_tolerance must be >= 0; got {limit_tolerance!r}")
-    if not max_flight_time > 0:
-        raise ValueError(f"max_flight_time must be positive; got {max_flight_time!r}")
+    """The trajectory settings the pre-check reads, checked as the optimizer checks them."""
+    TrajectorySettings(num_points=num_points, check_points=check_points, margin=margin,
+                       limit_tolerance=limit_tolerance, max_flight_time=max_flight_time)
 
 
 def precheck(mission, coefficients, num_points=101, hard=False, margin=0.01,

@@ -233,14 +233,14 @@ class _SolveStrategy:
 
     def _twin(self):
         """The effectiveness problem with every other setting of this one (warm-up)."""
-        return self.cache.get(self.mission, "effectiveness", **self._shared_options)
+        return self.cache.get(self.mission, "effectiveness", self.settings.replace(warmup=None))
 
     def _on_basis(self, num_breakpoints):
         """The same problem on another number of breakpoints (cached optimizer)."""
         if num_breakpoints == len(self.basis.breakpoints):
             return self
-        return self.cache.get(self.mission, self.objective,
-                              **dict(self._grown_options, num_breakpoints=num_breakpoints))
+        return self.cache.get(self.mission, self.objective, self.settings.replace(
+            num_breakpoints=num_breakpoints, basis_fallback=()))
 
     def _grow_basis(self, k, failed):
         """Cold solves on the larger bases of ``basis_fallback``; the first success.
@@ -459,8 +459,8 @@ class _SolveStrategy:
         """The same problem on another grid size (cached optimizer, no further fallback)."""
         if num_points == self.num_points:
             return self
-        return self.cache.get(self.mission, self.objective, **dict(
-            self._grown_options, num_breakpoints=len(self.basis.breakpoints),
+        return self.cache.get(self.mission, self.objective, self.settings.replace(
+            num_breakpoints=len(self.basis.breakpoints), basis_fallback=(),
             num_points=num_points, grid_fallback=()))
 
     def _refined_margin(self, margin, result):
