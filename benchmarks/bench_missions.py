@@ -41,7 +41,6 @@ measured instead of this checkout; the first line printed names the one used).
 
 import argparse
 import dataclasses
-import inspect
 import json
 import os
 import pathlib
@@ -58,7 +57,7 @@ from uas_codesign_mdao.codesign import analyze_aircraft, trajectory_settings
 from uas_codesign_mdao.flight import (
     OPTIMIZERS,
     Guess,
-    TrajectoryOptimizer,
+    TrajectorySettings,
     get_optimizer,
     solve_trajectory,
 )
@@ -101,9 +100,7 @@ ISSUE_SURVEY_TIMES = {"effectiveness": 0.52, "efficiency": 1.28}  # the earlier 
 # ---------------------------------------------------------------- settings
 
 def _signature_defaults():
-    params = inspect.signature(TrajectoryOptimizer.__init__).parameters
-    return {name: p.default for name, p in params.items()
-            if name not in ("self", "mission", "objective", "cache")}
+    return TrajectorySettings.defaults()
 
 
 def _validated(options, where):
@@ -111,7 +108,7 @@ def _validated(options, where):
     allowed = _signature_defaults()
     unknown = sorted(set(options) - set(allowed))
     if unknown:
-        raise SystemExit(f"{where}: unknown TrajectoryOptimizer option(s) {unknown}; "
+        raise SystemExit(f"{where}: unknown trajectory setting(s) {unknown}; "
                          f"allowed: {sorted(allowed)}")
     return dict(options)
 

@@ -26,7 +26,7 @@ def test_help_loads_no_numerical_stack():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                          check=True).stdout
     assert "--num-points NUM_POINTS" in out and "(default 101)" in out
-    assert "IPOPT iterations per solve, in [1, 100000] (default 200" in " ".join(out.split())
+    assert "IPOPT iterations per solve, in [0, 100000] (default 200" in " ".join(out.split())
     assert out.strip().splitlines()[-1] == "[]"
 
 

@@ -80,7 +80,7 @@ def _no_work(*args, **kwargs):
     (["--degree", "3"], "--degree must be an integer in [4, 8]; got 3"),
     (["--degree", "9"], "--degree must be an integer in [4, 8]; got 9"),
     (["--num-breakpoints", "1"], "--num-breakpoints must be an integer in [2, 50]; got 1"),
-    (["--max-iter", "0"], "--max-iter must be an integer in [1, 100000]; got 0"),
+    (["--max-iter", "-1"], "--max-iter must be an integer in [0, 100000]; got -1"),
     (["--max-time", "0"], "--max-time must be a number in [0.001, 3600]; got 0"),
     (["--max-time", "nan"], "--max-time must be a number in [0.001, 3600]; got nan"),
     (["--time-budget", "-1"], "--time-budget must be a number in [0.001, 36000]; got -1"),

@@ -311,7 +311,7 @@ def test_a_locked_unstarted_case_file_is_not_removed(tmp_path):
 
 def test_a_run_the_model_refuses_leaves_no_folder(tmp_path):
     out = tmp_path / "run"
-    with pytest.raises(TypeError, match="unknown TrajectoryOptimizer options"):
+    with pytest.raises(TypeError, match=r"unknown trajectory settings \[.no_such_option.\]"):
         study.run(out, trajectory_options={"no_such_option": 1}, **SMALL)
     assert not out.exists()
     bad = tmp_path / "bad.yaml"

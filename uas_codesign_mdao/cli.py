@@ -263,7 +263,14 @@ def cmd_aero(args):
     return 0
 
 
-def _study_summary(summary, out):
+#: what a run writes into its folder (the figures unless --no-figures)
+_RUN_FILES = ("summary.json", "table1.md", "cases*.sql", "ledger.jsonl",
+              "the study's own copy of its mission (mission.yaml, mission.json)",
+              "versions.json")
+_FIGURES = ("pareto.png", "trajectories_*.png", "planforms.png", "hypervolume.png")
+
+
+def _study_summary(summary, out, written):
     from .drivers.evaluators import world_comm
 
     comm = world_comm()
@@ -282,9 +289,12 @@ def _study_summary(summary, out):
         print(f"  its flat model in level flight: L/D {d['LD_cruise']:.2f} at 22 m/s (alpha "
               f"{d['alpha_trim']:.2f} deg, thrust {d['thrust_cruise']:.2f} N), best "
               f"{d['LD_max']:.2f} at {d['speed_LD_max']:.1f} m/s")
-    print(f"written to {out}: summary.json, table1.md, pareto.png, trajectories_*.png, "
-          "planforms.png, hypervolume.png, cases*.sql, ledger.jsonl; the study's own copy "
-          "of its mission (mission.yaml, mission.json) and versions.json")
+    print(f"written to {out}: {', '.join(written)}")
+
+
+def _written(args, files):
+    """``files`` and, unless --no-figures, the figures."""
+    return list(files) + ([] if args.no_figures else list(_FIGURES))
 
 
 def cmd_run(args):
@@ -308,7 +318,7 @@ def cmd_run(args):
                   progress=not args.quiet, figures=not args.no_figures,
                   workers=args.workers, procs_per_model=args.procs_per_model,
                   warm_start=not args.cold_starts)
-    _study_summary(summary, args.out)
+    _study_summary(summary, args.out, _written(args, _RUN_FILES))
     return 0
 
 
@@ -333,7 +343,7 @@ def cmd_resume(args):
               f"{len(summary['pareto'])} Pareto designs): nothing to resume, nothing "
               f"changed; 'uas-codesign report {args.dir}' rebuilds its tables and figures")
         return 0
-    _study_summary(summary, args.dir)
+    _study_summary(summary, args.dir, _written(args, _RUN_FILES))
     return 0
 
 
@@ -342,7 +352,7 @@ def cmd_report(args):
     from .study import report
 
     summary = report(args.dir, figures=not args.no_figures)
-    _study_summary(summary, args.dir)
+    _study_summary(summary, args.dir, _written(args, ("summary.json", "table1.md")))
     return 0
 
 

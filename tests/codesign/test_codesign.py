@@ -141,6 +141,7 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
     assert json.loads((out / "settings.json").read_text())["trajectory_options"] == {
         "time_budget": 60.0}
     assert "| default |" in text and "hypervolume" in text
+    assert "pareto.png" in text.strip().splitlines()[-1]  # the run made its figures
     summary = json.loads((out / "summary.json").read_text())
     cases = om.CaseReader(str(out / "cases.sql")).get_cases("driver")
     assert summary["n_evaluations"] == len(cases) == 8
@@ -162,7 +163,11 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
         assert (out / f"{png}.png").stat().st_size > 10_000, png
     # report rebuilds the same summary from the records
     (out / "summary.json").unlink()
+    capsys.readouterr()
     assert main(["report", str(out), "--no-figures"]) == 0
+    # report names what it wrote, and only that
+    assert capsys.readouterr().out.strip().splitlines()[-1] == \
+        f"written to {out}: summary.json, table1.md"
     rebuilt = json.loads((out / "summary.json").read_text())
     assert rebuilt["pareto"] == summary["pareto"]
     # a crash in the DoE after evaluation 5: the ledger up to there (evaluation 5 in

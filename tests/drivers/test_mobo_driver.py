@@ -205,6 +205,29 @@ def test_clear_errors(tmp_path, kwargs, message):
         prob.run_driver()
 
 
+@pytest.mark.parametrize("seed, message", [
+    (-1, r"Value \(-1\) of option 'seed' is less than minimum allowed value of 0"),
+    (2**32, r"option 'seed' exceeds maximum allowed value of 4294967295"),
+    (1.5, r"Value \(1.5\) of option 'seed' has type 'float'"),
+])
+def test_a_bad_seed_names_the_option(seed, message):
+    with pytest.raises((ValueError, TypeError), match=message):
+        MultiObjectiveBayesianDriver(seed=seed)
+
+
+def test_a_ref_point_no_doe_design_dominates_is_named_after_the_doe(tmp_path):
+    from openmdao.utils.om_warnings import DriverWarning
+
+    # ZDT1: f1 in [0, 1], f2 >= 1 - sqrt(f1) > 0.8 there; nothing beats (0.01, 0.01)
+    driver = _driver(tmp_path, max_infill=1, n_initial=6, n_validate=0,
+                     ref_point=(0.01, 0.01), **ONE_KERNEL)
+    prob, _ = build_problem("zdt1", driver)
+    with pytest.warns(DriverWarning, match=r"no feasible DoE design dominates ref_point "
+                                           r"\[0.01, 0.01\] \(model units\)"):
+        prob.run_driver()
+    assert driver.hv_history[0] == 0.0  # and the run went on
+
+
 def test_user_doe_points_replace_the_lhs(tmp_path):
     prob = _problem(tmp_path, options=dict(doe_points={"x": [[-1.0], [0.5], [3.0]]},
                                            max_infill=2, n_validate=0))

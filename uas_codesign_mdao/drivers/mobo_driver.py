@@ -30,6 +30,7 @@ import time
 import numpy as np
 from openmdao.core.driver import Driver
 from openmdao.utils.mpi import MPI
+from openmdao.utils.om_warnings import DriverWarning, issue_warning
 from threadpoolctl import threadpool_limits
 
 from .. import _om_compat as compat
@@ -111,7 +112,8 @@ class MultiObjectiveBayesianDriver(Driver):
         declare("max_infill", default=100, types=int, desc="Number of infill evaluations")
         declare("batch_size", default=1, types=int, lower=1,
                 desc="Designs proposed per iteration (Kriging believer beyond the first)")
-        declare("seed", default=0, types=int, desc="Seed of every random choice")
+        declare("seed", default=0, types=int, lower=0, upper=2**32 - 1,
+                desc="Seed of every random choice (NumPy's range, [0, 2**32 - 1])")
         declare("workers", default=1, types=int, lower=1,
                 desc="Local worker processes (fork) evaluating a batch's designs, the DoE "
                      "and the validations concurrently; ignored under MPI")
@@ -301,6 +303,13 @@ class MultiObjectiveBayesianDriver(Driver):
             self._ref_scaled = front.derive_ref_point(*self._data()[1:], where=self.msginfo)
             self.ref_point = layout.unscaled_f(self._ref_scaled)
         self._record_iteration(0, 0.0, 0.0, t0)
+        if plan.given_ref is not None and self.hv_history[0] == 0.0:
+            issue_warning(
+                f"no feasible DoE design dominates ref_point {np.asarray(plan.given_ref).tolist()}"
+                " (model units): the hypervolume is 0 and stays so until a design beats the "
+                "reference in every objective; give one on the worse side of every feasible "
+                "value of interest, or None (the DoE's worst + 10 % of its range)",
+                prefix=self.msginfo, category=DriverWarning)
         remaining, iteration = opts["max_infill"], 0
         while remaining > 0:
             iteration += 1

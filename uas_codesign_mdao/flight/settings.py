@@ -131,7 +131,7 @@ class TrajectorySettings:
                                         what="least body-axis forward speed [m/s]")
     max_flight_time: float = _setting(200.0, float, 0.0, math.inf, low_open=True,
                                       what="longest flight [s]")
-    max_iter: int = _setting(500, int, 1, 100000, what="IPOPT iterations per solve")
+    max_iter: int = _setting(500, int, 0, 100000, what="IPOPT iterations per solve")
     max_time: float = _setting(120.0, float, 1e-3, 3600.0,
                                what="wall-time cap of one IPOPT solve [s]")
     time_budget: float = _setting(60.0, float, 1e-3, 36000.0,
