@@ -19,6 +19,13 @@ import pytest
 
 DATA = pathlib.Path(__file__).parent / "aero" / "data" / "avl_named_designs.json"
 
+#: the checkout under test, first on every subprocess's path: a test that runs a script
+#: (tests/drivers/resume_script.py, examples/*.py) imports this package, as the tests in
+#: this process do, never an installed copy of another version of it
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+
 #: our output name -> key in the AVL reference json
 REFERENCE_KEYS = {
     "CL": "CL", "CL_alpha": "CL_alpha", "CDi": "CDff", "CL_ff": "CLff", "e": "e",

@@ -366,6 +366,33 @@ def test_avl_backend_totals_on_a_bound():
         assert avl[key][0, 0] == pytest.approx(ours[key][0, 0], rel=0.05), key
 
 
+@pytest.mark.parametrize("f_c, inwards", [(1.0, -1), (0.0, 1), (0.5, 0)])
+def test_avl_backend_control_fraction_derivative_steps_into_the_range(f_c, inwards):
+    """One-sided into [0, 1] on a bound (a central difference would halve it: past a bound
+    the elevon stays where the bound puts it), central inside."""
+    from uas_codesign_mdao.aero.avl_backend import solve_avl
+    from uas_codesign_mdao.components.vlm import _AVL_STEPS
+
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("v", uas.VortexLatticeComp(backend="avl", **COARSE),
+                             promotes=["*"])
+    prob.setup()
+    prob.set_val("control_fraction", f_c)
+    prob.run_model()
+    J = prob.compute_totals(["Cm_de", "CL_de"], ["control_fraction"])
+    h = _AVL_STEPS["control_fraction"]
+    a, b = {-1: (f_c - h, f_c), 1: (f_c, f_c + h), 0: (f_c - h, f_c + h)}[inwards]
+    design = {n: prob.get_val(n, units=u)[0] for n, u in DESIGN_UNITS.items()
+              if n != "control_fraction"}
+    opts = uas.PlanformOptions(x_cg=prob.get_val("x_cg")[0], **{
+        k: v for k, v in COARSE.items() if k in ("num_chordwise", "num_spanwise")})
+    lo, hi = (solve_avl(**design, control_fraction=x, options=opts) for x in (a, b))
+    for name in ("Cm_de", "CL_de"):
+        expected = (hi[name] - lo[name]) / (b - a)
+        assert J[name, "control_fraction"][0, 0] == pytest.approx(expected, rel=1e-9), name
+        assert expected != 0.0
+
+
 def test_avl_backend_in_the_group():
     prob = _aero_group(backend="avl", num_chordwise=4, num_spanwise=12)
     prob.run_model()
@@ -424,18 +451,22 @@ ON_BOUNDS = [dict(taper=1.0, sweep_le=45.0, twist_tip=-5.0, control_fraction=1.0
 @pytest.mark.parametrize("design", ON_BOUNDS, ids=["upper", "lower"])
 @pytest.mark.parametrize("method", ["fd", "cs"])
 def test_check_totals_with_every_design_variable_on_a_bound(design, method):
-    """OpenMDAO's forward step (1e-6) goes past the upper bounds: it evaluates, matches
-    the analytic (complex-step partials) totals, and leaves the model where it was."""
+    """On a bound the derivatives are the one-sided ones into the feasible range: finite
+    differences stepping inwards (backward on the upper bounds, forward on the lower ones)
+    match the analytic (complex-step partials) totals, and the model is left as it was."""
     prob = _bound_problem(design)
     before = {name: prob.get_val(name).copy() for name in ("kD", "Cm_de", "k_m")}
+    inwards = {} if method == "cs" else dict(
+        form="backward" if design["control_fraction"] == 1.0 else "forward")
     with warnings.catch_warnings():
         warnings.simplefilter("error", DesignOutOfBoundsWarning)
-        data = prob.check_totals(method=method, out_stream=None)
-    # forward differences of step 1e-6 carry a truncation error ~ 1e-6 |f''|
+        data = prob.check_totals(method=method, out_stream=None, **inwards)
+    # differences of step 1e-6 carry a truncation error ~ 1e-6 |f''|
     assert_totals_match(data, rtol=2e-4 if method == "fd" else 1e-9, atol=1e-8)
-    # the checks are not trivially zero: the elevon derivatives move with f_C
-    assert abs(data["Cm_de", "control_fraction"]["J_fwd"][0, 0]) > 1e-3 or design[
-        "control_fraction"] == 1.0
+    # the checks are not trivially zero: the elevon derivatives move with f_C, on both
+    # bounds (on the upper one, forward differences would step past it, where the elevon
+    # covers the whole outer wing whatever f_C, and find zero)
+    assert abs(data["Cm_de", "control_fraction"]["J_fwd"][0, 0]) > 1e-3
     assert abs(data["k_m", "control_fraction"]["J_fwd"][0, 0]) > 1e-3
     for name, units in DESIGN_UNITS.items():
         assert prob.get_val(name, units=units)[0] == design[name]

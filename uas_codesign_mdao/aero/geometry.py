@@ -386,7 +386,9 @@ def build_lattice(taper, sweep_le, twist_tip, control_fraction, options=None):
     # on the outer wing only (past control_fraction = 1 it stays the whole outer wing)
     yb = opts.body_half_width
     y_in = opts.semispan - control_fraction * (opts.semispan - yb)
-    span_frac = _ramp((y_edges[1:] - y_in) / np.diff(y_edges))
+    # on the upper bound the derivative is the one into the feasible side (decreasing)
+    on_upper = np.real(control_fraction) >= DESIGN_BOUNDS["control_fraction"][1]
+    span_frac = _ramp((y_edges[1:] - y_in) / np.diff(y_edges), decreasing=on_upper)
     span_frac = np.where(np.arange(span_frac.size) < opts.num_body_strips, 0.0 * span_frac,
                          span_frac)
     c_tip = taper * opts.c_root
@@ -478,14 +480,19 @@ def make_lattice(y_edges, y_cp, x_le_edges, chord_edges, x_le_cp, chord_cp, inci
     )
 
 
-def _ramp(t):
+def _ramp(t, decreasing=False):
     """Clip t to [0, 1] by its real part, keeping complex-step derivatives.
 
-    At t = 0 the ramp counts as rising, at t = 1 as flat: where the elevon's edge lies
-    on a strip edge (always at control_fraction 0 and 1), the derivative is the one
-    for increasing control_fraction, the direction of OpenMDAO's forward differences.
+    Where the elevon's edge lies on a strip edge (always at control_fraction 0 and 1),
+    one strip has t = 1 and the next t = 0, and the derivative depends on the side. By
+    default it is the one for increasing control_fraction (t = 0 rising, t = 1 flat);
+    ``decreasing`` gives the other side (t = 1 rising, t = 0 flat). The lattice takes
+    the side into the feasible range: increasing, but decreasing on the upper bound.
     """
     tr = np.real(t)
+    if decreasing:
+        # the edge computed on the bound lands a rounding error either side of 1
+        return np.where(tr <= 0.0, 0.0 * t, np.where(tr > 1.0 + 1e-9, 0.0 * t + 1.0, t))
     return np.where(tr < 0.0, 0.0 * t, np.where(tr >= 1.0, 0.0 * t + 1.0, t))
 
 

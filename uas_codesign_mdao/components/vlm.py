@@ -86,8 +86,13 @@ class VortexLatticeComp(om.ExplicitComponent):
             # they evaluate on a bound; AVL's strip layout moves with the elevon edge,
             # so every output depends on control_fraction there
             for wrt in DESIGN_NAMES + ("x_cg",):
-                self.declare_partials(list(VLM_OUTPUTS), wrt, method="fd", form="central",
-                                      step=_AVL_STEPS[wrt])
+                if wrt != "control_fraction":
+                    self.declare_partials(list(VLM_OUTPUTS), wrt, method="fd",
+                                          form="central", step=_AVL_STEPS[wrt])
+            # past a bound of control_fraction the elevon stays where the bound puts it, so
+            # a central difference there halves the derivative: compute_partials takes
+            # the one-sided difference into the feasible range on a bound
+            self.declare_partials(list(VLM_OUTPUTS), "control_fraction")
             return
         # complex step; with only x_cg stepped the lattice stays real (see design_values)
         for name in VLM_OUTPUTS:
@@ -111,3 +116,19 @@ class VortexLatticeComp(om.ExplicitComponent):
             res = solve_vlm(*design, alpha=self.options["alpha"], options=opts)
         for name in VLM_OUTPUTS:
             outputs[name] = res[name]
+
+    def compute_partials(self, inputs, partials):
+        """AVL backend: d/d control_fraction by differences that stay in its range."""
+        if self.options["backend"] != "avl":
+            return
+        from ..aero.avl_backend import solve_avl
+
+        opts = with_cg(planform_options(self.options), inputs["x_cg"][0])
+        taper, sweep_le, twist_tip, f = design_values(self, inputs)
+        low, high = DESIGN_BOUNDS["control_fraction"]
+        h = _AVL_STEPS["control_fraction"]
+        a, b = max(f - h, low), min(f + h, high)  # central inside, one-sided on a bound
+        at = [solve_avl(taper, sweep_le, twist_tip, x, alpha=self.options["alpha"],
+                        options=opts) for x in (a, b)]
+        for name in VLM_OUTPUTS:
+            partials[name, "control_fraction"] = (at[1][name] - at[0][name]) / (b - a)
