@@ -155,3 +155,13 @@ def test_importing_the_package_changes_nothing_outside_it(tmp_path):
                          env=env, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     assert (tmp_path / "hv.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_script_a_test_runs_imports_the_checkout_under_test(tmp_path):
+    # tests run scripts (tests/drivers/resume_script.py, examples/*.py) as subprocesses,
+    # whose path starts with the script's folder: conftest puts the checkout first
+    script = tmp_path / "where.py"
+    script.write_text("import uas_codesign_mdao\nprint(uas_codesign_mdao.__file__)\n")
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert pathlib.Path(out).resolve() == ROOT / "uas_codesign_mdao" / "__init__.py"
