@@ -11,7 +11,8 @@ front improves on the default design, the design trends (taper, sweep, f_C), and
 co-design against sequential design.
 
 Run: ``python3 examples/paper_reproduction.py [--initial 39] [--infill 100]
-[--out paper_runs] [--no-figures]`` (about 10 minutes per coefficient model at the paper's budget).
+[--out paper_runs] [--lattice 12 40] [--no-figures]`` (at the paper's budget each
+coefficient model is one ``uas-codesign run``: 2-3 minutes on two cores).
 """
 
 import argparse
@@ -36,6 +37,10 @@ def main():
     parser.add_argument("--validate", type=int, default=5)
     parser.add_argument("--out", default="paper_runs")
     parser.add_argument("--models", default="paper,vlm")
+    parser.add_argument("--lattice", type=int, nargs=2, default=None,
+                        metavar=("CHORDWISE", "SPANWISE"),
+                        help="vortex-lattice panels (default the package's 12 x 40; "
+                             "coarser for a quick look)")
     parser.add_argument("--no-figures", action="store_true",
                         help="skip the figures (pareto.png, trajectories_*.png, ...)")
     args = parser.parse_args()
@@ -47,7 +52,8 @@ def main():
         else:
             summary = study.run(folder, n_initial=args.initial, max_infill=args.infill,
                                 n_validate=args.validate, coefficient_model=model,
-                                progress=False, figures=not args.no_figures)
+                                progress=False, figures=not args.no_figures,
+                                lattice=args.lattice)
         d = summary["default"]
         best_e = min(p["J_energy"] for p in summary["pareto"])
         best_t = min(p["J_time"] for p in summary["pareto"])
@@ -61,9 +67,9 @@ def main():
         print(f"[{model}] median Pareto design: " + ", ".join(
             f"{k} {v:.3f}" for k, v in trends(summary).items()))
         print((folder / "table1.md").read_text())
-        seq = build_sequential_problem(coefficient_model=model)
+        seq = build_sequential_problem(coefficient_model=model, lattice=args.lattice)
         seq.run_driver()
-        res = evaluate_design(design_of(seq), coefficient_model=model)
+        res = evaluate_design(design_of(seq), coefficient_model=model, lattice=args.lattice)
         if res["success"]:
             dominated = any(p["J_energy"] <= res["J_energy"] and p["J_time"] <= res["J_time"]
                             for p in summary["pareto"])

@@ -271,11 +271,38 @@ def mpi_launcher():
     return mpi_stack()["launcher"]
 
 
+#: the fast tier (``pytest -m fast``, under a minute on two cores): the numerical cores,
+#: the components and their partials, the driver's pieces; everything else (trajectory
+#: solves, driver runs, studies, MPI, the command line) is the full suite, which CI runs
+FAST_TIER = (
+    "aero/test_vlm.py", "aero/test_geometry.py", "aero/test_drag.py",
+    "flight/test_bspline.py", "flight/test_mission.py", "flight/test_mission_suite.py",
+    "flight/test_dubins.py", "flight/test_performance.py", "flight/test_dynamics_flatness.py",
+    "flight/test_precheck.py", "components/test_aero_components.py",
+    "drivers/test_om_compat.py", "drivers/test_infill.py", "drivers/test_subset_selection.py",
+    "drivers/test_acquisition.py",
+)
+
+
 def pytest_configure(config):
     config.addinivalue_line(
         "markers", "requires(*names): the test needs tools pip cannot bring, of "
         f"{sorted(REQUIREMENTS)}; skipped with what to install, failed under "
         "UAS_CODESIGN_REQUIRE_ALL=1")
+    config.addinivalue_line(
+        "markers", "fast: the fast tier (cores, components and partials; tests/conftest.py "
+        "FAST_TIER): pytest -m fast")
+
+
+def pytest_collection_modifyitems(config, items):
+    here = pathlib.Path(__file__).parent
+    fast = {(here / name).resolve() for name in FAST_TIER}
+    missing = [name for name in FAST_TIER if not (here / name).exists()]
+    if missing:
+        raise pytest.UsageError(f"FAST_TIER names test files that do not exist: {missing}")
+    for item in items:
+        if pathlib.Path(item.fspath).resolve() in fast:
+            item.add_marker(pytest.mark.fast)
 
 
 def pytest_runtest_setup(item):

@@ -34,7 +34,8 @@ def test_survey_trajectory_example():
 def test_paper_reproduction_example_small_budget(tmp_path):
     out = subprocess.run([sys.executable, str(ROOT / "examples" / "paper_reproduction.py"),
                           "--initial", "6", "--infill", "1", "--validate", "1", "--models",
-                          "paper", "--no-figures", "--out", str(tmp_path)],
+                          "paper", "--lattice", "6", "16", "--no-figures",
+                          "--out", str(tmp_path)],
                          capture_output=True, text=True, check=True).stdout
     assert "[paper] 8 designs" in out
     assert re.search(r"\[paper\] front: best J1 [\d.]+ N s", out)

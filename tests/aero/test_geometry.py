@@ -161,10 +161,10 @@ def test_elevon_stays_on_the_outer_wing_past_the_bounds():
 
 
 @pytest.mark.parametrize("fc", [0.0, 1.0])
-def test_elevon_derivative_on_a_bound_is_the_forward_difference(fc):
+def test_elevon_derivative_on_a_bound_is_the_one_sided_difference_inwards(fc):
     """The elevon's edge is on a strip edge at f_C = 0 and 1: the complex step gives the
-    derivative for increasing f_C, as OpenMDAO's forward difference does (at 1 the
-    elevon cannot grow, so zero; at 0 it grows on the tip strip)."""
+    derivative into [0, 1], the forward difference at 0 (it grows on the tip strip) and
+    the backward one at 1 (past 1 the elevon cannot grow: forward would give zero)."""
     opts = PlanformOptions(num_chordwise=4, num_spanwise=12)
     h = 1e-7
 
@@ -172,9 +172,11 @@ def test_elevon_derivative_on_a_bound_is_the_forward_difference(fc):
         return build_lattice(0.47, 37.5, -4.5, f, opts).deflected
 
     complex_step = np.imag(mask(fc + 1e-30j)) / 1e-30
-    forward = (mask(fc + h) - mask(fc)) / h
-    assert complex_step == pytest.approx(forward, rel=1e-6, abs=1e-6)
-    assert (np.abs(complex_step).sum() > 1.0) == (fc == 0.0)
+    inwards = (mask(fc + h) - mask(fc)) / h if fc == 0.0 else (mask(fc) - mask(fc - h)) / h
+    assert complex_step == pytest.approx(inwards, rel=1e-6, abs=1e-6)
+    assert np.abs(complex_step).sum() > 1.0
+    if fc == 1.0:  # the side past the bound is flat
+        assert np.all((mask(fc + h) - mask(fc)) == 0.0)
 
 
 def test_elevon_centroid_is_smooth_down_to_no_elevon():

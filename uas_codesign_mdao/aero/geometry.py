@@ -491,8 +491,10 @@ def _ramp(t, decreasing=False):
     """
     tr = np.real(t)
     if decreasing:
-        # the edge computed on the bound lands a rounding error either side of 1
-        return np.where(tr <= 0.0, 0.0 * t, np.where(tr > 1.0 + 1e-9, 0.0 * t + 1.0, t))
+        # the edge computed on the bound lands a rounding error either side of 1: the
+        # value is 1 there (as past the bound), the derivative the rising side's
+        return np.where(tr <= 0.0, 0.0 * t, np.where(
+            tr > 1.0 + 1e-9, 0.0 * t + 1.0, np.where(tr > 1.0, t - (tr - 1.0), t)))
     return np.where(tr < 0.0, 0.0 * t, np.where(tr >= 1.0, 0.0 * t + 1.0, t))
 
 

@@ -103,6 +103,9 @@ class AnalyticComp(om.ExplicitComponent):
         self.add_output("f", val=np.zeros(num_objectives(name)))
         if num_constraints(name):
             self.add_output("g", val=np.zeros(num_constraints(name)))
+        # by finite differences, if a gradient-based driver asks (the MOBO driver never
+        # does); declared, so that OpenMDAO does not warn that nothing depends on x
+        self.declare_partials("*", "x", method="fd")
         assert lo.size == dim
         self.evaluations = 0
 

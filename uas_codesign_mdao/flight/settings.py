@@ -9,6 +9,7 @@ ranges without loading CasADi.
 import dataclasses
 import math
 import numbers
+import types
 
 OBJECTIVES = ("efficiency", "effectiveness")
 #: (w1, w2, w3, w4) of the paper's eq. 7
@@ -113,7 +114,7 @@ class TrajectorySettings:
         solves converge and breaks another, so it is not the default.
     solver_options : dict
         Extra IPOPT options (``print_level``, ``tol``, ...) or CasADi nlpsol options
-        (``None`` is ``{}``).
+        (``None`` is ``{}``), kept read-only.
     """
 
     num_points: int = _setting(101, int, 11, 2001,
@@ -178,7 +179,7 @@ class TrajectorySettings:
 
     def as_dict(self):
         """``{name: value}`` of every setting (``solver_options`` a fresh dict)."""
-        return {name: (dict(v) if isinstance(v, dict) else v)
+        return {name: (dict(v) if isinstance(v, types.MappingProxyType) else v)
                 for name, v in ((n, getattr(self, n)) for n in self.names())}
 
     def changed(self):
@@ -208,18 +209,19 @@ def _checked(f, value):
     """``value`` of setting ``f``, normalized (tuples, floats), or a ValueError."""
     meta, name = f.metadata, f.name
     kind, low, high = meta["kind"], meta.get("low"), meta.get("high")
-    if kind is dict:
+    if kind is dict:  # read-only: equal settings must stay equal (the optimizers' key)
         if value is None:
-            return {}
-        if not isinstance(value, dict):
+            value = {}
+        if not isinstance(value, (dict, types.MappingProxyType)):
             raise ValueError(f"{name} must be a dict of solver options; got {value!r}")
-        return dict(value)
+        return types.MappingProxyType(dict(value))
     if isinstance(kind, tuple):
         if value not in kind:
             raise ValueError(f"{name} must be one of {kind}; got {value!r}")
         return value
     if kind is bool:
-        if not isinstance(value, (bool, int)) or value not in (0, 1):
+        numpy_bool = getattr(getattr(value, "dtype", None), "kind", None) == "b"
+        if not (isinstance(value, (bool, int)) or numpy_bool) or value not in (0, 1):
             raise ValueError(f"{name} must be True or False; got {value!r}")
         return bool(value)
     if kind == "weights":

@@ -72,6 +72,11 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         Where this optimizer finds the related problems it solves (the warm-up's
         effectiveness twin, the larger bases, the finer grids): default the process's
         :data:`OPTIMIZERS`; :meth:`OptimizerCache.get` passes itself.
+
+    Attributes
+    ----------
+    settings : TrajectorySettings
+        The settings it was built with (checked): equal settings, one NLP.
     """
 
     def __init__(self, mission=None, objective="efficiency", settings=None, cache=None,
