@@ -229,7 +229,7 @@ def timed_solve(k, path, objective, options):
 def exact_value(k, path, objective, options, other):
     """This objective's value at the other objective's optimum (zero IPOPT iterations)."""
     # on the other optimum's basis (a result on a grown basis has 25 functions)
-    basis = {"num_breakpoints": len(other._optimizer.basis.breakpoints)}
+    basis = {"num_breakpoints": len(other.optimizer.basis.breakpoints)}
     opt = get_optimizer(path, objective, **{**options, "max_iter": 0, "fallback": False,
                                             "warmup": None, **basis})
     start = Guess(other.coefficients.copy(), other.flight_time, other.tau_targets.copy(),

@@ -119,7 +119,7 @@ def test_a_warm_start_that_fails_falls_back_to_the_cold_start(objective, monkeyp
     cold = prob.get_val("traj.J_energy")[0], prob.get_val("traj.J_time")[0]
     cold_iterations = prob.model.traj.last_result.iterations
     optimum = prob.get_val("traj.optimum")
-    opt = prob.model.traj._optimizer
+    opt = prob.model.traj.optimizer
     assert optimum["x"].shape == opt._lbx.shape
     # the working warm start: the same optimum in a handful of iterations
     prob.set_val("traj.initial_guess", optimum)

@@ -38,7 +38,7 @@ def test_component_reports_the_optimum():
     assert prob.get_val("max_thrust", units="N")[0] <= 25.0 + 1e-6
     # the NLP is built once per setting and process, not per component or compute
     comp = prob.model.traj
-    assert comp._optimizer is get_optimizer(objective="effectiveness")
+    assert comp.optimizer is get_optimizer(objective="effectiveness")
 
 
 def test_inputs_take_units():

@@ -180,7 +180,7 @@ def test_a_basis_that_cannot_bend_through_the_targets_grows():
     assert "on 25 basis functions (the 13-function basis misses the targets" in \
         res.guess_source
     viol = res.check()
-    assert res._optimizer.relative_violation(viol) <= 1e-3
+    assert res.optimizer.relative_violation(viol) <= 1e-3
     assert viol["target_miss"] < 1e-6
     assert res.simulate()["position_error"] < 1e-2
     # a failure on 13 functions against a result on 25: each scored on its own basis
@@ -379,7 +379,7 @@ def test_a_limit_swinging_within_a_grid_interval_moves_the_solve_to_a_finer_grid
              alpha_0=0.01548, kDi=0.528, suction=1.0)
     res = solve_trajectory(k, ZIGZAG, "efficiency", **trajectory_settings("efficiency"))
     assert res.success, res.message
-    assert res._optimizer.num_points == 201
+    assert res.optimizer.num_points == 201
     assert "on 201 grid points after 101 overshot between them" in res.guess_source
-    assert res._optimizer.relative_violation(res.check()) <= 1e-3
+    assert res.optimizer.relative_violation(res.check()) <= 1e-3
     assert res.simulate()["position_error"] < 0.05

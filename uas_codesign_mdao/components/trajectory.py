@@ -107,6 +107,11 @@ class TrajectoryComp(om.ExplicitComponent):
         self.options.declare("warm_start", default=False, types=bool,
                              desc="start each solve from the previous solution")
 
+    @property
+    def optimizer(self):
+        """The TrajectoryOptimizer this component solves with (built at setup)."""
+        return self._optimizer
+
     def setup(self):
         """Declare inputs and outputs; build (or fetch) the NLP."""
         for name, (units, val, desc) in _COEFFICIENTS.items():

@@ -70,6 +70,15 @@ class TrajectoryResult:
     _lam_x: np.ndarray = field(default=None, repr=False)
     _lam_g: np.ndarray = field(default=None, repr=False)
 
+    @property
+    def optimizer(self):
+        """The TrajectoryOptimizer that produced this result.
+
+        After a basis or grid fallback it is the larger problem's own; its ``settings``,
+        ``basis`` and ``num_points`` say what was solved.
+        """
+        return self._optimizer
+
     def sample(self, t):
         """States, inputs and aerodynamic angles at times t [s] (SI, angles in rad).
 
