@@ -1,7 +1,8 @@
 """Flight core: forward model, B-splines, flat map, missions, trajectory optimization.
 
 Pure numpy/CasADi/SciPy; nothing here imports OpenMDAO. Each name loads its module on
-first use (PEP 562), so that reading a mission or a setting does not load CasADi.
+first use (PEP 562), so that reading the trajectory settings (:mod:`.settings`) does not
+load CasADi.
 """
 
 from .._lazy import lazy_exports

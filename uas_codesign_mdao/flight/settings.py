@@ -151,7 +151,7 @@ class TrajectorySettings:
     basis_fallback: tuple = _setting((20,), "sizes", 2, what="breakpoint counts")
     grid_fallback: tuple = _setting((201,), "sizes", 11, what="grid sizes")
     end_points: int = _setting(0, int, 0, 20, what="extra grid points at each end")
-    solver_options: dict = dataclasses.field(
+    solver_options: types.MappingProxyType = dataclasses.field(
         default_factory=dict, hash=False, metadata=dict(kind=dict, what="IPOPT options"))
 
     def __post_init__(self):
