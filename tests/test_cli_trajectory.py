@@ -9,6 +9,7 @@ import contextlib
 import io
 import json
 import math
+import re
 import types
 
 import numpy as np
@@ -324,3 +325,49 @@ def test_reader_refuses_a_foreign_file_by_name(tmp_path):
     path.write_text(json.dumps({"data": {}}))
     with pytest.raises(ValueError, match="not a uas-codesign-trajectory JSON file"):
         read_trajectory(path)
+
+
+def test_your_own_coefficients_fly_as_the_design_they_came_from(tmp_path, capsys):
+    # the file 'uas-codesign aero --json' writes, alpha_0 in deg: the same aircraft as the
+    # aero chain's, so the same optimum
+    assert main(["aero", "--json"]) == 0
+    (tmp_path / "aero.json").write_text(capsys.readouterr().out)
+    flags = ["--objective", "effectiveness", "--no-figures"]
+    assert main(["trajectory", "--coefficients", str(tmp_path / "aero.json"), *flags,
+                 "--out", str(tmp_path / "own")]) == 0
+    assert main(["trajectory", *flags, "--out", str(tmp_path / "chain")]) == 0
+    own = read_trajectory(tmp_path / "own" / "trajectory_effectiveness.json").metadata
+    chain = read_trajectory(tmp_path / "chain" / "trajectory_effectiveness.json").metadata
+    assert own["design_coefficients"] == chain["design_coefficients"]
+    assert own["flight_time"] == chain["flight_time"] == pytest.approx(14.00, abs=0.01)
+    assert own["coefficients_file"] == str(tmp_path / "aero.json") and "design" in chain
+    # a flat file with the five of eq. 6 flies the paper's eq. 6a (no lift at zero angle)
+    five = {n: v for n, v in json.loads((tmp_path / "aero.json").read_text())[
+        "coefficients"].items() if n in ("kL", "kD", "k_l", "k_m", "k_n")}
+    (tmp_path / "five.json").write_text(json.dumps(five))
+    assert main(["trajectory", "--coefficients", str(tmp_path / "five.json"), *flags,
+                 "--out", str(tmp_path / "five")]) == 0
+    meta = read_trajectory(tmp_path / "five" / "trajectory_effectiveness.json").metadata
+    assert [meta["design_coefficients"][n] for n in ("alpha_0", "kDi", "suction")] == [0.0] * 3
+    assert meta["flight_time"] != own["flight_time"]
+
+
+@pytest.mark.parametrize("content, message", [
+    ('{"kL": 0.5, "k_l": 0.1, "k_m": 0.08, "k_n": 0.006}', r"coefficients are missing \['kD'\]"),
+    ('{"kL": 0.5, "kD": 0.002, "k_l": 0.1, "k_m": 0.08, "k_n": 0.006, "kM": 1}',
+     r"unknown coefficients \['kM'\]"),
+    ('{"kL": 0.5, "kD": "low", "k_l": 0.1, "k_m": 0.08, "k_n": 0.006}',
+     "every coefficient must be a number"),
+    ('{"kL": 0.5, "kD": 0.002, "k_l": 0.1, "k_m": 0.08, "k_n": 0.006, "alpha_0": 30}',
+     r"coefficient alpha_0 .* must lie in \[-20, 20\] deg; got 30 deg"),
+    ("[0.5, 0.002]", "needs an object of coefficients by name"),
+    ("{kL: 1}", "not JSON"),
+])
+def test_a_bad_coefficients_file_is_one_line(tmp_path, capsys, content, message):
+    path = tmp_path / "k.json"
+    path.write_text(content)
+    assert main(["trajectory", "--coefficients", str(path), "--no-figures",
+                 "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1
+    assert re.search(rf"--coefficients '{re.escape(str(path))}': {message}", err), err

@@ -414,6 +414,43 @@ def _flat_coefficients(design, args):
     return k, stability
 
 
+def _coefficients_file(path):
+    """The flat-model coefficients of a JSON file, as the flight core takes them.
+
+    The file holds them by name (alpha_0 in deg, the interface's unit), flat or under
+    ``"coefficients"`` as ``uas-codesign aero --json`` prints them; kL, kD, k_l, k_m, k_n
+    are needed, alpha_0, kDi and suction may be left out (0, the paper's eq. 6a).
+    """
+    from .flight.dynamics import coefficient_vector
+
+    try:
+        with open(path) as fh:
+            data = json.load(fh)
+    except OSError as exc:
+        raise ValueError(f"--coefficients {path!r}: cannot read it ({exc.strerror})") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"--coefficients {path!r}: not JSON ({exc})") from None
+    if isinstance(data, dict) and isinstance(data.get("coefficients"), dict):
+        data = data["coefficients"]
+    if not isinstance(data, dict):
+        raise ValueError(f"--coefficients {path!r}: needs an object of coefficients by name "
+                         f"{list(COEFFICIENT_NAMES)}")
+    unknown = sorted(set(data) - set(COEFFICIENT_NAMES))
+    if unknown:
+        raise ValueError(f"--coefficients {path!r}: unknown coefficients {unknown}; the "
+                         f"flat model's are {list(COEFFICIENT_NAMES)}")
+    k = {name: data[name] for name in COEFFICIENT_NAMES if name in data}
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in k.values()):
+        raise ValueError(f"--coefficients {path!r}: every coefficient must be a number")
+    if "alpha_0" in k:
+        k["alpha_0"] = float(np.radians(k["alpha_0"]))
+    try:
+        coefficient_vector(k)
+    except ValueError as exc:
+        raise ValueError(f"--coefficients {path!r}: {exc}") from None
+    return k
+
+
 def cmd_trajectory(args):
     """Optimize one design's trajectories, write them as CSV and JSON, and plot them.
 
@@ -440,9 +477,13 @@ def cmd_trajectory(args):
     except OSError as exc:
         raise ValueError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})"
                          ) from None
-    design = {name: getattr(args, name) for name in DESIGN_BOUNDS}
-    k, stability = _flat_coefficients(design, args)
-    if not (stability["Cm_alpha"] < 0 and stability["Cn_beta"] > 0):
+    if args.coefficients is not None:  # the user's aircraft, not the aero chain's
+        design, stability = None, None
+        k = _coefficients_file(args.coefficients)
+    else:
+        design = {name: getattr(args, name) for name in DESIGN_BOUNDS}
+        k, stability = _flat_coefficients(design, args)
+    if stability and not (stability["Cm_alpha"] < 0 and stability["Cn_beta"] > 0):
         print(f"uas-codesign trajectory: note: this design is not statically stable "
               f"(Cm_alpha {stability['Cm_alpha']:+.4f}, Cn_beta {stability['Cn_beta']:+.5f} "
               "per rad); the co-design counts it infeasible", file=sys.stderr)
@@ -456,7 +497,8 @@ def cmd_trajectory(args):
         result = optimizer.solve(k)
         settings = optimizer.settings.as_dict()
         settings["num_basis"] = settings["num_breakpoints"] - 1 + settings["degree"]
-        extra = {"design": design, **_model_settings(args), "stability": stability}
+        extra = ({"design": design, **_model_settings(args), "stability": stability}
+                 if args.coefficients is None else {"coefficients_file": args.coefficients})
         stem = out / f"trajectory_{objective}"
         write_trajectory(result, stem, mission, args.num_samples, settings, extra)
         verdict = "" if result.success else f" FAILED ({result.message})"
@@ -710,6 +752,11 @@ def build_parser():
     p = sub.add_parser("trajectory", help="optimize, write (CSV, JSON) and plot one design's "
                                           "trajectories", description=cmd_trajectory.__doc__)
     _design_args(p)
+    p.add_argument("--coefficients", default=None, metavar="FILE",
+                   help="fly your own aircraft: a JSON object of flat-model coefficients by "
+                        "name (kL, kD, k_l, k_m, k_n; alpha_0 [deg], kDi, suction optional), "
+                        "or 'uas-codesign aero --json' output; then the design and aircraft "
+                        "model flags are not used")
     model_args(p)
     _trajectory_args(p)
     p.set_defaults(func=cmd_trajectory)
