@@ -276,6 +276,17 @@ def test_only_case_files_of_killed_recorder_set_ups_are_removed(tmp_path):
     # an MPI colour's file holds its cases without a metadata table (cases.sql_meta has it)
     _tables(tmp_path / "cases.sql_1", ["global_iterations", "driver_iterations"], rows=3)
     _tables(tmp_path / "cases.sql_meta", ["metadata", "driver_metadata"], rows=1)
+    # killed after the metadata row, before the driver's start-up wrote the variable maps
+    # (conns): no case, no CaseReader opens it; with them written it is a study's file
+    for name, conns in (("cases_resume5.sql", None), ("cases_resume6.sql", b"x")):
+        _tables(tmp_path / name, ["global_iterations", "driver_iterations"])
+        con = sqlite3.connect(tmp_path / name)
+        con.execute("CREATE TABLE metadata(format_version INT, openmdao_version TEXT, "
+                    "abs2prom BLOB, prom2abs BLOB, abs2meta BLOB, var_settings BLOB, "
+                    "conns BLOB)")
+        con.execute("INSERT INTO metadata(format_version, conns) VALUES (15, ?)", (conns,))
+        con.commit()
+        con.close()
     # a table the recorder does not write: not OpenMDAO's file in set-up
     _tables(tmp_path / "cases_resume3.sql", ["my_notes"])
     # not a database (torn, or something else): may hold cases, kept
@@ -287,7 +298,7 @@ def test_only_case_files_of_killed_recorder_set_ups_are_removed(tmp_path):
         study._drop_unstarted_case_files(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "cases.sql-journal", "cases.sql_1", "cases.sql_meta", "cases_resume3.sql",
-        "cases_resume4.sql"]
+        "cases_resume4.sql", "cases_resume6.sql"]
     assert (tmp_path / "cases.sql-journal").read_bytes() == journal
     con = sqlite3.connect(tmp_path / "cases.sql_1")
     assert con.execute("SELECT count(*) FROM global_iterations").fetchone()[0] == 3

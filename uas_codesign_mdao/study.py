@@ -81,6 +81,8 @@ _CASE_FILE = re.compile(r"cases(_resume\d+)?\.sql(_\d+|_meta)?")
 _RECORDER_TABLES = {"global_iterations", "driver_iterations", "driver_derivatives",
                     "problem_cases", "system_iterations", "solver_iterations", "metadata",
                     "driver_metadata", "system_metadata", "solver_metadata"}
+#: the recorder's tables of metadata (the others hold cases)
+_METADATA_TABLES = {"metadata", "driver_metadata", "system_metadata", "solver_metadata"}
 #: terms of SMT's Kriging trends in d dimensions (the DoE needs one more design)
 _TREND_TERMS = {"constant": lambda d: 1, "linear": lambda d: d + 1,
                 "quadratic": lambda d: (d + 1) * (d + 2) // 2}
@@ -455,10 +457,12 @@ def _drop_unstarted_case_files(out, wait=LOCK_WAIT):
 
     OpenMDAO's SqliteRecorder creates its tables one statement at a time, the
     ``metadata`` table after the case tables; a process killed before that leaves a
-    file that holds no case and that no CaseReader opens. Only such a file is removed,
-    and only when that is proven: SQLite opens it, no other process holds a lock on it
-    (this one takes SQLite's write lock, waiting up to ``wait`` s), and it has only the
-    recorder's tables, no ``metadata`` among them and no row in any. A file SQLite
+    file that holds no case and that no CaseReader opens, and so does one killed after
+    the ``metadata`` row but before the variable maps the driver's start-up writes into
+    it. Only such a file is removed, and only when that is proven: SQLite opens it, no
+    other process holds a lock on it (this one takes SQLite's write lock, waiting up to
+    ``wait`` s), it has only the recorder's tables, no row in any case table, and no
+    ``metadata`` table or one whose ``conns`` were never written. A file SQLite
     reports as locked stops the resume (another process is using it); any other file
     SQLite cannot read is kept, with a warning.
 
@@ -502,10 +506,17 @@ def _case_file_verdict(path, wait):
         con.execute("BEGIN IMMEDIATE")  # SQLite's write lock: no live writer holds one
         tables = {row[0] for row in con.execute(
             "SELECT name FROM sqlite_master WHERE type = 'table'")}
-        if "metadata" in tables or not tables <= _RECORDER_TABLES:
+        if not tables <= _RECORDER_TABLES:
             return "kept", None
+        if "metadata" in tables:
+            # killed between the recorder's metadata row and its variable maps (conns,
+            # written at the driver's start-up, before any case): no CaseReader opens it
+            columns = {row[1] for row in con.execute("PRAGMA table_info(metadata)")}
+            if "conns" not in columns or con.execute(
+                    "SELECT count(*) FROM metadata WHERE conns IS NOT NULL").fetchone()[0]:
+                return "kept", None
         rows = sum(con.execute(f'SELECT count(*) FROM "{name}"').fetchone()[0]
-                   for name in tables)
+                   for name in tables - _METADATA_TABLES)
         return ("unstarted" if rows == 0 else "kept"), None
     except sqlite3.Error as exc:
         return ("locked" if _is_lock_error(exc) else "unreadable"), exc
