@@ -112,13 +112,14 @@ def _no_model(*args, **kwargs):
 
 
 @pytest.mark.parametrize("flags, message", [
-    (["--initial", "2"], "n_initial (--initial) must be an integer >= 6 (a linear Kriging "
-                         "trend in 4 design variables has 5 terms); got 2"),
-    (["--infill", "0"], "max_infill (--infill) must be an integer >= 1; got 0"),
-    (["--validate", "-1"], "n_validate (--validate) must be an integer >= 0; got -1"),
-    (["--seed", "-1"], "seed (--seed) must be an integer >= 0; got -1"),
-    (["--batch", "0"], "--batch must be >= 1; got 0"),
-    (["--workers", "0"], "--workers must be >= 1; got 0"),
+    (["--initial", "2"], "--initial must be an integer >= 6 (a linear Kriging trend in 4 "
+                         "design variables has 5 terms); got 2"),
+    (["--infill", "0"], "--infill must be an integer >= 1; got 0"),
+    (["--validate", "-1"], "--validate must be an integer >= 0; got -1"),
+    (["--seed", "-1"], "--seed must be an integer in [0, 4294967295]; got -1"),
+    (["--batch", "0"], "--batch must be an integer >= 1; got 0"),
+    (["--workers", "0"], "--workers must be an integer >= 1; got 0"),
+    (["--procs-per-model", "0"], "--procs-per-model must be an integer >= 1; got 0"),
     (["--mission", "no_such_mission.yaml"], "cannot read mission file 'no_such_mission.yaml'"),
     (["--time-budget", "0"], "--time-budget must be a number in [0.001, 36000]; got 0"),
     (["--num-points", "5"], "--num-points must be an integer in [11, 2001]; got 5"),

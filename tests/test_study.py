@@ -25,6 +25,7 @@ from uas_codesign_mdao.codesign import (
 )
 from uas_codesign_mdao.drivers.ledger import LedgerError
 from uas_codesign_mdao.flight.mission import MissionError
+from uas_codesign_mdao.spec import CodesignSpec
 from uas_codesign_mdao.study import StudyError, StudyWarning
 
 # small but real: the fewest designs the linear Kriging trend takes, a coarse lattice
@@ -120,7 +121,7 @@ def test_resume_after_the_mission_file_was_edited_uses_the_stored_copy(finished,
 
 
 def _restart(folder, **model):
-    options = dict(DRIVER, batch_size=study.BATCH_SIZE, restart_from=str(folder / "ledger.jsonl"))
+    options = dict(DRIVER, restart_from=str(folder / "ledger.jsonl"))
     return build_codesign_problem(lattice=model.pop("lattice", (6, 16)), driver_options=options,
                                   **model)
 
@@ -166,12 +167,48 @@ def test_a_folder_of_the_earlier_format_is_refused(finished, tmp_path):
     assert sorted(p.name for p in folder.iterdir()) == before
 
 
+def _format3(settings):
+    """A format-4 ``settings.json`` in the flat layout of format 3 (the version before)."""
+    spec = settings["spec"]
+    driver = dict(spec["driver"])
+    return dict(format=3, mission_source=settings["mission_source"], **spec["aero"],
+                **{k: v for k, v in driver.items() if k != "options"},
+                driver_options=driver["options"],
+                trajectory_options=spec["trajectory"]["options"])
+
+
+def test_the_settings_are_the_spec_and_a_format_3_folder_resumes_as_one(finished, tmp_path):
+    settings = json.loads((finished.folder / "settings.json").read_text())
+    assert settings["format"] == 4
+    spec = study.study_spec(settings)
+    assert spec == CodesignSpec.from_keywords(**DRIVER, lattice=(6, 16))
+    assert settings["spec"] == spec.to_dict(execution=False)
+    assert finished.summary["spec_sha256"] == spec.sha256()
+    assert study.study_spec(_format3(settings)) == spec
+    # a study written by the previous version (flat settings) resumes, bitwise as before
+    folder = _copy(finished, tmp_path)
+    (folder / "settings.json").write_text(json.dumps(_format3(settings)))
+    _crash_after(folder, N - 1)
+    study.resume(folder, progress=False, figures=False, workers=1)
+    resumed = json.loads((folder / "driver.json").read_text())["evaluations"]
+    assert [e["x"] for e in resumed] == [e["x"] for e in finished.evaluations]
+    assert [e["F"] for e in resumed] == [e["F"] for e in finished.evaluations]
+    assert json.loads((folder / "settings.json").read_text())["format"] == 3  # untouched
+    # a setting a format-3 folder cannot run with names itself
+    bad = dict(_format3(settings), max_infill=0)
+    (folder / "settings.json").write_text(json.dumps(bad))
+    (folder / "driver.json").unlink()
+    with pytest.raises(StudyError, match=r"cannot run \(max_infill \(--infill\) must be an "
+                                         r"integer >= 1; got 0\)"):
+        study.resume(folder, progress=False, figures=False)
+
+
 def test_a_study_of_the_papers_drag_formula_is_refused(finished, tmp_path):
     """Format 2 flew the paper's drag formula without a setting for it: never resumed or
     reported with today's aircraft (the folder stays as it was)."""
     folder = _copy(finished, tmp_path)
     (folder / "study.lock").unlink(missing_ok=True)
-    settings = json.loads((folder / "settings.json").read_text())
+    settings = _format3(json.loads((folder / "settings.json").read_text()))
     assert settings["format"] == 3 and settings["drag_model"] == "profile"
     for name in ("drag_model", "cd0", "zero_lift_angle", "leading_edge_suction"):
         settings.pop(name)
@@ -322,7 +359,8 @@ def test_a_locked_unstarted_case_file_is_not_removed(tmp_path):
 
 def test_a_run_the_model_refuses_leaves_no_folder(tmp_path):
     out = tmp_path / "run"
-    with pytest.raises(TypeError, match=r"unknown trajectory settings \[.no_such_option.\]"):
+    with pytest.raises(ValueError, match=r"trajectory_options has unknown settings "
+                                         r"\[.no_such_option.\]"):
         study.run(out, trajectory_options={"no_such_option": 1}, **SMALL)
     assert not out.exists()
     bad = tmp_path / "bad.yaml"

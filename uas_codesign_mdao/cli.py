@@ -24,19 +24,24 @@ import numpy as np
 
 # light imports only (the parser's bounds and defaults): the numerical stack, OpenMDAO
 # and CasADi load when a command runs, so '--help' answers at once
-from .aero.coefficients import (
-    CALIBRATIONS,
-    CD0_RANGE,
-    COEFFICIENT_MODELS,
-    COEFFICIENT_NAMES,
-    DRAG_MODELS,
-    ZERO_LIFT_ANGLES,
-)
+from .aero.coefficients import COEFFICIENT_NAMES
 from .aero.designs import NAMED_DESIGNS
 from .aero.geometry import DESIGN_BOUNDS
-from .codesign_settings import codesign_defaults, trajectory_settings
-from .execution import BATCH_SIZE, usable_cores
+from .execution import usable_cores
 from .flight.settings import TrajectorySettings, bounds
+from .spec import (
+    LATTICE_RANGE,
+    SOLVER_FLAGS,
+    AeroSpec,
+    CodesignSpec,
+    DriverSpec,
+    ExecutionSpec,
+    SpecError,
+    TrajectorySpec,
+    codesign_defaults,
+    flag_fields,
+    trajectory_settings,
+)
 
 _TABLE_COLUMNS = [
     # key, header, format
@@ -74,30 +79,56 @@ def _lattice_args(parser, chordwise=12, spanwise=40):
                         help="tip-twist lofting: AVL's (default) or linear in angle")
 
 
-def _model_settings(args):
-    """The aircraft model's settings from the flags (codesign.AERO_SETTINGS' keywords)."""
+def _spec_args(p, part, extra_help=None):
+    """The command-line flags of a specification part, from its declarations."""
+    for f in flag_fields(part):
+        meta = f.metadata
+        text = meta["help"] + (extra_help or {}).get(f.name, "")
+        if meta["negate"]:  # a switch that turns the (boolean) setting off
+            p.add_argument(meta["flag"], dest=f.name, action="store_false", help=text)
+            continue
+        kind = meta["kind"] or (int if isinstance(f.default, int) else str)
+        p.add_argument(meta["flag"], dest=f.name, type=kind, choices=meta["choices"],
+                       default=f.default, help=text)
+
+
+def _part_of_args(part, args):
+    """A specification part's settings from the flags that were declared for it."""
+    return {f.name: getattr(args, f.name) for f in flag_fields(part) if hasattr(args, f.name)}
+
+
+def _aero_spec(args):
+    """The aircraft model of the flags (:class:`~uas_codesign_mdao.spec.AeroSpec`).
+
+    The lattice flags (``--chordwise``, ``--spanwise``) are checked here, naming the flag;
+    the other settings by the specification.
+    """
     lattice = None
     if getattr(args, "chordwise", None) is not None:
+        for flag, (low, high) in zip(("chordwise", "spanwise"), LATTICE_RANGE):
+            value = getattr(args, flag)
+            if not low <= value <= high:
+                raise ValueError(f"--{flag} must be an integer in [{low}, {high}]; got {value}")
         lattice = (args.chordwise, args.spanwise)
-    return dict(coefficient_model=args.coefficient_model, calibration=args.calibration,
-                drag_model=args.drag_model, cd0=args.cd0, zero_lift_angle=args.zero_lift_angle,
-                leading_edge_suction=args.leading_edge_suction, lattice=lattice)
+    return AeroSpec(**_part_of_args(AeroSpec, args), lattice=lattice)
+
+
+def _model_settings(args):
+    """The aircraft model's settings from the flags (codesign.AERO_SETTINGS' keywords)."""
+    return _aero_spec(args).as_dict()
 
 
 def _check_model_args(args):
     """Check the aircraft model's and lattice's flags before any work, naming the flag."""
-    from .aero.coefficients import check_model
+    _aero_spec(args)
 
-    for flag, low, high in (("chordwise", 1, 400), ("spanwise", 4, 400)):
-        value = getattr(args, flag, None)
-        if value is not None and not low <= value <= high:
-            raise ValueError(f"--{flag} must be an integer in [{low}, {high}]; got {value}")
-    try:
-        check_model(args.coefficient_model, args.calibration, args.drag_model, args.cd0,
-                    args.zero_lift_angle, args.leading_edge_suction)
-    except ValueError as exc:
-        field, rest = str(exc).split(" ", 1)
-        raise ValueError(f"--{field.replace('_', '-')} {rest}") from None
+
+def _spec_of_args(args):
+    """The co-design's specification of ``run``'s flags (checked: a SpecError names one)."""
+    return CodesignSpec(aero=_aero_spec(args),
+                        trajectory=TrajectorySpec(options=_solver_options(args)),
+                        driver=DriverSpec(**_part_of_args(DriverSpec, args)),
+                        execution=ExecutionSpec(**_part_of_args(ExecutionSpec, args)))
 
 
 def _aircraft(design, args, backend="builtin", x_cg=None):
@@ -112,28 +143,7 @@ def _aircraft(design, args, backend="builtin", x_cg=None):
 
 def _model_args(p):
     """The aircraft model's flags, shared by aero, designs, run, trajectory, sequential."""
-    p.add_argument("--coefficient-model", choices=COEFFICIENT_MODELS, default="paper",
-                   help="flat-model torque coefficients: 'paper', the paper's approximations "
-                        "(default), or 'vlm', the lattice's elevon derivatives")
-    p.add_argument("--calibration", choices=[c for c in CALIBRATIONS if c], default=None,
-                   help="'paper': scale kL, kD, k_l, k_m, k_n so that the default design gets "
-                        "the paper's published values (default: none, the computed ones)")
-    p.add_argument("--drag-model", choices=DRAG_MODELS, default="profile",
-                   help="kD of eq. 6a: 'profile', q CD0, the drag at zero lift (default), or "
-                        "'paper', the paper's q 2 CL CL_alpha / (pi e AR), which counts the "
-                        "lift-dependent drag twice (best L/D about 2)")
-    p.add_argument("--cd0", type=float, default=None,
-                   help=f"zero-lift drag coefficient in [{CD0_RANGE[0]:g}, {CD0_RANGE[1]:g}] "
-                        "instead of the build-up (skin friction, form factor, wetted area; "
-                        "0.0132 on the default design); --drag-model profile only")
-    p.add_argument("--zero-lift-angle", choices=ZERO_LIFT_ANGLES, default="lattice",
-                   help="'lattice': the lattice's zero-lift angle of attack in the flat model, "
-                        "so twist acts as on the aircraft (default); 'none': the paper's eq. "
-                        "6a, no lift at zero body angle of attack")
-    p.add_argument("--leading-edge-suction", type=float, default=1.0,
-                   help="the flat model's lift-dependent drag, in [0, 1]: 1, the lattice's "
-                        "polar CD0 + CL^2 / (pi e AR) (default); 0, the tilt of eq. 6a's "
-                        "normal force, no suction (the paper's)")
+    _spec_args(p, AeroSpec)
 
 
 def _format_table(rows, title):
@@ -305,28 +315,11 @@ def cmd_run(args):
     """
     from .study import run
 
-    _check_model_args(args)
     _check_solver_flags(args)
-    settings = _model_settings(args)
-    summary = run(args.out, n_initial=args.initial, max_infill=args.infill, seed=args.seed,
-                  trajectory_options=_solver_options(args) or None,
-                  coefficient_model=settings["coefficient_model"],
-                  calibration=settings["calibration"], drag_model=settings["drag_model"],
-                  cd0=settings["cd0"], zero_lift_angle=settings["zero_lift_angle"],
-                  leading_edge_suction=settings["leading_edge_suction"],
-                  mission=args.mission, n_validate=args.validate, batch_size=args.batch,
-                  progress=not args.quiet, figures=not args.no_figures,
-                  workers=args.workers, procs_per_model=args.procs_per_model,
-                  warm_start=not args.cold_starts)
+    summary = run(args.out, _spec_of_args(args), mission=args.mission,
+                  progress=not args.quiet, figures=not args.no_figures)
     _study_summary(summary, args.out, _written(args, _RUN_FILES))
     return 0
-
-
-def _check_parallel_args(args):
-    for name in ("workers", "procs_per_model", "batch"):
-        value = getattr(args, name, None)
-        if value is not None and value < 1:
-            raise ValueError(f"--{name.replace('_', '-')} must be >= 1; got {value}")
 
 
 def cmd_resume(args):
@@ -356,12 +349,6 @@ def cmd_report(args):
     return 0
 
 
-#: the trajectory settings the solver flags set (``trajectory``, ``run``, ``check-mission``);
-#: their ranges and descriptions are TrajectorySettings'
-_SOLVER_FLAGS = ("num_points", "degree", "num_breakpoints", "max_iter", "max_time",
-                 "time_budget")
-
-
 def _check_design_args(args):
     """The design flags checked before any work: one line naming flag and range."""
     for name, (low, high) in DESIGN_BOUNDS.items():
@@ -373,20 +360,12 @@ def _check_design_args(args):
 
 def _check_solver_flags(args):
     """The trajectory solver's flags (``trajectory``, ``run``): one line naming flag and range."""
-    for name in _SOLVER_FLAGS:
-        value = getattr(args, name, None)
-        if value is None:
-            continue
-        try:
-            TrajectorySettings.of(**{name: value})
-        except ValueError as exc:
-            raise ValueError(f"--{name.replace('_', '-')} {str(exc).split(' ', 1)[1]}") \
-                from None
+    TrajectorySpec(options=_solver_options(args))
 
 
 def _solver_options(args):
     """The trajectory solver's flags that were given, as TrajectoryOptimizer options."""
-    return {name: getattr(args, name) for name in _SOLVER_FLAGS
+    return {name: getattr(args, name) for name in SOLVER_FLAGS
             if getattr(args, name, None) is not None}
 
 
@@ -703,15 +682,8 @@ def build_parser():
     def study_args(p):
         p.add_argument("--quiet", action="store_true", help="no progress bar")
         p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
-        p.add_argument("--workers", type=int, default=None,
-                       help="local processes evaluating designs concurrently (default: "
-                            f"every usable core, {usable_cores()} here; ignored under "
-                            "mpirun); the results do not depend on it")
-        p.add_argument("--procs-per-model", type=int, default=1,
-                       help="under mpirun: processes per model (default 1); the "
-                            "co-design's two trajectory optimizations are chained (the "
-                            "efficiency one starts from the effectiveness optimum), so "
-                            "both run on every rank of a model: 1 is fastest")
+        _spec_args(p, ExecutionSpec, {"workers": f" (every usable core: {usable_cores()} "
+                                                 "here)"})
 
     def model_args(p):
         _model_args(p)
@@ -720,19 +692,8 @@ def build_parser():
 
     p = sub.add_parser("run", help="run the multi-objective co-design",
                        description=cmd_run.__doc__)
-    p.add_argument("--initial", type=int, default=39,
-                   help="initial designs, maximin Latin hypercube (default 39 = 11 d - 5)")
-    p.add_argument("--infill", type=int, default=100, help="infill evaluations (default 100)")
-    p.add_argument("--validate", type=int, default=5,
-                   help="predicted-front designs evaluated at the end (default 5)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    _spec_args(p, DriverSpec)
     p.add_argument("--out", default="codesign_run", help="output folder (default codesign_run)")
-    p.add_argument("--batch", type=int, default=BATCH_SIZE,
-                   help="designs proposed per infill iteration (Kriging believer beyond "
-                        f"the first; default {BATCH_SIZE}, whatever --workers is)")
-    p.add_argument("--cold-starts", action="store_true",
-                   help="start every design's trajectory optimizations cold (default: "
-                        "from the optima of the nearest design evaluated before it)")
     model_args(p)
     _solver_args(p)
     study_args(p)
@@ -802,8 +763,10 @@ def main(argv=None):
 
     warnings.showwarning = one_line
     try:
-        _check_parallel_args(args)
         return args.func(args)
+    except SpecError as exc:  # a setting: the flag that sets it, and why
+        print(f"uas-codesign {args.command}: error: {exc.for_command_line()}", file=sys.stderr)
+        return 2
     except (ValueError, ImportError, NotImplementedError, StudyError, MissionError,
             LedgerError, AllDesignsFailedError) as exc:
         # bad input: one clear line, no traceback

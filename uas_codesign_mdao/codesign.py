@@ -25,38 +25,44 @@ them), so both fly one aircraft.
 import dataclasses
 import hashlib
 import json
+import types
 import warnings
 
 import numpy as np
 import openmdao.api as om
 
 from .aero import DESIGN_BOUNDS, DESIGN_UNITS, NAMED_DESIGNS
-from .aero.coefficients import check_model
-from .codesign_settings import trajectory_settings
 from .components import AeroGroup, ProfileDragComp, TrajectoryComp
 from .drivers import MultiObjectiveBayesianDriver
 from .flight.dynamics import COEFFICIENT_NAMES
 from .flight.mission import load_mission
 from .flight.performance import CRUISE_SPEED, FlatPerformance, sanity_findings
+from .spec import (
+    OBJECTIVES,
+    PAPER_DRIVER_OPTIONS,  # noqa: F401  (the co-design's, re-exported)
+    RUNTIME_DRIVER_OPTIONS,
+    AeroSpec,
+    CodesignSpec,
+    DriverSpec,
+    ExecutionSpec,
+    TrajectorySpec,
+    trajectory_settings,  # noqa: F401  (the co-design's, re-exported)
+)
 
 #: stability margins imposed as Cm_alpha <= -margin, Cn_beta >= margin [1/rad]
 STABILITY_MARGIN = 1e-3
 #: outputs recorded with every case (scalars only: the mesh stays out of the database)
 RECORDED = [*COEFFICIENT_NAMES, "Cm_alpha", "Cn_beta", "static_margin", "CL", "CDi", "CD0",
             "LD_cruise", "LD_max", "alpha_trim", "thrust_cruise", "trajectories.*"]
-#: the aircraft model's settings and their defaults (keywords of every builder here)
-AERO_SETTINGS = {"coefficient_model": "paper", "calibration": None, "drag_model": "profile",
-                 "cd0": None, "zero_lift_angle": "lattice", "leading_edge_suction": 1.0,
-                 "lattice": None}
+#: the aircraft model's settings and their defaults (keywords of every builder here):
+#: :class:`~uas_codesign_mdao.spec.AeroSpec`'s fields
+AERO_SETTINGS = types.MappingProxyType(AeroSpec().as_dict())
 #: the flat model's level flight, reported per design (FlatPerformanceComp's outputs)
 PERFORMANCE = ("CD0", "alpha_trim", "LD_cruise", "thrust_cruise", "LD_max", "alpha_LD_max",
                "speed_LD_max")
 
 #: not recorded: the trajectory solutions carried between designs (the ledger has them)
 NOT_RECORDED = ["*.optimum", "*.initial_guess", "*.warmup"]
-#: the paper's surrogate kernel and acquisition seeding, which the co-design keeps
-#: (the driver's defaults differ: docs/departures.md, section 19)
-PAPER_DRIVER_OPTIONS = {"corr": "matern52", "front_candidates": 0}
 #: warm starts across designs (driver option warm_start): each trajectory component's
 #: optimum starts the same component's solve of the designs proposed later
 WARM_START = {f"trajectories.{objective}.initial_guess": f"trajectories.{objective}.optimum"
@@ -67,20 +73,16 @@ class FlatModelWarning(UserWarning):
     """A design's flat model is implausible (best L/D or trim alpha; see ``sanity``)."""
 
 
-def _aero(prob, mission=None, coefficient_model="paper", calibration=None,
-          drag_model="profile", cd0=None, zero_lift_angle="lattice", lattice=None,
-          leading_edge_suction=1.0, **group):
-    """AeroGroup of these settings; the level-flight trim with the mission's vehicle."""
-    check_model(coefficient_model, calibration, drag_model, cd0, zero_lift_angle,
-                leading_edge_suction)
+def _aero(prob, mission, aero, **group):
+    """AeroGroup of an AeroSpec; the level-flight trim with the mission's vehicle."""
     vehicle = load_mission(mission).vehicle
-    options = dict(coefficient_model=coefficient_model, calibration=calibration,
-                   drag_model=drag_model, cd0=None if cd0 is None else float(cd0),
-                   zero_lift_angle=zero_lift_angle,
-                   leading_edge_suction=float(leading_edge_suction),
+    options = dict(coefficient_model=aero.coefficient_model, calibration=aero.calibration,
+                   drag_model=aero.drag_model, cd0=aero.cd0,
+                   zero_lift_angle=aero.zero_lift_angle,
+                   leading_edge_suction=aero.leading_edge_suction,
                    mass=float(vehicle.mass), g=float(vehicle.g), **group)
-    if lattice is not None:
-        options.update(num_chordwise=lattice[0], num_spanwise=lattice[1])
+    if aero.lattice is not None:
+        options.update(num_chordwise=aero.lattice[0], num_spanwise=aero.lattice[1])
     return prob.model.add_subsystem("aero", AeroGroup(**options), promotes=["*"])
 
 
@@ -96,9 +98,9 @@ def _stability(model):
     model.add_constraint("Cn_beta", lower=STABILITY_MARGIN, units="1/rad")
 
 
-def _trajectories(model, mission, trajectory_options):
-    settings = {objective: trajectory_settings(objective, trajectory_options)
-                for objective in ("effectiveness", "efficiency")}
+def _trajectories(model, mission, trajectory):
+    """Both TrajectoryComps of a TrajectorySpec (a chain when the warm-up is on)."""
+    settings = {objective: trajectory.options_for(objective) for objective in OBJECTIVES}
     # with the warm-up the efficiency solve starts from the effectiveness optimum, which
     # arrives by a connection: a chain, not independent solves (a ParallelGroup only then)
     chained = settings["efficiency"].get("warmup") is not None
@@ -138,97 +140,105 @@ def mission_record(mission=None):
     return record, hashlib.sha256(text.encode()).hexdigest()
 
 
-def _jsonable(value):
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if value is None or isinstance(value, (bool, int, float, str)):
-        return value
-    return repr(value)
-
-
-def ledger_metadata(mission=None, coefficient_model="paper", calibration=None,
-                    trajectory_options=None, lattice=None, drag_model="profile", cd0=None,
-                    zero_lift_angle="lattice", leading_edge_suction=1.0):
+def ledger_metadata(mission=None, trajectory_options=None, **aero):
     """What a resumed co-design ledger must match beyond the driver's own settings.
 
     The mission's content (hash of :func:`mission_record`), the aircraft model's
-    settings (coefficient and drag models, CD0, zero-lift angle, calibration, lattice)
-    and the trajectory options: the driver folds it into its ledger signature (option
-    ``ledger_metadata``), so ``restart_from`` refuses a ledger written for another
-    mission or other model settings.
+    settings (``aero``: :data:`AERO_SETTINGS`' keywords) and the trajectory options
+    (:meth:`~uas_codesign_mdao.spec.CodesignSpec.ledger_metadata`): the driver folds it
+    into its ledger signature (option ``ledger_metadata``), so ``restart_from`` refuses a
+    ledger written for another mission or other model settings.
     """
-    return {"mission_sha256": mission_record(mission)[1],
-            "coefficient_model": coefficient_model, "calibration": calibration,
-            "drag_model": drag_model, "cd0": cd0, "zero_lift_angle": zero_lift_angle,
-            "leading_edge_suction": leading_edge_suction,
-            "trajectory_options": _jsonable(dict(trajectory_options or {})),
-            "lattice": list(lattice) if lattice is not None else None}
+    spec = CodesignSpec(aero=AeroSpec(**aero),
+                        trajectory=TrajectorySpec(options=trajectory_options))
+    return spec.ledger_metadata(mission_record(mission)[1])
 
 
-def build_codesign_problem(mission=None, coefficient_model="paper", calibration=None,
-                           driver_options=None, recorder=None, trajectory_options=None,
-                           lattice=None, warm_start=True, drag_model="profile", cd0=None,
-                           zero_lift_angle="lattice", leading_edge_suction=1.0):
+def _spec_of_keywords(driver_options, warm_start=True, trajectory_options=None, **aero):
+    """The specification of ``build_codesign_problem``'s keywords, and the runtime options.
+
+    ``driver_options`` mixes the driver part's settings (``n_initial``, ``seed``, ...),
+    other driver options (``corr``, ...) and the runtime ones (``ledger_file``, ...).
+    """
+    options = dict(driver_options or {})
+    runtime = {k: options.pop(k) for k in list(options) if k in RUNTIME_DRIVER_OPTIONS}
+    fields = {f.name for f in dataclasses.fields(DriverSpec)} - {"options", "warm_start"}
+    driver = {k: options.pop(k) for k in list(options) if k in fields}
+    execution = {k: runtime.pop(k) for k in ("workers", "procs_per_model") if k in runtime}
+    spec = CodesignSpec(aero=AeroSpec(**aero),
+                        trajectory=TrajectorySpec(options=trajectory_options),
+                        driver=DriverSpec(**driver, warm_start=warm_start, options=options),
+                        execution=ExecutionSpec(**execution))
+    return spec, runtime
+
+
+def build_codesign_problem(spec=None, *, mission=None, driver_options=None, recorder=None,
+                           **settings):
     """The nested multi-objective co-design problem (paper eq. 1, section IV).
 
     Parameters
     ----------
+    spec : CodesignSpec, optional
+        The declared problem (:mod:`uas_codesign_mdao.spec`): aircraft model,
+        trajectory options, driver settings and execution. Default
+        ``CodesignSpec()``, the paper's budget and settings, which ``uas-codesign run``
+        also runs. Instead of it the settings may be given as keywords (below).
     mission : None, path, dict or Mission
         The survey mission (None: the paper's, ``missions/survey.yaml``).
-    coefficient_model : {'paper', 'vlm'}
-        How the torque coefficients are obtained (see ``AeroCoefficientsComp``).
-    calibration : None or 'paper'
-    drag_model : {'profile', 'paper'}
-        ``'profile'``: kD = q CD0 with CD0 from ``ProfileDragComp`` (or ``cd0``);
-        ``'paper'``: the paper's written kD (see ``AeroCoefficientsComp``).
-    cd0 : float, optional
-        A given zero-lift drag coefficient instead of the build-up.
-    zero_lift_angle : {'lattice', 'none'}
-        The lattice's zero-lift angle in the flat model, or none (the paper's eq. 6a).
-    leading_edge_suction : float
-        The flat model's lift-dependent drag, in [0, 1]: 1 (default) the lattice's polar
-        CD0 + CDi (full leading-edge suction), 0 the tilt of eq. 6a's normal force (the
-        paper's); level flight and trajectories alike.
     driver_options : dict, optional
-        MultiObjectiveBayesianDriver options (``n_initial``, ``max_infill``, ``seed``,
-        ``ledger_file``, ...), over ``PAPER_DRIVER_OPTIONS`` (the paper's kernel and
-        acquisition seeding, where the driver's own defaults differ). Its
-        ``ledger_metadata`` gets :func:`ledger_metadata` (the mission and model
-        settings a resume must match) added.
+        With ``spec``: the driver options that say where and how to run
+        (:data:`~uas_codesign_mdao.spec.RUNTIME_DRIVER_OPTIONS`: ``ledger_file``,
+        ``restart_from``, ``callback``, ``verbose``, ``workers``, ...; ``workers`` and
+        ``procs_per_model`` over the spec's execution part). Without ``spec`` also any
+        driver setting (``n_initial``, ``max_infill``, ``seed``, ``corr``, ...), which
+        goes into the specification's driver part. Its ``ledger_metadata`` is added to
+        the spec's (:meth:`~uas_codesign_mdao.spec.CodesignSpec.ledger_metadata`).
     recorder : None, str or CaseRecorder
         A SqliteRecorder file name (or a recorder) attached to the driver; it records
         the design variables, objectives, constraints and the scalars in ``RECORDED``.
-    trajectory_options : dict, optional
-        TrajectoryOptimizer options for both trajectory components.
-    lattice : (int, int), optional
-        Chordwise and spanwise panels (default: AeroGroup's).
-    warm_start : bool
-        Start each design's trajectory optimizations from the optimum of the nearest
-        design evaluated before it was proposed (the driver's ``warm_start`` option,
-        ``WARM_START``); False: every design starts cold, as the paper's runs.
+    **settings
+        Without ``spec``: the aircraft model's settings (:data:`AERO_SETTINGS`:
+        ``coefficient_model``, ``calibration``, ``drag_model``, ``cd0``,
+        ``zero_lift_angle``, ``leading_edge_suction``, ``lattice``; see
+        :class:`~uas_codesign_mdao.spec.AeroSpec`), ``trajectory_options`` (for both
+        trajectory components) and ``warm_start`` (start each design's trajectory
+        optimizations from the optimum of the nearest design evaluated before it was
+        proposed, ``WARM_START``; False: every design starts cold, as the paper's runs).
 
     Returns
     -------
     om.Problem
         Set up, the default design loaded.
     """
+    if spec is None:
+        spec, runtime = _spec_of_keywords(driver_options, **settings)
+    elif not isinstance(spec, CodesignSpec):
+        raise TypeError(f"spec must be a CodesignSpec; got {type(spec).__name__} (give a "
+                        "mission as mission=...)")
+    elif settings:
+        raise TypeError(f"settings {sorted(settings)} given beside a spec: they belong in it "
+                        "(spec.replace(...))")
+    else:
+        runtime = dict(driver_options or {})
+        unknown = sorted(set(runtime) - set(RUNTIME_DRIVER_OPTIONS))
+        if unknown:
+            raise TypeError(f"driver_options {unknown} are settings of the problem: give "
+                            "them in spec.driver (DriverSpec)")
     prob = om.Problem(reports=False)
-    aero = dict(coefficient_model=coefficient_model, calibration=calibration,
-                drag_model=drag_model, cd0=cd0, zero_lift_angle=zero_lift_angle,
-                leading_edge_suction=leading_edge_suction, lattice=lattice)
-    _aero(prob, mission, **aero)
-    _trajectories(prob.model, mission, trajectory_options)
+    _aero(prob, mission, spec.aero)
+    _trajectories(prob.model, mission, spec.trajectory)
     _design_variables(prob.model)
     prob.model.add_objective("J_energy", units="N*s")
     prob.model.add_objective("J_time", units="s")
     _stability(prob.model)
-    options = {**PAPER_DRIVER_OPTIONS, **(driver_options or {})}
-    options["ledger_metadata"] = {
-        **ledger_metadata(mission, trajectory_options=trajectory_options, **aero),
-        **(options.get("ledger_metadata") or {})}
-    if warm_start:
+    options = {**spec.driver.driver_options(),
+               "procs_per_model": spec.execution.procs_per_model}
+    if spec.execution.workers is not None:  # None: the driver's one process
+        options["workers"] = spec.execution.workers
+    options.update(runtime)
+    options["ledger_metadata"] = {**spec.ledger_metadata(mission_record(mission)[1]),
+                                  **(runtime.get("ledger_metadata") or {})}
+    if spec.driver.warm_start:
         options.setdefault("warm_start", dict(WARM_START))
     prob.driver = MultiObjectiveBayesianDriver(**options)
     _attach(prob.driver, recorder)
@@ -262,8 +272,10 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
         Set up, starting from the default design.
     """
     prob = om.Problem(reports=False)
-    aero = _aero(prob, mission, coefficient_model, calibration, drag_model, cd0,
-                 zero_lift_angle, lattice, leading_edge_suction)
+    aero = _aero(prob, mission, AeroSpec(
+        coefficient_model=coefficient_model, calibration=calibration, drag_model=drag_model,
+        cd0=cd0, zero_lift_angle=zero_lift_angle, lattice=lattice,
+        leading_edge_suction=leading_edge_suction))
     if drag_model == "profile":
         cd0_name = "CD0"
     else:  # the lattice's L/D still needs a profile drag: the build-up's
@@ -352,7 +364,7 @@ def analyze_aircraft(design, mission=None, x_cg=None, backend="builtin", twist_l
     from openmdao.utils.mpi import MPI
 
     prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
-    _aero(prob, mission, **aero, backend=backend, twist_law=twist_law)
+    _aero(prob, mission, AeroSpec(**aero), backend=backend, twist_law=twist_law)
     prob.setup()
     set_design(prob, design)
     if x_cg is not None:
@@ -404,16 +416,15 @@ def design_name(design):
             f"{design['twist_tip']:.4g} deg, f_C {design['control_fraction']:.4g}")
 
 
-def evaluate_design(design, mission=None, coefficient_model="paper", calibration=None,
-                    trajectory_options=None, lattice=None, initial_guess=None,
-                    drag_model="profile", cd0=None, zero_lift_angle="lattice",
-                    leading_edge_suction=1.0):
+def evaluate_design(design, mission=None, initial_guess=None, spec=None, **settings):
     """Aero chain and both trajectory optimizations of one design.
 
     ``initial_guess`` maps 'efficiency' and 'effectiveness' to a trajectory
     component's ``optimum`` (e.g. this design's, from a study's ledger) to start from;
-    the cold start otherwise. The aircraft model's settings are
-    :func:`build_codesign_problem`'s.
+    the cold start otherwise. The aircraft model and the trajectory options are a
+    :class:`~uas_codesign_mdao.spec.CodesignSpec`'s (its aero and trajectory parts), or
+    given as :func:`build_codesign_problem`'s keywords (``settings``: those of
+    :data:`AERO_SETTINGS` and ``trajectory_options``).
 
     A flat model that is not an aircraft's (best L/D outside 4-25, or level flight at
     the cruise speed beyond the mission's alpha limit) is warned about, once per
@@ -434,10 +445,14 @@ def evaluate_design(design, mission=None, coefficient_model="paper", calibration
     # one process's problem even under mpirun (a report runs on rank 0 alone)
     from openmdao.utils.mpi import MPI
 
+    if spec is None:
+        trajectory = TrajectorySpec(options=settings.pop("trajectory_options", None))
+        spec = CodesignSpec(aero=AeroSpec(**settings), trajectory=trajectory)
+    elif settings:
+        raise TypeError(f"settings {sorted(settings)} given beside a spec: they belong in it")
     prob = om.Problem(comm=MPI.COMM_SELF if MPI else None, reports=False)
-    _aero(prob, mission, coefficient_model, calibration, drag_model, cd0, zero_lift_angle,
-          lattice, leading_edge_suction)
-    par = _trajectories(prob.model, mission, trajectory_options)
+    _aero(prob, mission, spec.aero)
+    par = _trajectories(prob.model, mission, spec.trajectory)
     prob.setup()
     set_design(prob, design)
     for objective, state in (initial_guess or {}).items():
@@ -448,7 +463,7 @@ def evaluate_design(design, mission=None, coefficient_model="paper", calibration
     except om.AnalysisError as exc:
         out.update(success=False, message=str(exc))
     for name in ("Cm_alpha", "Cn_beta", *COEFFICIENT_NAMES, *PERFORMANCE):
-        if name == "CD0" and drag_model == "paper":
+        if name == "CD0" and spec.aero.drag_model == "paper":
             out[name] = float("nan")
             continue
         out[name] = float(prob.get_val(name)[0])

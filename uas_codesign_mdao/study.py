@@ -3,7 +3,9 @@
 The output folder holds everything a report or a resume reads; nothing outside it is
 read again (editing the mission file after the run changes neither):
 
-* ``settings.json``: the study's settings (a resume reuses them);
+* ``settings.json``: the study's settings, its
+  :class:`~uas_codesign_mdao.spec.CodesignSpec` but the execution part (``"spec"``, as
+  :meth:`~uas_codesign_mdao.spec.CodesignSpec.to_dict` writes it; a resume reuses it);
 * ``mission.yaml``: the mission as given (its YAML text; the packaged survey's when
   none was given);
 * ``mission.json``: that mission as the code read it (every default filled in, SI
@@ -30,7 +32,6 @@ result (or its error).
 import importlib.metadata
 import importlib.resources
 import json
-import multiprocessing
 import os
 import pathlib
 import platform
@@ -45,7 +46,6 @@ import numpy as np
 import yaml
 
 from .aero import DESIGN_BOUNDS, NAMED_DESIGNS
-from .aero.coefficients import CALIBRATIONS, COEFFICIENT_MODELS, check_model
 from .codesign import (
     DESIGN_UNITS,
     PERFORMANCE,
@@ -58,19 +58,21 @@ from .codesign import (
     mission_record,
     sanity,
 )
-from .drivers import MultiObjectiveBayesianDriver
 from .drivers.evaluators import root_first, world_comm
 from .drivers.ledger import decode_value, write_checkpoint
 from .drivers.pareto import hypervolume, non_dominated
-from .execution import BATCH_SIZE, usable_cores
 from .flight.mission import load_mission
+from .spec import CodesignSpec, ExecutionSpec, SpecError
 
 DESIGN_NAMES = tuple(DESIGN_UNITS)
 OBJECTIVES = ("J_energy", "J_time")
 #: layout of the folder; 1 (no ``format`` key) kept the mission by path only
 #: folder format: 2 added mission.yaml; 3 the aircraft model's drag, zero-lift angle and
-#: leading-edge suction settings (a format-2 study flew the paper's drag formula)
-FORMAT = 3
+#: leading-edge suction settings (a format-2 study flew the paper's drag formula); 4 the
+#: settings as a CodesignSpec (``"spec"``; a format-3 study's flat settings are read as one)
+FORMAT = 4
+#: folder formats this version reads (and resumes)
+READS = (3, 4)
 #: packages whose versions a study records (with Python's)
 PACKAGES = ("uas-codesign-mdao", "openmdao", "numpy", "scipy", "casadi", "smt", "pymoo")
 #: seconds a resume waits for a case file another process holds locked
@@ -83,9 +85,6 @@ _RECORDER_TABLES = {"global_iterations", "driver_iterations", "driver_derivative
                     "driver_metadata", "system_metadata", "solver_metadata"}
 #: the recorder's tables of metadata (the others hold cases)
 _METADATA_TABLES = {"metadata", "driver_metadata", "system_metadata", "solver_metadata"}
-#: terms of SMT's Kriging trends in d dimensions (the DoE needs one more design)
-_TREND_TERMS = {"constant": lambda d: 1, "linear": lambda d: d + 1,
-                "quadratic": lambda d: (d + 1) * (d + 2) // 2}
 
 
 class StudyError(RuntimeError):
@@ -133,67 +132,27 @@ def check_output_folder(out, what="output folder"):
                          f"({exc.strerror or exc})") from None
 
 
-def _integer(value, name, flag, low, why=""):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-        raise ValueError(f"{name} ({flag}) must be an integer >= {low}{why}; got {value!r}")
+def study_spec(settings):
+    """The :class:`~uas_codesign_mdao.spec.CodesignSpec` of a study's ``settings.json``.
 
+    A format-4 folder stores it (``"spec"``); a format-3 folder's flat settings
+    (``n_initial``, ..., ``driver_options``, ``trajectory_options``) are read as one.
 
-def check_settings(settings, workers=1, procs_per_model=1):
-    """Raise ValueError naming the first setting a study cannot run with.
-
-    Checks what the driver would only find once the folder exists: the budgets, the
-    seed, the coefficient model and calibration, the lattice and the driver options.
-    (The mission, the trajectory options and the lattice are checked again when the
-    problem is built, before the folder is made.)
+    Raises
+    ------
+    SpecError
+        A setting is not allowed (naming it).
     """
-    s = settings
-    options = s.get("driver_options") or {}
-    if not isinstance(options, dict):
-        raise ValueError(f"driver_options must be a dict; got {options!r}")
-    dim = len(DESIGN_UNITS)
-    _integer(s["max_infill"], "max_infill", "--infill", 1)
-    _integer(s["n_validate"], "n_validate", "--validate", 0)
-    _integer(s["batch_size"], "batch_size", "--batch", 1)
-    _integer(s["seed"], "seed", "--seed", 0)
-    if not isinstance(s.get("warm_start", False), bool):
-        raise ValueError(f"warm_start (--cold-starts) must be True or False; got "
-                         f"{s['warm_start']!r}")
-    poly = options.get("poly", "linear")
-    if (options.get("doe_points") is None and poly in _TREND_TERMS
-            and s["n_initial"] is not None):  # None: the driver's 11 d - 5
-        terms = _TREND_TERMS[poly](dim)
-        _integer(s["n_initial"], "n_initial", "--initial", terms + 1,
-                 f" (a {poly} Kriging trend in {dim} design variables has {terms} terms)")
-    if s["coefficient_model"] not in COEFFICIENT_MODELS:
-        raise ValueError(f"coefficient_model (--coefficient-model) must be one of "
-                         f"{list(COEFFICIENT_MODELS)}; got {s['coefficient_model']!r}")
-    if s["calibration"] not in CALIBRATIONS:
-        raise ValueError(f"calibration (--calibration) must be one of {list(CALIBRATIONS)}; "
-                         f"got {s['calibration']!r}")
+    if settings.get("format") == 4:
+        return CodesignSpec.from_dict(settings.get("spec"))
+    flat = {k: v for k, v in settings.items() if k not in ("format", "mission_source")}
+    flat["lattice"] = tuple(flat["lattice"]) if flat.get("lattice") else None
+    flat["trajectory_options"] = flat.get("trajectory_options") or None
+    flat.setdefault("warm_start", False)  # written before warm starts existed: ran cold
     try:
-        check_model(s["coefficient_model"], s["calibration"], s["drag_model"], s["cd0"],
-                    s["zero_lift_angle"], s["leading_edge_suction"])
-    except ValueError as exc:
-        flag = str(exc).split(" ", 1)[0].replace("_", "-")
-        raise ValueError(f"{exc} (--{flag})") from None
-    lattice = s.get("lattice")
-    if lattice is not None and (len(lattice) != 2 or not all(
-            isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in lattice)):
-        raise ValueError(f"lattice must be two integers (chordwise, spanwise); got {lattice!r}")
-    if not isinstance(s.get("trajectory_options") or {}, dict):
-        raise ValueError(f"trajectory_options must be a dict; got {s['trajectory_options']!r}")
-    _integer(workers, "workers", "--workers", 1)
-    _integer(procs_per_model, "procs_per_model", "--procs-per-model", 1)
-    if workers > 1 and "fork" not in multiprocessing.get_all_start_methods():
-        raise ValueError("workers (--workers) > 1 needs the 'fork' start method, which this "
-                         "platform lacks; use --workers 1 or mpirun")
-    try:
-        MultiObjectiveBayesianDriver(**{**options, "n_initial": s["n_initial"],
-                                        "max_infill": s["max_infill"], "seed": s["seed"],
-                                        "n_validate": s["n_validate"],
-                                        "batch_size": s["batch_size"]})
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ValueError(f"driver_options: {exc.args[0] if exc.args else exc}") from None
+        return CodesignSpec.from_keywords(**flat)
+    except TypeError as exc:
+        raise SpecError("settings", str(exc)) from None
 
 
 def _mission_copy(mission):
@@ -231,7 +190,7 @@ def _check_format(out, settings):
     """Refuse a folder of another layout (before anything is written into it)."""
     out = pathlib.Path(out)
     version = settings.get("format", 1)
-    if isinstance(version, int) and version > FORMAT:
+    if isinstance(version, int) and not isinstance(version, bool) and version > FORMAT:
         raise StudyError(f"{str(out)!r} was written by a newer version of uas-codesign-mdao "
                          f"(folder format {version}; this one reads {FORMAT}): use that one")
     if version == 2 and (out / "mission.yaml").exists():
@@ -241,7 +200,7 @@ def _check_format(out, settings):
             "zero-lift angle and has no settings for them: it can be neither reported nor "
             "resumed; run it again (--drag-model paper --zero-lift-angle none gives that "
             "model)")
-    if version != FORMAT or not (out / "mission.yaml").exists():
+    if version not in READS or not (out / "mission.yaml").exists():
         raise StudyError(
             f"{str(out)!r} was written by an earlier version of uas-codesign-mdao that kept "
             "the mission by path only (no mission.yaml), and that file may have changed "
@@ -326,50 +285,46 @@ class _FolderLock:
 
 
 # ------------------------------------------------------------- run, resume
-def _workers(workers):
-    return usable_cores() if workers is None else workers
-
-
-def run(out, n_initial=39, max_infill=100, seed=0, coefficient_model="paper",
-        calibration=None, mission=None, n_validate=5, batch_size=BATCH_SIZE,
-        driver_options=None, trajectory_options=None, lattice=None, progress=True,
-        figures=True, workers=None, procs_per_model=1, warm_start=True,
-        drag_model="profile", cd0=None, zero_lift_angle="lattice", leading_edge_suction=1.0):
+def run(out, spec=None, *, mission=None, progress=True, figures=True, **settings):
     """Run a co-design study into folder ``out`` (created; must not hold a study).
 
+    ``spec`` is the declared problem (:class:`~uas_codesign_mdao.spec.CodesignSpec`;
+    default ``CodesignSpec()``, the paper's budget and settings), or its settings are
+    given as flat keywords (``settings``: ``n_initial=39, max_infill=100, seed=0,
+    n_validate=5, batch_size=2, warm_start=True, driver_options=None,
+    trajectory_options=None, workers=None, procs_per_model=1`` and the aircraft model's,
+    :meth:`~uas_codesign_mdao.spec.CodesignSpec.from_keywords`).
+
     ``mission`` is None (the paper's survey), a YAML file or a dict; the folder keeps
-    its content. ``workers`` (local processes; default: every usable core,
-    :func:`usable_cores`) and ``procs_per_model`` (MPI) say how designs are evaluated,
-    not what is computed: they are not settings of the study, and a resume may use
-    others. ``batch_size`` and ``warm_start`` (each design's trajectories start from
-    the nearest earlier design's optima) are settings: they change the designs
-    proposed. Every setting, the mission and the folder are checked, and the problem
-    is built, before the folder is made: a refused run leaves nothing behind.
+    its content. The execution part (``workers``: local processes, default every usable
+    core; ``procs_per_model``: MPI) says how designs are evaluated, not what is computed:
+    it is not stored, and a resume may use another. ``batch_size`` and ``warm_start``
+    (each design's trajectories start from the nearest earlier design's optima) are
+    settings: they change the designs proposed. Every setting, the mission and the
+    folder are checked, and the problem is built, before the folder is made: a refused
+    run leaves nothing behind.
     """
     out = pathlib.Path(out)
     comm = world_comm()
-    workers = _workers(workers)
-    settings = dict(format=FORMAT, n_initial=n_initial, max_infill=max_infill, seed=seed,
-                    coefficient_model=coefficient_model, calibration=calibration,
-                    drag_model=drag_model, cd0=cd0, zero_lift_angle=zero_lift_angle,
-                    leading_edge_suction=leading_edge_suction,
-                    n_validate=n_validate, batch_size=batch_size, warm_start=warm_start,
-                    driver_options=dict(driver_options or {}),
-                    trajectory_options=dict(trajectory_options or {}),
-                    lattice=list(lattice) if lattice else None)
+    if spec is None:
+        spec = CodesignSpec.from_keywords(**settings)
+    elif not isinstance(spec, CodesignSpec):
+        raise TypeError(f"spec must be a CodesignSpec; got {type(spec).__name__}")
+    elif settings:
+        raise TypeError(f"settings {sorted(settings)} given beside a spec: they belong in it")
+    settings = dict(format=FORMAT, spec=spec.to_dict(execution=False))
 
     def check():
         if _settings_path(out).exists():
             raise StudyError(f"{str(out)!r} already holds a study: use 'resume' or another "
                              "--out")
         check_output_folder(out)
-        check_settings(settings, workers, procs_per_model)
         return _mission_copy(mission)
 
     copy = root_first(comm, check)
     settings["mission_source"] = copy["source"]
     # the model's own checks (mission, lattice, trajectory options) before the folder
-    prob = _build(out, settings, copy["data"], False, workers, procs_per_model)
+    prob = _build(out, spec, copy["data"], False)
     lock = _FolderLock(out)
 
     def create():
@@ -401,7 +356,7 @@ def resume(out, progress=True, figures=True, workers=None, procs_per_model=1):
     """
     out = pathlib.Path(out)
     comm = world_comm()
-    workers = _workers(workers)
+    execution = ExecutionSpec(workers=workers, procs_per_model=procs_per_model)
     lock = _FolderLock(out)
 
     def read():
@@ -421,10 +376,7 @@ def resume(out, progress=True, figures=True, workers=None, procs_per_model=1):
             if (out / "driver.json").exists():
                 # finished (the driver's results are written once, at its end)
                 return settings, data, "complete", None
-            try:
-                check_settings(settings, workers, procs_per_model)
-            except ValueError as exc:
-                raise StudyError(f"the settings of {str(out)!r} cannot run ({exc})") from None
+            _spec(out, settings)
             _warn_versions(out)
             # killed before the driver wrote its ledger: nothing was evaluated, start afresh
             started = (out / "ledger.jsonl").exists()
@@ -446,7 +398,8 @@ def resume(out, progress=True, figures=True, workers=None, procs_per_model=1):
                              f"missing or unreadable: 'uas-codesign report {out}' rebuilds it")
         return dict(summary, already_complete=True)
     try:
-        prob = _build(out, settings, data, started, workers, procs_per_model)
+        spec = _spec(out, settings).replace(execution=execution)
+        prob = _build(out, spec, data, started)
         return _execute(out, prob, cases, started, progress, figures)
     finally:
         lock.release()
@@ -534,35 +487,20 @@ def _resume_part(out):
     return 1 + max(parts, default=0)
 
 
-#: the aircraft model's settings of a study beyond the coefficient model and calibration
-AIRCRAFT = ("drag_model", "cd0", "zero_lift_angle", "leading_edge_suction")
+def _spec(out, settings):
+    """The study's specification, or a StudyError saying why its settings cannot run."""
+    try:
+        return study_spec(settings)
+    except SpecError as exc:
+        raise StudyError(f"the settings of {str(out)!r} cannot run ({exc})") from None
 
 
-def _aircraft_settings(settings):
-    """The study's drag model, CD0, zero-lift angle and leading-edge suction."""
-    return {name: settings[name] for name in AIRCRAFT}
-
-
-def _model_kwargs(settings, mission):
-    """What builds this study's model (and re-solves its designs for the report)."""
-    return dict(mission=mission, coefficient_model=settings["coefficient_model"],
-                calibration=settings["calibration"], **_aircraft_settings(settings),
-                trajectory_options=settings["trajectory_options"] or None,
-                lattice=tuple(settings["lattice"]) if settings["lattice"] else None)
-
-
-def _build(out, settings, mission, resume, workers, procs_per_model):
+def _build(out, spec, mission, resume):
     """The study's problem (set up, no recorder yet: nothing is written)."""
-    options = dict(settings["driver_options"])
-    options.update(n_initial=settings["n_initial"], max_infill=settings["max_infill"],
-                   seed=settings["seed"], n_validate=settings["n_validate"],
-                   batch_size=settings["batch_size"], workers=workers,
-                   procs_per_model=procs_per_model)
-    options["restart_from" if resume else "ledger_file"] = str(out / "ledger.jsonl")
-    # (a study written before warm starts existed has no such setting: it ran cold)
-    return build_codesign_problem(driver_options=options,
-                                  warm_start=bool(settings.get("warm_start", False)),
-                                  **_model_kwargs(settings, mission))
+    ledger = "restart_from" if resume else "ledger_file"
+    spec = spec.replace(execution=spec.execution.for_study())
+    return build_codesign_problem(spec, mission=mission,
+                                  driver_options={ledger: str(out / "ledger.jsonl")})
 
 
 def _execute(out, prob, cases, resume, progress, figures):
@@ -678,6 +616,7 @@ def _report(out, figures):
     if settings is None or results is None:
         raise StudyError(f"{str(out)!r} holds no finished study (settings.json, driver.json)")
     mission = _stored_mission(out, settings)
+    spec = _spec(out, settings)
     evals = results["evaluations"]
     feasible = [e for e in evals if e["success"] and all(g is not None and g <= 0
                                                          for g in e["G"])]
@@ -685,16 +624,15 @@ def _report(out, figures):
     front_idx = non_dominated(F) if len(F) else np.zeros(0, int)
     front = [feasible[i] for i in front_idx]
     front.sort(key=lambda e: e["F"][0])
-    kwargs = _model_kwargs(settings, mission)
-    default = evaluate_design(NAMED_DESIGNS["default"], **kwargs)
+    default = evaluate_design(NAMED_DESIGNS["default"], mission=mission, spec=spec)
     ref = np.asarray(results["ref_point"], dtype=float)
     pareto = [dict(zip(DESIGN_NAMES, e["x"]), J_energy=e["F"][0], J_time=e["F"][1],
                    index=e["index"]) for e in front]
     findings = list(default["findings"])
     alpha_max = load_mission(mission).limits.alpha_max
     for p in pareto:  # the flat model's level flight of every Pareto design (no solve)
-        craft = analyze_aircraft({k: p[k] for k in DESIGN_NAMES}, **{
-            k: v for k, v in kwargs.items() if k != "trajectory_options"})
+        craft = analyze_aircraft({k: p[k] for k in DESIGN_NAMES}, mission=mission,
+                                 **spec.aero.as_dict())
         p.update({name: craft[name][0] for name in PERFORMANCE if name in craft})
         for finding in sanity(p, alpha_max, f"Pareto design {p['index']} ({design_name(p)})"):
             warnings.warn(finding, FlatModelWarning, stacklevel=2)
@@ -714,10 +652,9 @@ def _report(out, figures):
         "hypervolume": hypervolume(np.array([[p["J_energy"], p["J_time"]] for p in pareto]),
                                    ref) if pareto else 0.0,
         "ref_point": ref.tolist(),
-        "seed": settings["seed"],
-        "coefficient_model": settings["coefficient_model"],
-        "calibration": settings["calibration"],
-        **_aircraft_settings(settings),
+        "seed": spec.driver.seed,
+        **{k: v for k, v in spec.aero.as_dict().items() if k != "lattice"},
+        "spec_sha256": spec.sha256(),
         "mission_sha256": (_load_json(out / "mission.json") or {}).get("sha256"),
         "versions": _load_json(out / "versions.json"),
         "wall_time_s": results["wall_time_s"],
@@ -729,7 +666,7 @@ def _report(out, figures):
     write_checkpoint(out / "summary.json", summary)
     (out / "table1.md").write_text(table1(summary))
     if figures:
-        _figures(out, summary, results, default, kwargs)
+        _figures(out, summary, results, default, mission, spec)
     return summary
 
 
@@ -755,7 +692,7 @@ def table1(summary):
     return "\n".join(lines) + "\n"
 
 
-def _figures(out, summary, results, default, kwargs):
+def _figures(out, summary, results, default, mission, spec):
     from . import plots
 
     evals = [dict(phase=e["phase"], F=e["F"], success=e["success"],
@@ -770,19 +707,19 @@ def _figures(out, summary, results, default, kwargs):
     plots.hypervolume_plot(out / "hypervolume.png", results["hv_history"])
     designs = {"default": summary["default"], **summary["chosen"]}
     plots.planform_plot(out / "planforms.png", designs)
-    mission = load_mission(kwargs["mission"])
+    flown = load_mission(mission)
     solved = {"default": default}
     optima = _ledger_optima(out, [p["index"] for p in summary["chosen"].values()])
     for name, p in summary["chosen"].items():
         # from the optima the run found for this design (a few iterations), if kept
-        solved[name] = evaluate_design({k: p[k] for k in DESIGN_NAMES},
-                                       initial_guess=optima.get(p["index"]), **kwargs)
+        solved[name] = evaluate_design({k: p[k] for k in DESIGN_NAMES}, mission=mission,
+                                       initial_guess=optima.get(p["index"]), spec=spec)
     for objective in ("efficiency", "effectiveness"):
         trajectories = {name: r[f"{objective}_result"] for name, r in solved.items()
                         if r["success"]}
         plots.trajectory_plot(out / f"trajectories_{objective}.png", trajectories,
-                              [t.position for t in mission.targets], mission.inlet,
-                              mission.outlet, title=f"{objective} optimum")
+                              [t.position for t in flown.targets], flown.inlet,
+                              flown.outlet, title=f"{objective} optimum")
 
 
 def _ledger_optima(out, indices):

@@ -138,8 +138,8 @@ def test_cli_run_report_and_resume(tmp_path, capsys):
             "--quiet", "--time-budget", "60", "--out", str(out)]
     assert main(args) == 0
     text = capsys.readouterr().out
-    assert json.loads((out / "settings.json").read_text())["trajectory_options"] == {
-        "time_budget": 60.0}
+    assert json.loads((out / "settings.json").read_text())["spec"]["trajectory"] == {
+        "options": {"time_budget": 60.0}}
     assert "| default |" in text and "hypervolume" in text
     assert "pareto.png" in text.strip().splitlines()[-1]  # the run made its figures
     summary = json.loads((out / "summary.json").read_text())

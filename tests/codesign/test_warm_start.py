@@ -174,15 +174,20 @@ def test_carried_values_round_trip_the_ledger_bit_for_bit():
 
 
 def test_the_default_worker_count_follows_the_affinity_mask(monkeypatch):
+    from uas_codesign_mdao.execution import usable_cores
+    from uas_codesign_mdao.spec import ExecutionSpec
+
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 3, 5}, raising=False)
-    assert study.usable_cores() == 3
+    assert usable_cores() == 3
+    assert ExecutionSpec().for_study().workers == 3
+    assert ExecutionSpec(workers=1).for_study().workers == 1
     seen = {}
 
-    def build(out, settings, mission, resume, workers, procs_per_model):
-        seen["workers"] = workers
+    def build(spec, **kwargs):
+        seen["workers"] = spec.execution.workers
         raise RuntimeError("stop here")
 
-    monkeypatch.setattr(study, "_build", build)
+    monkeypatch.setattr(study, "build_codesign_problem", build)
     with pytest.raises(RuntimeError, match="stop here"):
         study.run("never_made", progress=False, figures=False)
     assert seen["workers"] == 3
