@@ -8,7 +8,7 @@ one process, one after the other, report and figures included:
   iteration, every trajectory optimization started cold
   (``workers=1, batch_size=1, warm_start=False``);
 * ``after``: ``study.run``'s defaults (every usable core, batches of
-  ``study.BATCH_SIZE``, warm starts across designs).
+  ``DriverSpec.batch_size``, warm starts across designs).
 
 For each it prints the wall time and its split: the aero chain and the trajectory
 optimizations (seconds of compute summed over every process that ran them: the
@@ -27,13 +27,16 @@ Run: ``python3 benchmarks/bench_codesign.py [--initial 39] [--infill 100] [--val
 """
 
 import argparse
+import json
 import multiprocessing
+import pathlib
 import tempfile
 import time
 
 from uas_codesign_mdao import components, study
 from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import evaluate_design
+from uas_codesign_mdao.execution import usable_cores
 from uas_codesign_mdao.flight import OPTIMIZERS
 
 # compute seconds per kind, shared with the forked workers (fork inherits the mapping)
@@ -76,7 +79,7 @@ def run(label, args, **settings):
                             n_validate=args.validate, seed=args.seed, progress=False,
                             **settings)
         total = time.perf_counter() - t0
-        driver = study._load_json(f"{tmp}/run/driver.json")
+        driver = json.loads(pathlib.Path(f"{tmp}/run/driver.json").read_text())
     timing = driver["timing"]
     evaluation = {"doe": timing[0]["evaluation"],
                   "infill": sum(t["evaluation"] for t in timing[1:-1]),
@@ -90,7 +93,7 @@ def run(label, args, **settings):
                 aero=TIMES["aero chain"].value, trajectories=TIMES["trajectories"].value,
                 hv=summary["hypervolume"], failed=summary["n_failed"],
                 n=summary["n_evaluations"], workers=settings.get("workers") or
-                study.usable_cores())
+                usable_cores())
 
 
 def main():
@@ -112,7 +115,7 @@ def main():
             if args.only in (None, label)]
     n = args.initial + args.infill + args.validate
     print(f"paper co-design, seed {args.seed}: {args.initial} DoE + {args.infill} infill + "
-          f"{args.validate} validation = {n} designs; {study.usable_cores()} usable cores")
+          f"{args.validate} validation = {n} designs; {usable_cores()} usable cores")
     print(f"one cold evaluation of the default design: {cold:.2f} s")
     print(f"{'':34s}" + "".join(f"{r['label']:>12s}" for r in rows))
     lines = [
