@@ -129,7 +129,7 @@ def test_run_with_invalid_settings_is_one_line_and_leaves_no_folder(tmp_path, ca
                                                                     message):
     from uas_codesign_mdao import study
 
-    monkeypatch.setattr(study, "build_codesign_problem", _no_model)  # no work before checks
+    monkeypatch.setattr(study.runner, "build_codesign_problem", _no_model)  # no work before checks
     out = tmp_path / "study"
     assert main(["run", *flags, "--quiet", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
@@ -141,7 +141,7 @@ def test_run_with_invalid_settings_is_one_line_and_leaves_no_folder(tmp_path, ca
 def test_an_unwritable_out_is_one_line_before_any_work(tmp_path, capsys, monkeypatch):
     from uas_codesign_mdao import study
 
-    monkeypatch.setattr(study, "build_codesign_problem", _no_model)
+    monkeypatch.setattr(study.runner, "build_codesign_problem", _no_model)
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder")
     for command in (["run", "--quiet"], ["xdsm"]):

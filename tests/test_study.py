@@ -246,8 +246,8 @@ _HOLD_LOCK = textwrap.dedent("""
 
 _HOLD_FOLDER = textwrap.dedent("""
     import sys
-    from uas_codesign_mdao.study import _FolderLock
-    lock = _FolderLock(sys.argv[1])
+    from uas_codesign_mdao.study.folder import FolderLock
+    lock = FolderLock(sys.argv[1])
     lock.acquire()
     print("held", flush=True)
     sys.stdin.read()
@@ -332,7 +332,7 @@ def test_only_case_files_of_killed_recorder_set_ups_are_removed(tmp_path):
     (tmp_path / "cases.sql-journal").write_bytes(b"\xd9\xd5\x05\xf9\x20\xa1\x63\xd7" * 64)
     journal = (tmp_path / "cases.sql-journal").read_bytes()
     with pytest.warns(StudyWarning, match="cases_resume4.sql' is not readable"):
-        study._drop_unstarted_case_files(tmp_path)
+        study.drop_unstarted_case_files(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "cases.sql-journal", "cases.sql_1", "cases.sql_meta", "cases_resume3.sql",
         "cases_resume4.sql", "cases_resume6.sql"]
@@ -348,12 +348,12 @@ def test_a_locked_unstarted_case_file_is_not_removed(tmp_path):
     proc = _holder(_HOLD_LOCK, tmp_path / "cases_resume1.sql")
     try:
         with pytest.raises(StudyError, match="locked by another process"):
-            study._drop_unstarted_case_files(tmp_path, wait=0.1)
+            study.drop_unstarted_case_files(tmp_path, wait=0.1)
         assert (tmp_path / "cases_resume1.sql").exists()
     finally:
         proc.stdin.close()
         proc.wait()
-    study._drop_unstarted_case_files(tmp_path)
+    study.drop_unstarted_case_files(tmp_path)
     assert not (tmp_path / "cases_resume1.sql").exists()
 
 

@@ -17,6 +17,7 @@ from uas_codesign_mdao.codesign import (
     design_of,
     evaluate_design,
 )
+from uas_codesign_mdao.drivers.ledger import read_ledger
 from uas_codesign_mdao.study import choose_designs
 from uas_codesign_mdao.xdsm import codesign_xdsm, model_graph, write_diagrams
 
@@ -214,9 +215,8 @@ def test_cli_run_whose_every_doe_design_fails_ends_in_one_line(tmp_path, capsys)
                              "failed; the first (evaluation 0): ")
     assert err[0].endswith(f"every evaluation is in {out / 'ledger.jsonl'}")
     assert "ref_point" not in err[0]
-    done = [json.loads(line) for line in (out / "ledger.jsonl").read_text().splitlines()
-            if json.loads(line)["event"] == "done"]
-    assert len(done) == 6 and not any(r["success"] for r in done)
+    done = read_ledger(out / "ledger.jsonl").done
+    assert len(done) == 6 and not any(r["success"] for r in done.values())
 
 
 def test_every_builder_has_the_aircraft_models_defaults():

@@ -13,6 +13,7 @@ import numpy as np
 import openmdao.api as om
 
 from uas_codesign_mdao import study
+from uas_codesign_mdao.drivers.ledger import read_ledger
 
 # small but real: coarse lattice, the paper's trajectory problem; ~1-2 s per design
 SMALL = dict(n_initial=6, max_infill=5, n_validate=1, seed=7, lattice=(6, 16), progress=False,
@@ -83,10 +84,9 @@ def test_sigkill_at_ten_random_moments_then_resume_gives_the_uninterrupted_front
     summary = json.loads((folder / "summary.json").read_text())
     assert [p["index"] for p in summary["pareto"]] == [p["index"] for p in reference["pareto"]]
     # nothing lost or repeated: each evaluation finished exactly once in the ledger
-    ledger = [json.loads(ln) for ln in (folder / "ledger.jsonl").read_text().splitlines()
-              if ln.strip()]
-    done = [r["index"] for r in ledger if r.get("event") == "done"]
-    assert sorted(done) == list(range(N))
+    # (read_ledger refuses an evaluation finished twice)
+    ledger = read_ledger(folder / "ledger.jsonl")
+    assert sorted(ledger.done) == list(range(N)) and not ledger.in_flight
     # every case file is readable; together they hold every finished evaluation
     indices = set()
     # (a file of a process killed while its recorder was being set up holds no case and

@@ -187,7 +187,7 @@ def test_the_default_worker_count_follows_the_affinity_mask(monkeypatch):
         seen["workers"] = spec.execution.workers
         raise RuntimeError("stop here")
 
-    monkeypatch.setattr(study, "build_codesign_problem", build)
+    monkeypatch.setattr(study.runner, "build_codesign_problem", build)
     with pytest.raises(RuntimeError, match="stop here"):
         study.run("never_made", progress=False, figures=False)
     assert seen["workers"] == 3

@@ -9,6 +9,7 @@ from scipy.stats import norm
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.infill import Surrogates
+from uas_codesign_mdao.drivers.ledger import read_ledger
 from uas_codesign_mdao.drivers.problems import build_problem
 from uas_codesign_mdao.drivers.surrogate import AUTO_KERNELS, KrigingSurrogate, loo_log_density
 
@@ -84,8 +85,8 @@ def test_a_driver_run_with_auto_records_each_responses_kernel(tmp_path):
     checkpoint = json.loads((tmp_path / "ledger.checkpoint.json").read_text())
     assert len(checkpoint["corr"]) == 5  # two objectives, two constraints, success
     assert set(checkpoint["corr"]) <= set(AUTO_KERNELS)
-    header = json.loads((tmp_path / "ledger.jsonl").read_text().splitlines()[0])
-    assert "auto" in json.dumps(header)  # a ledger of matern52 runs is not resumed
+    signature = read_ledger(tmp_path / "ledger.jsonl").signature
+    assert "auto" in json.dumps(signature)  # a ledger of matern52 runs is not resumed
 
 
 def test_too_few_points_to_leave_one_out_keep_the_first_kernel():

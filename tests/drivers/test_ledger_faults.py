@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
-from uas_codesign_mdao.drivers.ledger import LedgerError
+from uas_codesign_mdao.drivers.ledger import LedgerError, encode_value, read_ledger
 from uas_codesign_mdao.drivers.problems import build_problem
 
 # the paper's kernel alone (corr='auto' fits three): a test of bookkeeping, not of search
@@ -104,6 +104,37 @@ def test_a_torn_last_line_is_the_crash_and_resumes_exactly(finished, tmp_path):
     np.testing.assert_allclose(X, [e["x"] for e in reference.evaluations], rtol=0, atol=0)
     F = np.array([e["F"] for e in driver.evaluations])
     np.testing.assert_allclose(F, [e["F"] for e in reference.evaluations], rtol=1e-12)
+
+
+def test_read_ledger_reads_what_the_driver_wrote_and_changes_nothing(finished, tmp_path):
+    path, lines, driver = finished
+    ledger = read_ledger(path)
+    assert path.read_text().splitlines() == lines  # read only
+    assert sorted(ledger.done) == sorted(ledger.started) == list(range(11))
+    assert ledger.in_flight == [] and ledger.signature == json.loads(lines[0])["signature"]
+    for entry in driver.evaluations:
+        done = ledger.done[entry["index"]]
+        np.testing.assert_array_equal(done["F"], entry["F"])
+        np.testing.assert_array_equal(ledger.started[entry["index"]]["x"], entry["x"])
+        assert ledger.carry(entry["index"]) is None  # no warm starts in this run
+    # a crash: the torn last line is ignored, the evaluation in flight is named
+    torn = tmp_path / "torn.jsonl"
+    cut = [ln for ln in lines if json.loads(ln).get("index", -1) < 9
+           or json.loads(ln).get("event") == "header"] + [_find(lines, "start", 9),
+                                                          _find(lines, "done", 9)[:25]]
+    torn.write_text("\n".join(cut))
+    assert read_ledger(torn).in_flight == [9]
+    # the warm-start values a done record carries, decoded bit for bit
+    carried = tmp_path / "carry.jsonl"
+    optimum = np.linspace(0.0, 1.0, 7) / 3.0
+    done = {**json.loads(_find(lines, "done", 0)), "carry": encode_value({"a.b": optimum})}
+    carried.write_text("\n".join([*lines[:1], _find(lines, "start", 0), json.dumps(done)]))
+    np.testing.assert_array_equal(read_ledger(carried).carry(0)["a.b"], optimum)
+    # what a resume refuses, the reader refuses too, with the same message
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text("\n".join(lines + [_find(lines, "done", 0)]))
+    with pytest.raises(LedgerError, match="evaluation 0 finished twice"):
+        read_ledger(bad)
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])

@@ -12,6 +12,7 @@ import openmdao.api as om
 import pytest
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver, evaluators, infill
+from uas_codesign_mdao.drivers.ledger import read_ledger
 from uas_codesign_mdao.drivers.problems import build_problem
 
 # the paper's kernel alone (corr='auto' fits three): a test of bookkeeping, not of search
@@ -50,9 +51,8 @@ def test_pool_gives_the_in_process_results_and_records_every_case(tmp_path):
         entry = by_x[tuple(np.round(case.get_design_vars()["x"], 12))]
         np.testing.assert_allclose([case["f1"][0], case["f2"][0]], entry["F"], rtol=1e-12)
         assert case.success
-    ledger = [json.loads(ln) for ln in (folder / "ledger.jsonl").read_text().splitlines()]
-    done = [r["index"] for r in ledger if r["event"] == "done"]
-    assert sorted(done) == list(range(17))
+    ledger = read_ledger(folder / "ledger.jsonl")
+    assert sorted(ledger.done) == list(range(17)) and not ledger.in_flight
 
 
 _FIT_LOG = []  # [path]: where _logged_fit writes the pid of the process fitting

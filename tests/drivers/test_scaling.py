@@ -8,7 +8,7 @@ import openmdao.api as om
 import pytest
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
-from uas_codesign_mdao.drivers.ledger import LedgerError
+from uas_codesign_mdao.drivers.ledger import LedgerError, read_ledger
 
 
 def _sweep_hv(P, ref):
@@ -104,8 +104,7 @@ def test_a_maximized_objective_finds_the_known_front_and_reports_model_units(tmp
     np.testing.assert_array_equal(v["F"]["h1"][:, 0],
                                   [d.evaluations[i]["F"][0] for i in v["index"]])
     # the ledger holds the model units as well
-    done = [json.loads(ln) for ln in (tmp_path / "ledger.jsonl").read_text().splitlines()
-            if '"done"' in ln]
+    done = read_ledger(tmp_path / "ledger.jsonl").done.values()
     for rec in done:
         np.testing.assert_array_equal(rec["F"], d.evaluations[rec["index"]]["F"])
 

@@ -15,6 +15,7 @@ import pytest
 
 from uas_codesign_mdao.codesign import evaluate_design
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
+from uas_codesign_mdao.drivers.ledger import read_ledger
 from uas_codesign_mdao.drivers.problems import build_problem
 
 from ..conftest import mpi_launcher
@@ -59,8 +60,8 @@ def test_colours_reproduce_the_serial_run_and_record_per_colour(tmp_path):
         names += [c.split("|")[-1] for c in reader.list_cases("driver", out_stream=None)]
     assert len(names) == 16
     # one ledger, written by rank 0: every evaluation started and finished once
-    ledger = [json.loads(ln) for ln in (tmp_path / "ledger.jsonl").read_text().splitlines()]
-    assert sorted(r["index"] for r in ledger if r["event"] == "done") == list(range(16))
+    ledger = read_ledger(tmp_path / "ledger.jsonl")
+    assert sorted(ledger.done) == list(range(16)) and not ledger.in_flight
 
 
 def test_procs_per_model_two_and_the_chained_trajectory_solves(tmp_path):

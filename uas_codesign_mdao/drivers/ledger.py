@@ -17,6 +17,7 @@ no ``scaling``), is refused.
 """
 
 import base64
+import dataclasses
 import json
 import os
 import pathlib
@@ -85,6 +86,106 @@ def decode_value(value):
     return value
 
 
+def _records(path):
+    """The records of a ledger file (a torn last line ignored), its header checked."""
+    path = pathlib.Path(path)
+    try:
+        lines = path.read_text().splitlines()
+    except OSError as exc:
+        raise LedgerError(f"cannot read ledger {str(path)!r}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise LedgerError(f"ledger {str(path)!r} is not text (corrupted?)") from None
+    records = []
+    for number, line in enumerate(lines, 1):
+        try:
+            records.append(json.loads(line))
+        except json.JSONDecodeError:
+            if number == len(lines):
+                break  # a torn last line from the crash: ignore it
+            raise LedgerError(f"ledger {str(path)!r} line {number} is corrupt") from None
+    if not records or not isinstance(records[0], dict) or records[0].get(
+            "event") != "header" or "signature" not in records[0]:
+        raise LedgerError(f"{str(path)!r} is not a driver ledger (no header)")
+    return records
+
+
+def _index(records, path):
+    """``(started, done)`` by evaluation index, accepting only what a driver could write."""
+    where = f"ledger {str(path)!r}"
+    started, done = {}, {}
+    for number, rec in enumerate(records, 2):
+        event = rec.get("event") if isinstance(rec, dict) else None
+        needed = {"start": ("index", "phase", "x"),
+                  "done": ("index", "phase", "F", "G", "success", "msg")}.get(event)
+        if needed is None or any(key not in rec for key in needed):
+            raise LedgerError(f"{where} line {number} is not a start or done record "
+                              "(edited or corrupted?)")
+        index = rec["index"]
+        if not isinstance(index, int) or index < 0:
+            raise LedgerError(f"{where} line {number}: bad evaluation index {index!r}")
+        if event == "start":
+            if index in started:
+                if started[index]["x"] == rec["x"]:
+                    continue  # restarted in flight (earlier versions wrote it again)
+                raise LedgerError(f"{where} line {number}: evaluation {index} started "
+                                  "twice, with different designs")
+            if index != len(started):
+                raise LedgerError(f"{where} line {number}: evaluation {index} starts "
+                                  f"after {len(started)} evaluations (records missing)")
+            started[index] = rec
+        else:
+            if index not in started:
+                raise LedgerError(f"{where} line {number}: evaluation {index} finished "
+                                  "but never started")
+            if index in done:
+                raise LedgerError(f"{where} line {number}: evaluation {index} finished "
+                                  "twice")
+            done[index] = rec
+    return started, done
+
+
+@dataclasses.dataclass(frozen=True)
+class LedgerRecords:
+    """A ledger file as read, checked as a resume checks it (:func:`read_ledger`).
+
+    Attributes
+    ----------
+    signature : dict
+        The header's signature (design variables, responses, options, metadata).
+    started, done : dict
+        Evaluation index -> its ``start`` record (``phase``, unit-cube design ``x``) and
+        its ``done`` record (``F``, ``G`` in model units, JSON null for NaN,
+        ``success``, ``msg``; ``carry`` when warm starts are recorded).
+    """
+
+    signature: dict
+    started: dict
+    done: dict
+
+    @property
+    def in_flight(self):
+        """The indices started but not finished (what a crash interrupted)."""
+        return sorted(set(self.started) - set(self.done))
+
+    def carry(self, index):
+        """The warm-start values evaluation ``index`` carried (decoded), or None."""
+        record = self.done.get(index, {})
+        return decode_value(record["carry"]) if record.get("carry") else None
+
+
+def read_ledger(path):
+    """Read a driver's ledger without changing it (for reports, resumes and tests).
+
+    Raises
+    ------
+    LedgerError
+        The file is not a ledger a driver could have written (message says why).
+    """
+    records = _records(path)
+    started, done = _index(records[1:], path)
+    return LedgerRecords(signature=records[0]["signature"], started=started, done=done)
+
+
 class Ledger:
     """Append-only, fsync'ed JSON-lines record of a run's evaluations.
 
@@ -110,69 +211,20 @@ class Ledger:
                 self._write(fh, {"event": "header", "signature": self.signature})
 
     def _read(self):
-        try:
-            lines = self.path.read_text().splitlines()
-        except OSError as exc:
-            raise LedgerError(f"cannot read ledger {str(self.path)!r}: {exc.strerror}") from None
-        except UnicodeDecodeError:
-            raise LedgerError(f"ledger {str(self.path)!r} is not text (corrupted?)") from None
-        records = []
-        for number, line in enumerate(lines, 1):
-            try:
-                records.append(json.loads(line))
-            except json.JSONDecodeError:
-                if number == len(lines):
-                    break  # a torn last line from the crash: ignore it
-                raise LedgerError(f"ledger {str(self.path)!r} line {number} is corrupt") from None
-        if not records or not isinstance(records[0], dict) or records[0].get(
-                "event") != "header" or "signature" not in records[0]:
-            raise LedgerError(f"{str(self.path)!r} is not a driver ledger (no header)")
+        records = _records(self.path)
         theirs = records[0]["signature"]
         if theirs != self.signature:
             diff = sorted(k for k in set(theirs) | set(self.signature)
                           if theirs.get(k) != self.signature.get(k))
             raise LedgerError(f"restart_from {str(self.path)!r}: the ledger belongs to a "
                               f"different problem or settings (differs in: {', '.join(diff)})")
-        self._check_records(records[1:])
+        self.started, self.done = _index(records[1:], self.path)
         # continue appending after the last complete line
         with open(self.path, "w") as fh:
             for rec in records:
                 fh.write(json.dumps(rec) + "\n")
             fh.flush()
             os.fsync(fh.fileno())
-
-    def _check_records(self, records):
-        """Accept only a ledger this driver could have written; fill started and done."""
-        where = f"ledger {str(self.path)!r}"
-        for number, rec in enumerate(records, 2):
-            event = rec.get("event") if isinstance(rec, dict) else None
-            needed = {"start": ("index", "phase", "x"),
-                      "done": ("index", "phase", "F", "G", "success", "msg")}.get(event)
-            if needed is None or any(key not in rec for key in needed):
-                raise LedgerError(f"{where} line {number} is not a start or done record "
-                                  "(edited or corrupted?)")
-            index = rec["index"]
-            if not isinstance(index, int) or index < 0:
-                raise LedgerError(f"{where} line {number}: bad evaluation index {index!r}")
-            if event == "start":
-                if index in self.started:
-                    if self.started[index]["x"] == rec["x"]:
-                        continue  # restarted in flight (earlier versions wrote it again)
-                    raise LedgerError(f"{where} line {number}: evaluation {index} started "
-                                      "twice, with different designs")
-                if index != len(self.started):
-                    raise LedgerError(f"{where} line {number}: evaluation {index} starts "
-                                      f"after {len(self.started)} evaluations (records "
-                                      "missing)")
-                self.started[index] = rec
-            else:
-                if index not in self.started:
-                    raise LedgerError(f"{where} line {number}: evaluation {index} finished "
-                                      "but never started")
-                if index in self.done:
-                    raise LedgerError(f"{where} line {number}: evaluation {index} finished "
-                                      "twice")
-                self.done[index] = rec
 
     @staticmethod
     def _write(fh, record):
