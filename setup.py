@@ -43,8 +43,10 @@ setup(
     # scipy >= 1.15.3; casadi 3.7.2's IPOPT fails the paper's free-end problem that 3.8.0
     # solves; matplotlib < 3.8.4 and scipy < 1.13 do not import with numpy 2
     install_requires=[
-        # private OpenMDAO API is used (uas_codesign_mdao/_om_compat.py): pin the tested minor
-        "openmdao>=3.45,<3.46",
+        # private OpenMDAO API is used (uas_codesign_mdao/_om_compat.py): the range CI tests
+        # (.ci/run: the suite on the newest 3.45, the compat tier on 3.44.0); 3.43 reports
+        # design-variable bounds in model units and has no om.Autoscaler
+        "openmdao>=3.44,<3.46",
         "numpy>=2.2.6",
         "scipy>=1.15.3",
         "casadi>=3.8",

@@ -283,6 +283,16 @@ FAST_TIER = (
     "drivers/test_acquisition.py", "test_spec.py",
 )
 
+#: the compatibility tier (``pytest -m compat``): the fast tier and the tests of what
+#: leans on OpenMDAO's behaviour (the driver's set-up checks, scaling and units of design
+#: variables, objectives and constraints, recording, failed cases); .ci/run runs it on the
+#: oldest OpenMDAO setup.py admits, the full suite on the newest
+COMPAT_TIER = FAST_TIER + (
+    "drivers/test_scaling.py", "drivers/test_setup_checks.py", "drivers/test_model_errors.py",
+    "drivers/test_non_finite_outputs.py", "drivers/test_mobo_driver.py",
+    "drivers/test_ledger_faults.py", "test_docs_reproducers.py",
+)
+
 
 def pytest_configure(config):
     config.addinivalue_line(
@@ -292,17 +302,21 @@ def pytest_configure(config):
     config.addinivalue_line(
         "markers", "fast: the fast tier (cores, components and partials; tests/conftest.py "
         "FAST_TIER): pytest -m fast")
+    config.addinivalue_line(
+        "markers", "compat: the tier run on the oldest supported OpenMDAO (tests/conftest.py "
+        "COMPAT_TIER): pytest -m compat")
 
 
 def pytest_collection_modifyitems(config, items):
     here = pathlib.Path(__file__).parent
-    fast = {(here / name).resolve() for name in FAST_TIER}
-    missing = [name for name in FAST_TIER if not (here / name).exists()]
-    if missing:
-        raise pytest.UsageError(f"FAST_TIER names test files that do not exist: {missing}")
-    for item in items:
-        if pathlib.Path(item.fspath).resolve() in fast:
-            item.add_marker(pytest.mark.fast)
+    for tier, marker in ((FAST_TIER, pytest.mark.fast), (COMPAT_TIER, pytest.mark.compat)):
+        missing = [name for name in tier if not (here / name).exists()]
+        if missing:
+            raise pytest.UsageError(f"a tier names test files that do not exist: {missing}")
+        files = {(here / name).resolve() for name in tier}
+        for item in items:
+            if pathlib.Path(item.fspath).resolve() in files:
+                item.add_marker(marker)
 
 
 def pytest_runtest_setup(item):

@@ -1,4 +1,4 @@
-"""Every use of OpenMDAO's private API, in one place (OpenMDAO 3.45).
+"""Every use of OpenMDAO's private API, in one place (OpenMDAO 3.44 and 3.45).
 
 The driver reads its design variables, objectives and constraints through the
 public ``System.get_design_vars / get_objectives / get_constraints`` (bounds in
@@ -17,9 +17,9 @@ One behaviour of OpenMDAO is changed on request (never at import), on its error 
 only: :func:`restoring_failed_steps` (a block) or :func:`restore_after_failed_steps`
 (the rest of the process) makes a finite-difference or complex step that
 raises put the stepped system's vectors back before the exception leaves OpenMDAO
-(OpenMDAO 3.45 leaves the stepped value in the model, so every later run would start
+(OpenMDAO 3.44 and 3.45 leave the stepped value in the model, so every later run would start
 from it), and a ``check_totals`` that raises put the model's own derivative settings
-back (3.45 leaves the model approximating its totals with the check's step).
+back (both leave the model approximating its totals with the check's step).
 """
 
 import contextlib
@@ -297,7 +297,7 @@ def restore_after_failed_steps():
     For the rest of the process (opt-in: importing this package changes nothing in
     OpenMDAO; :func:`restoring_failed_steps` does the same for one block). A step that
     raises (a design past its bound, a solver that did not converge) leaves the stepped
-    value in OpenMDAO 3.45's vectors: the next ``run_model`` starts from it. Wrapped
+    value in OpenMDAO's vectors (3.44, 3.45): the next ``run_model`` starts from it. Wrapped
     here, the scheme restores the system's inputs, outputs and residuals before the
     exception propagates, and ``Problem.check_totals`` restores the model's derivative
     settings; nothing changes when they succeed. Idempotent.

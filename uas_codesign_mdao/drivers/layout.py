@@ -28,6 +28,16 @@ from .surrogate import POLY
 UNBOUNDED = 1e29
 
 
+def _bound(value):
+    """A bound as the user declared it: None for none (OpenMDAO 3.44 reports +-1e30)."""
+    if value is None:
+        return None
+    array = np.asarray(value, float)
+    if array.size and np.all(np.abs(array) >= UNBOUNDED):
+        return None
+    return value
+
+
 def feasible(G, ok):
     """Successful rows whose constraints all hold (``g <= 0``; NaN never holds)."""
     return ok & np.all(np.nan_to_num(G, nan=1.0) <= 0.0, axis=1)
@@ -87,8 +97,8 @@ class ProblemLayout:
                 np.abs(hi) >= UNBOUNDED)
             if np.any(bad):
                 raise ValueError(f"{where}: design variable {name!r} needs finite lower "
-                                 f"and upper bounds; got lower={meta['lower']}, "
-                                 f"upper={meta['upper']}")
+                                 f"and upper bounds; got lower={_bound(meta['lower'])}, "
+                                 f"upper={_bound(meta['upper'])}")
             if np.any(hi <= lo):
                 raise ValueError(f"{where}: design variable {name!r} needs lower < "
                                  f"upper; got {lo} and {hi}")
@@ -146,7 +156,9 @@ class ProblemLayout:
                                  (size,)).copy()
         adder = np.broadcast_to(np.asarray(0.0 if adder is None else adder, float),
                                 (size,)).copy()
-        if not np.all(np.isfinite(scaler) & (scaler != 0.0)) or not np.all(np.isfinite(adder)):
+        # OpenMDAO 3.44 stores an infinite scaler as 1e30
+        if not np.all((np.abs(scaler) < UNBOUNDED) & (scaler != 0.0)) or not np.all(
+                np.abs(adder) < UNBOUNDED):
             raise ValueError(f"{self.where}: {kind} {name!r} needs a finite, non-zero "
                              f"scaler and a finite adder (ref != ref0); got scaler "
                              f"{scaler}, adder {adder}")
