@@ -50,7 +50,7 @@ def slsqp_baseline(opt, k, margin, max_iter=300):
     guess = opt.initial_guess(k)
     kvec = coefficient_vector(k)
     data = opt.problem_data(kvec, guess, margin=margin)
-    fg = opt._nlp_functions
+    fg = opt.nlp.functions
     x0, p = np.asarray(data["x0"]).ravel(), data["p"]
     lbx, ubx = data["lbx"], data["ubx"]
     free = lbx < ubx
@@ -88,7 +88,7 @@ def slsqp_baseline(opt, k, margin, max_iter=300):
                    constraints=cons, options={"maxiter": max_iter, "ftol": 1e-9})
     elapsed = time.perf_counter() - t0
     z = full(res.x) * data["D"]
-    J = float(opt._eval(z, kvec)[0])
+    J = float(opt.nlp.evaluate(z, kvec)[0])
     return res.success, res.nit, elapsed, J
 
 

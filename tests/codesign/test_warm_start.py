@@ -120,7 +120,7 @@ def test_a_warm_start_that_fails_falls_back_to_the_cold_start(objective, monkeyp
     cold_iterations = prob.model.traj.last_result.iterations
     optimum = prob.get_val("traj.optimum")
     opt = prob.model.traj.optimizer
-    assert optimum["x"].shape == opt._lbx.shape
+    assert optimum["x"].shape == opt.nlp.lbx.shape
     # the working warm start: the same optimum in a handful of iterations
     prob.set_val("traj.initial_guess", optimum)
     prob.run_model()

@@ -1,12 +1,13 @@
 """The solve strategy: one time budget per call, and a one-line diagnosis of failures."""
 
-import contextlib
 import dataclasses
+import time
 
 import numpy as np
 import pytest
 
-from uas_codesign_mdao.flight import get_optimizer
+from uas_codesign_mdao.flight import OptimizerCache, get_optimizer
+from uas_codesign_mdao.flight.strategy import LIMIT_ROWS, SolveCall
 
 #: the aero chain's default-design coefficients (paper model, 12 x 40 lattice)
 AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
@@ -14,17 +15,11 @@ AERO = dict(kL=0.5178, kD=0.02527, k_l=0.1257, k_m=0.0855, k_n=0.00613)
 KV = np.array(list(AERO.values()) + [0.0, 0.0, 0.0])
 
 
-@contextlib.contextmanager
 def budget(opt, seconds):
-    """The cached optimizer with another time budget (read at each call), restored after;
-    a new optimizer would cost an NLP build."""
-    saved, opt.time_budget = opt.time_budget, seconds
-    opt.forget_solve()
-    try:
-        yield opt
-    finally:
-        opt.time_budget = saved
-        opt.forget_solve()  # a solve under this budget is no answer for later calls
+    """The optimizer of ``opt``'s settings with another time budget, in a cache of its own
+    (its cold solves never reach the process's optimizers)."""
+    return OptimizerCache().get(opt.mission, opt.objective,
+                                opt.settings.replace(time_budget=seconds))
 
 
 def test_the_time_budget_stops_ipopt_and_every_fallback():
@@ -33,36 +28,31 @@ def test_the_time_budget_stops_ipopt_and_every_fallback():
     opt = get_optimizer(objective="effectiveness")
     full = opt.solve(AERO)
     assert full.success and full.iterations > 15 and opt.fallback
-    with budget(opt, 1e-3):
-        res = opt.solve(AERO)
-        # a solve the budget cut short is not cached: the next call solves again
-        assert opt.cached_cold_solve(AERO) is None
+    short = budget(opt, 1e-3)
+    res = short.solve(AERO)
+    # a solve the budget cut short is not cached: the next call solves again
+    assert short.cached_cold_solve(AERO) is None
     assert not res.success and res.budget_exhausted
     assert "time budget of 0.001 s used up (time_budget" in res.message
     # stopped in the first iterations (the callback runs once per iteration) and the
     # fallback starts were skipped: their iterations would add up
     assert res.iterations < 5
-    assert opt._deadline == np.inf  # nothing left armed after the call
-    # the next call has its own budget
-    again = opt.solve(AERO, initial_guess=full)
+    assert short.solvers.deadline == np.inf  # nothing left armed after the call
+    # each call has its own clock: one given a deadline a minute away converges
+    again = short.solve(AERO, initial_guess=full, deadline=time.perf_counter() + 60.0)
     assert again.success and again.objective_value == pytest.approx(full.objective_value,
                                                                      rel=1e-6)
 
 
 def test_the_budget_covers_the_efficiency_warm_up():
     """The effectiveness warm-up runs on the same clock as the efficiency solve."""
-    opt = get_optimizer(objective="efficiency")
-    saved = opt.warmup
-    with budget(opt, 1e-3):
-        opt.warmup = "effectiveness"
-        try:
-            res = opt.solve(AERO)
-        finally:
-            opt.warmup = saved
+    cache = OptimizerCache()
+    opt = cache.get(objective="efficiency", warmup="effectiveness", time_budget=1e-3)
+    res = opt.solve(AERO)
     assert not res.success and res.budget_exhausted
     assert res.iterations < 10
     # neither the warm-up's cut-short solve nor this one is kept as a cold solve
-    assert get_optimizer(objective="effectiveness").cached_cold_solve(AERO) is None
+    assert len(cache) == 2 and all(o.cached_cold_solve(AERO) is None for o in cache)
 
 
 def _guess_result(opt):
@@ -70,9 +60,10 @@ def _guess_result(opt):
     limits far exceeded."""
     guess = opt.initial_guess(KV)
     guess = dataclasses.replace(guess, flight_time=0.5 * guess.flight_time)
-    z = opt._primal(guess)
+    z = opt.nlp.primal(guess)
     stats = {"success": False, "return_status": "not solved"}
-    return opt._result(z, KV, stats, 0.0, "guess", 1.0, None, None, np.zeros(opt._n_params))
+    return opt.analysis.result(opt, z, KV, stats, 0.0, "guess", 1.0, None, None,
+                               np.zeros(opt.nlp.num_params))
 
 
 def test_a_failed_trajectory_names_the_worst_limit_where_and_by_how_much():
@@ -81,7 +72,7 @@ def test_a_failed_trajectory_names_the_worst_limit_where_and_by_how_much():
     res = _guess_result(opt)
     line = res.diagnose()
     t, pos, profiles = opt.limit_profiles(res)
-    spans = opt._limit_spans()
+    spans = opt.analysis.limit_spans()
     worst = max(profiles, key=lambda name: profiles[name].max() / spans[name])
     assert profiles[worst].max() > 0
     i = int(np.argmax(profiles[worst]))
@@ -104,7 +95,7 @@ def test_a_missed_target_is_named_with_its_distance():
     # move the second target's touch time away from it
     res.target_times = res.target_times.copy()
     res.target_times[1] = 0.5 * (res.target_times[0] + res.target_times[1])
-    miss = opt._target_misses(res)[1]
+    miss = opt.analysis.target_misses(res)[1]
     assert miss > 1.0
     assert f"; target 2 at (-30, 80, 5) m is missed by {miss:.3g} m" in res.diagnose()
 
@@ -155,8 +146,7 @@ def test_a_failure_also_says_what_the_mission_makes_hard():
     assert [f.kind for f in found] == ["turn", "loop"]
     assert "it must circle" in found[1].message and found[1].value > 1.5 * found[1].bound
     opt = get_optimizer(mission, "effectiveness", fallback=False)
-    with budget(opt, 1e-3):
-        res = opt.solve(AERO)
+    res = budget(opt, 1e-3).solve(AERO)
     assert not res.success
     assert res.message.endswith("; likely why: " + "; ".join(f.message for f in found))
     assert "targets[1] lies 23 m after a 167 deg reversal at targets[0]" in res.message
@@ -185,8 +175,8 @@ def test_a_basis_that_cannot_bend_through_the_targets_grows():
     assert res.simulate()["position_error"] < 1e-2
     # a failure on 13 functions against a result on 25: each scored on its own basis
     bad = _guess_result(opt)
-    assert opt._least_violating(bad, res) is res
-    assert opt._least_violating(res, bad) is res
+    assert opt.analysis.least_violating(bad, res) is res
+    assert opt.analysis.least_violating(res, bad) is res
     assert res.diagnose() == "every limit holds on the last iterate"
     # a warm start from it (TrajectoryComp's finite-difference steps) solves on 25
     nearby = dict(AERO, kL=AERO["kL"] * 1.001)
@@ -217,15 +207,15 @@ def test_a_failed_efficiency_warm_up_restarts_from_the_optimum_with_its_multipli
     honest = opt.solve(k)
     assert honest.success and honest.guess_source == "effectiveness optimum"
     opt.forget_solve()
-    real = opt._warmed_up
+    real = opt.policy.warm_up_solve
 
-    def sabotaged(k_, elapsed, iterations, source):
+    def sabotaged(call, elapsed, iterations, source):
         # the warm-up's own solve, declared failed (the twin's cold solve stays cached)
-        failed = real(k_, elapsed, iterations, source)
+        failed = real(call, elapsed, iterations, source)
         failed.success = False
         return failed
 
-    monkeypatch.setattr(opt, "_warmed_up", sabotaged)
+    monkeypatch.setattr(opt.policy, "warm_up_solve", sabotaged)
     res = opt.solve(k)
     assert res.success, res.message
     assert res.guess_source == ("effectiveness optimum with its multipliers, after a failed "
@@ -247,26 +237,25 @@ def test_the_margin_is_raised_only_where_a_limit_overshoots():
     assert not first.success and "between grid points" in first.message
     overshoot = first.limit_overshoot
     assert overshoot > opt.limit_tolerance
-    rows = opt._refined_margin(opt.margin, first)
-    assert rows.shape == opt._names.shape
+    rows = opt.policy.refined_margin(opt.margin, first)
+    names = opt.nlp.names
+    assert rows.shape == names.shape
     raised = rows > opt.margin + 1e-12
     assert raised.any()
     # 1.5 x the overshoot at the worst place, nowhere more
     assert rows.max() == pytest.approx(opt.margin + 1.5 * overshoot, rel=1e-9)
     t, _, profiles = opt.limit_profiles(first, opt.check_points)
-    spans = opt._limit_spans()
+    spans = opt.analysis.limit_spans()
     worst = max(profiles, key=lambda name: profiles[name].max() / spans[name])
     # only rows of limits that overshoot, only at grid points near where they do
-    from uas_codesign_mdao.flight.strategy import _LIMIT_ROWS
     over_names = {row for name, v in profiles.items()
-                  if (v / spans[name]).max() > opt.limit_tolerance for row in _LIMIT_ROWS[name]}
-    assert set(opt._names[raised]) <= over_names and set(_LIMIT_ROWS[worst]) & set(
-        opt._names[raised])
+                  if (v / spans[name]).max() > opt.limit_tolerance for row in LIMIT_ROWS[name]}
+    assert set(names[raised]) <= over_names and set(LIMIT_ROWS[worst]) & set(names[raised])
     h = first.flight_time / (opt.num_points - 1)
     t_over = t[profiles[worst] / spans[worst] > opt.limit_tolerance]
-    t_rows = opt._row_point[raised & np.isin(opt._names, _LIMIT_ROWS[worst])] * h
+    t_rows = opt.nlp.row_point[raised & np.isin(names, LIMIT_ROWS[worst])] * h
     assert np.all(np.min(np.abs(t_rows[:, None] - t_over[None, :]), axis=1) <= 1.5 * h + 1e-9)
-    assert raised.sum() < 0.1 * np.isin(opt._names, list(over_names)).sum()
+    assert raised.sum() < 0.1 * np.isin(names, list(over_names)).sum()
     # the solve with refinements converges from the same start and passes its check
     refined = get_optimizer(objective="efficiency", warmup="effectiveness").solve(AERO)
     assert refined.success, refined.message
@@ -281,25 +270,22 @@ def test_an_efficiency_optimum_worse_than_the_effectiveness_optimum_is_not_retur
     opt = get_optimizer(objective="efficiency", warmup="effectiveness")
     good = opt.solve(AERO)
     assert good.success, good.message
-    first = opt._twin().cached_cold_solve(KV)
-    at_twin = float(opt._eval(first._primal, KV)[0])
+    first = opt.policy.twin().cached_cold_solve(KV)
+    at_twin = float(opt.nlp.evaluate(first.state()["x"], KV)[0])
     assert good.objective_value <= at_twin  # the rule holds on the survey
     # a poor local optimum is injected (no start on the survey converges to one: even
     # with limits 8 % tighter the optimum is 17 % below its value at the effectiveness
     # optimum): a converged result that claims an objective above that value
     poor = dataclasses.replace(good, objective_value=1.05 * at_twin)
-    opt._deadline = float("inf")
-    try:
-        fixed = opt._no_worse_than_twin(KV, poor)
-    finally:
-        opt._deadline = np.inf
+    call = SolveCall(KV, deadline=np.inf)
+    fixed = opt.policy.no_worse_than_twin(call, poor)
     assert fixed is not poor and fixed.success
     assert fixed.objective_value <= at_twin
     assert fixed.objective_value == pytest.approx(good.objective_value, rel=1e-3)
     assert fixed.guess_source.startswith("effectiveness optimum with its multipliers")
     assert fixed.iterations > poor.iterations  # the first solve's cost is counted
     # a result that already satisfies the rule is returned as it is
-    assert opt._no_worse_than_twin(KV, good) is good
+    assert opt.policy.no_worse_than_twin(call, good) is good
 
 
 def test_the_diagnosis_names_every_violated_limit_when_and_on_which_leg():
@@ -309,7 +295,7 @@ def test_the_diagnosis_names_every_violated_limit_when_and_on_which_leg():
     res = _guess_result(opt)
     line = res.diagnose()
     t, _, profiles = opt.limit_profiles(res)
-    spans = opt._limit_spans()
+    spans = opt.analysis.limit_spans()
     order = sorted(profiles, key=lambda name: -profiles[name].max() / spans[name])
     others = [name for name in order[1:]
               if profiles[name].max() / spans[name] > opt.limit_tolerance]
@@ -331,8 +317,8 @@ def test_of_failed_attempts_the_least_violating_is_returned():
     assert good.success and opt.violation_score(good) == pytest.approx(0.0, abs=2e-3)
     bad = _guess_result(opt)
     assert opt.violation_score(bad) > 1.0
-    assert opt._least_violating(bad, good) is good
-    assert opt._least_violating(good, bad) is good
+    assert opt.analysis.least_violating(bad, good) is good
+    assert opt.analysis.least_violating(good, bad) is good
 
 
 def test_end_points_refine_the_first_and_last_grid_intervals():
@@ -344,7 +330,7 @@ def test_end_points_refine_the_first_and_last_grid_intervals():
     opt = TrajectoryOptimizer(objective="effectiveness", end_points=2)
     tau = opt.grid()
     h = base.grid()[1]
-    assert len(tau) == 105 and opt._grid_size == 105
+    assert len(tau) == 105 and opt.nlp.grid_size == 105
     np.testing.assert_allclose(tau[:4], [0.0, h / 3, 2 * h / 3, h], atol=1e-12)
     np.testing.assert_allclose(tau[-4:], base.basis.tau_end - np.array([h, 2 * h / 3,
                                                                          h / 3, 0.0]),

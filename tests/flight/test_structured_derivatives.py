@@ -28,16 +28,16 @@ def _rugged_mission():
 
 def _compare(opt, seed=0):
     """Our derivatives and CasADi's at a perturbed guess with random multipliers."""
-    reference = ca.nlpsol("reference", "ipopt", opt._nlp, {"print_time": False})
+    reference = ca.nlpsol("reference", "ipopt", opt.nlp.problem, {"print_time": False})
     data = opt.problem_data(AERO, opt.initial_guess(AERO))
     rng = np.random.default_rng(seed)
     x0 = np.asarray(data["x0"]).ravel()
     x = x0 * (1.0 + 0.01 * rng.standard_normal(x0.size))
-    lam_g = rng.standard_normal(opt._g_lb.size)
+    lam_g = rng.standard_normal(opt.nlp.g_lb.size)
     args = {"jac_g": (x, data["p"]), "hess_lag": (x, data["p"], 0.7, lam_g)}
     names = {"jac_g": "nlp_jac_g", "hess_lag": "nlp_hess_l"}
     for option, call in args.items():
-        ours = opt._opts[option](*call)
+        ours = opt.nlp.options[option](*call)
         theirs = reference.get_function(names[option])(*call)
         ours = ours[-1] if isinstance(ours, tuple) else ours
         theirs = theirs[-1] if isinstance(theirs, tuple) else theirs
@@ -46,10 +46,10 @@ def _compare(opt, seed=0):
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-10 * np.max(np.abs(b)),
                                    err_msg=option)
         if option == "jac_g":
-            np.testing.assert_allclose(np.array(ours_g := opt._opts[option](*call)[0]),
+            np.testing.assert_allclose(np.array(ours_g := opt.nlp.options[option](*call)[0]),
                                        np.array(reference.get_function(names[option])(
                                            *call)[0]), atol=1e-12)
-            assert ours_g.shape[0] == opt._g_lb.size
+            assert ours_g.shape[0] == opt.nlp.g_lb.size
         else:
             assert np.allclose(a, np.triu(a))  # IPOPT takes the upper triangle
 
@@ -72,7 +72,7 @@ def test_structured_derivatives_equal_casadis_with_leading_edge_suction():
 def test_structured_derivatives_equal_casadis_with_terrain_radius_and_free_ends():
     opt = TrajectoryOptimizer(mission=_rugged_mission(), objective="efficiency",
                               level_ends=False, num_points=41)
-    assert "terrain" in set(opt._names) and "target" in set(opt._names)
+    assert "terrain" in set(opt.nlp.names) and "target" in set(opt.nlp.names)
     _compare(opt, seed=1)
 
 

@@ -267,7 +267,7 @@ def _sabotaged_first_guess(monkeypatch, opt):
     injected: the fallbacks then really have to recover.
     """
     calls = []
-    honest = opt.initial_guess
+    honest = opt.guesses.initial_guess
 
     def guess(k):
         base = honest(k)
@@ -277,7 +277,8 @@ def _sabotaged_first_guess(monkeypatch, opt):
         return dataclasses.replace(base, flight_time=8.0 * base.flight_time,
                                    coefficients=base.coefficients[::-1].copy())
 
-    monkeypatch.setattr(opt, "initial_guess", guess)
+    # the start the solve policy asks the optimizer's guesses for
+    monkeypatch.setattr(opt.guesses, "initial_guess", guess)
     return calls
 
 

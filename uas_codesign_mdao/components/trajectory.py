@@ -196,7 +196,7 @@ class TrajectoryComp(om.ExplicitComponent):
         x = state.get("x")
         if (state.get("num_basis") != opt.basis.num_basis or C.shape != (opt.basis.num_basis, 4)
                 or state.get("num_points", opt.num_points) != opt.num_points
-                or x is None or np.asarray(x).shape != opt._lbx.shape
+                or x is None or np.asarray(x).shape != opt.nlp.lbx.shape
                 or not np.all(np.isfinite(np.asarray(x, float)))):
             return None
         return Guess(C.copy(), float(state["flight_time"]),

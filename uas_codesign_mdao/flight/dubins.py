@@ -6,7 +6,7 @@ radius; the shortest is one of LSL, RSR, LSR, RSL, RLR, LRL (Dubins 1957, in the
 normalized form of Shkel and Lumelsky 2001). :func:`route` chains them through a
 mission's waypoints with the heading at every waypoint chosen by dynamic programming
 over a heading grid: the shortest such chain, the plan of the trajectory NLP's
-envelope start (:meth:`~.guesses._InitialGuesses.envelope_guess`).
+envelope start (:meth:`~.guesses.InitialGuesses.envelope_guess`).
 """
 
 from dataclasses import dataclass

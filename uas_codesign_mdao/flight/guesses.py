@@ -1,6 +1,6 @@
 """Initial guesses of the trajectory NLP (a start from nothing but the mission).
 
-Part of :class:`~uas_codesign_mdao.flight.trajectory.TrajectoryOptimizer`.
+A collaborator of :class:`~uas_codesign_mdao.flight.trajectory.TrajectoryOptimizer`.
 """
 
 import math
@@ -12,6 +12,10 @@ from scipy.interpolate import CubicSpline
 from .dubins import route
 from .dynamics import coefficient_vector
 from .precheck import steady_envelope
+
+#: largest miss [m] of the targets by the guess fitted onto the basis before a larger
+#: basis of ``basis_fallback`` is used from the start (see InitialGuesses.target_miss)
+BASIS_FIT_TOLERANCE = 0.5
 
 #: the envelope start's candidate turns: (bank, angle of attack) as fractions of
 #: bank_max and alpha_max, among which least_violation_start picks the least violating
@@ -31,8 +35,20 @@ class Guess:
     lam_g: np.ndarray = None
 
 
-class _InitialGuesses:
-    """Mixin of TrajectoryOptimizer: starting points built from the mission's waypoints."""
+class InitialGuesses:
+    """Starting points of one NLP built from the mission's waypoints.
+
+    Parameters
+    ----------
+    nlp : TrajectoryNLP
+        The problem (its mission, basis and flat map on its grid).
+    analysis : TrajectoryAnalysis
+        How a start's limit violations are measured (:meth:`guess_violation`).
+    """
+
+    def __init__(self, nlp, analysis):
+        self.nlp, self.analysis = nlp, analysis
+        self.mission, self.vehicle, self.basis = nlp.mission, nlp.vehicle, nlp.basis
 
     def fourier_guess(self, coefficients):
         """Fourier series through inlet, targets and outlet, fitted onto the basis.
@@ -131,12 +147,13 @@ class _InitialGuesses:
     def guess_violation(self, guess, coefficients, num_points=401):
         """A start's limit violations: per limit, the largest as a fraction of its range.
 
-        Keys as :meth:`limit_profiles`, and ``target_miss`` [m] of the fitted start.
+        Keys as :meth:`~.result.TrajectoryAnalysis.limit_profiles`, and ``target_miss``
+        [m] of the fitted start.
         """
         k = coefficient_vector(coefficients)
-        _, _, profiles = self.profiles_of(guess.coefficients, guess.flight_time, k,
-                                          num_points)
-        spans = self._limit_spans()
+        _, _, profiles = self.analysis.profiles_of(guess.coefficients, guess.flight_time, k,
+                                                   num_points)
+        spans = self.analysis.limit_spans()
         out = {name: float(np.max(v, initial=0.0)) / spans[name]
                for name, v in profiles.items()}
         out = {name: (v if np.isfinite(v) else np.inf) for name, v in out.items()}
@@ -176,12 +193,45 @@ class _InitialGuesses:
         return Guess(C, length / speed, np.asarray(tau_targets, float), source)
 
     def _guess_ok(self, guess, k):
-        out = self._evaluate_grid(guess.coefficients, guess.flight_time, k)
+        out = self.nlp.evaluate_grid(guess.coefficients, guess.flight_time, k)
         if not all(np.all(np.isfinite(v)) for v in out.values()):
             return False
         lim = self.mission.limits
         return (np.all(out["vbx"] > 0) and np.all(np.abs(out["phi"]) < np.radians(85))
                 and np.all(out["thrust"] > -lim.thrust_max))
+
+    def target_miss(self, coefficients):
+        """How far the Fourier guess, fitted onto this basis, misses the targets [m].
+
+        The path through the targets, least-squares fitted onto the basis: a basis
+        that cannot bend through the targets misses them by metres (six targets on a
+        zigzag: 2.0 m on 13 functions, 0.00 m on 25; the other suite missions at most
+        0.04 m on 13).
+        """
+        guess = self.fourier_guess(coefficient_vector(coefficients))
+        if not self.mission.targets:
+            return 0.0
+        hits = self.basis.matrix(guess.tau_targets) @ guess.coefficients[:, :3]
+        targets = np.array([t.position for t in self.mission.targets])
+        return float(np.max(np.linalg.norm(hits - targets, axis=1)))
+
+    def least_violation_start(self, coefficients):
+        """Of the Fourier start and the envelope starts, the one violating the limits least.
+
+        Summed over the limits, each limit's largest violation as a fraction of its
+        range (:meth:`guess_violation`); a start missing the targets by more than
+        BASIS_FIT_TOLERANCE is taken only when every start does.
+        """
+        k = coefficient_vector(coefficients)
+        starts = [self.fourier_guess(k)] + [
+            g for g in (self.envelope_guess(k, b, a) for b, a in ENVELOPE_TURNS) if g]
+
+        def score(guess):
+            v = self.guess_violation(guess, k)
+            miss = v.pop("target_miss")
+            return (miss > BASIS_FIT_TOLERANCE, sum(v.values()))
+
+        return min(starts, key=score)
 
     def initial_guess(self, coefficients):
         """The checked Fourier guess, or the cubic-spline fallback."""

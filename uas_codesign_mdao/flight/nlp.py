@@ -1,9 +1,10 @@
 """The trajectory NLP, built once per optimizer: variables, constraints, objective.
 
-Part of :class:`~uas_codesign_mdao.flight.trajectory.TrajectoryOptimizer` (the
-formulation is summarized there). Here: the CasADi graph of the lifted NLP with the
-coefficients as parameters, its bounds and scaling, and numeric evaluation of the
-spline jet and the flat map on a grid.
+Two collaborators of :class:`~uas_codesign_mdao.flight.trajectory.TrajectoryOptimizer`
+(the formulation is summarized there): :class:`TrajectoryNLP`, the CasADi graph of the
+lifted NLP with the coefficients as parameters, its bounds and scaling, and numeric
+evaluation of the spline jet and the flat map on a grid; and :class:`IpoptSolvers`,
+IPOPT on it (a cold and a warm-start solver) stopped at a wall-clock deadline.
 """
 
 import os
@@ -12,6 +13,7 @@ import time
 import casadi as ca
 import numpy as np
 
+from .derivatives import structured_derivatives
 from .dynamics import NUM_COEFFICIENTS, coefficient_vector
 from .flatness import FLAT_OUTPUTS, INDEX, JET_SIZE, flat_map, numeric_flat_map
 from .mission import altitude_span
@@ -19,7 +21,7 @@ from .mission import altitude_span
 _CASADI_NLPSOL_OPTIONS = {"print_time", "expand", "error_on_fail", "verbose", "record_time"}
 
 
-def _ipopt(name, nlp, opts):
+def ipopt_solver(name, nlp, opts):
     """``ca.nlpsol(name, 'ipopt', ...)`` with CasADi's own OpenBLAS on one thread.
 
     CasADi bundles an OpenBLAS (``libcasadi-tp-openblas``, for MUMPS) that threadpoolctl
@@ -71,18 +73,57 @@ class _Deadline(ca.Callback):
         return [1 if time.perf_counter() > self.deadline else 0]
 
 
-class _NLP:
-    """Mixin of TrajectoryOptimizer: the NLP build and its numeric evaluations."""
+class TrajectoryNLP:
+    """The scaled, lifted NLP of one mission, objective and settings (built once).
+
+    Parameters
+    ----------
+    mission : Mission
+    objective : {'efficiency', 'effectiveness'}
+    basis : BSplineBasis
+    settings : TrajectorySettings
+
+    Attributes
+    ----------
+    problem : dict
+        CasADi's NLP (``x``: the scaled variables, ``p``: the parameters k, D, J0,
+        gscale, ``f``, ``g``).
+    options : dict
+        The ``nlpsol`` options (IPOPT's, and the structured ``jac_g`` / ``hess_lag``),
+        without the deadline callback (:class:`IpoptSolvers` adds it).
+    functions : casadi.Function
+        ``(x, p) -> (f, g)`` of the scaled NLP, for other solvers (benchmarks).
+    evaluate : casadi.Function
+        ``(z, k) -> (J, energy, out)`` at an unscaled primal point ``z``.
+    names, row_point : ndarray
+        Per constraint row: the limit (or constraint) it belongs to, and its grid
+        point (-1: none).
+    g_lb, g_ub, g_pad : ndarray
+        Constraint bounds, and each row's margin unit (0: not tightened).
+    lbx, ubx : ndarray
+        Bounds of the unscaled primal point.
+    tau, grid_size : ndarray, int
+        The grid in normalized time (:meth:`grid`) and its size.
+    num_params : int
+        Entries of the parameter vector.
+    """
+
+    def __init__(self, mission, objective, basis, settings):
+        self.mission, self.vehicle, self.objective = mission, mission.vehicle, objective
+        self.basis, self.settings = basis, settings
+        self.weights, self.lifted = settings.weights, settings.lifted
+        self._build()
 
     def _build(self):
         m = self.mission
         b = self.basis
+        st = self.settings
         nb = b.num_basis
         nt = len(m.targets)
         tau = self.grid()
-        N = self._grid_size = len(tau)
+        N = self.grid_size = len(tau)
         mats = b.matrices(tau, 4)
-        self._mats = mats
+        self.mats = mats
 
         C = ca.SX.sym("C", nb, 4)           # spline coefficients
         Tf = ca.SX.sym("Tf")
@@ -113,7 +154,7 @@ class _NLP:
         g, lbg, ubg, pads, names = [], [], [], [], []
         # where each row comes from, for the structured Hessian: (flat-map output,
         # grid point, 1 / scale) for rows on the map's outputs, else -1 (the "rest")
-        self._row_source = []
+        self.row_source = []
         # the grid point of each row (-1: none), where a local margin refinement acts
         row_points = []
 
@@ -131,10 +172,10 @@ class _NLP:
             pads.append(np.full(n, span / scale if tighten else 0.0))
             names.extend([name] * n)
             if source is None:
-                self._row_source.extend([(-1, -1, 0.0)] * n)
+                self.row_source.extend([(-1, -1, 0.0)] * n)
             else:
                 row, points = source
-                self._row_source.extend((row, i, 1.0 / scale) for i in points)
+                self.row_source.extend((row, i, 1.0 / scale) for i in points)
             row_points.extend([-1] * n if points is None else points)
 
         def add_out(output, lo, hi, name, scale=1.0, tighten=False, points=None):
@@ -152,10 +193,10 @@ class _NLP:
         for name in ("delta1", "delta2"):
             add_out(name, -lim.deflection_max, lim.deflection_max, "deflection",
                     lim.deflection_max, **band)
-        if self.yaw_model == "augmented":
+        if st.yaw_model == "augmented":
             add_out("yaw_torque", -lim.yaw_torque_max, lim.yaw_torque_max, "yaw_torque",
                     lim.yaw_torque_max, **band)
-        add_out("vbx", self.min_forward_speed, np.inf, "forward_speed", 10.0)
+        add_out("vbx", st.min_forward_speed, np.inf, "forward_speed", 10.0)
         # altitude band and terrain: positions at the grid are linear in C
         z = ca.mtimes(mats[0], C[:, 2])
         add(z, m.altitude_min, m.altitude_max, "altitude", 10.0, span=self.altitude_span,
@@ -182,7 +223,7 @@ class _NLP:
             v0 = ca.mtimes(mats[1][0:1], C[:, 0:3])
             v1 = ca.mtimes(mats[1][-1:], C[:, 0:3])
             add((ca.sumsqr(v0) - ca.sumsqr(v1)) / 1e3, 0.0, 0.0, "end_speeds")
-        if self.level_ends:
+        if st.level_ends:
             # enter and leave wings level and not rotating (velocity direction still
             # free): without it the optimum starts and ends inside one grid interval
             # in a steep bank it rolls out of, far beyond the yaw-torque limit there
@@ -193,31 +234,32 @@ class _NLP:
         w1, w2, w3, w4 = self.weights
         dtau = np.diff(tau)
         trap = np.concatenate([[0.5 * dtau[0]], 0.5 * (dtau[:-1] + dtau[1:]), [0.5 * dtau[-1]]])
-        J = ca.mtimes(self._integrand(Y, s, out[INDEX["thrust"], :]), trap) * (Tf / b.tau_end)
+        J = ca.mtimes(self.integrand(Y, s, out[INDEX["thrust"], :]), trap) * (Tf / b.tau_end)
         if self.objective == "effectiveness":
             J = J + w4 * Tf
         energy = ca.mtimes(out[INDEX["thrust"], :], trap) * (Tf / b.tau_end)
 
-        self._names = np.array(names)
-        self._g_lb = np.concatenate(lbg)
-        self._g_ub = np.concatenate(ubg)
-        self._g_pad = np.concatenate(pads)
-        self._row_point = np.array(row_points, dtype=int)
-        self._tau_grid = tau
+        self.names = np.array(names)
+        self.g_lb = np.concatenate(lbg)
+        self.g_ub = np.concatenate(ubg)
+        self.g_pad = np.concatenate(pads)
+        self.row_point = np.array(row_points, dtype=int)
+        self.tau = tau
         z_vars = ca.vertcat(ca.vec(C), Tf, taus, ca.vec(Ysym) if self.lifted else ca.SX(0, 1))
-        self._n_c = nb * 4
-        self._nt = nt
+        #: the primal point is (C, T_f, target taus, lifted jets): where each part starts
+        self.n_c = nb * 4
+        self.nt = nt
         # variable bounds: clamped ends of p fixed to inlet / outlet
         lbx = np.full(z_vars.numel(), -np.inf)
         ubx = np.full(z_vars.numel(), np.inf)
         for j in range(3):
             lbx[j * nb] = ubx[j * nb] = m.inlet[j]
             lbx[j * nb + nb - 1] = ubx[j * nb + nb - 1] = m.outlet[j]
-        lbx[self._n_c] = 1.0
-        ubx[self._n_c] = self.max_flight_time
-        lbx[self._n_c + 1:self._n_c + 1 + nt] = 0.0
-        ubx[self._n_c + 1:self._n_c + 1 + nt] = b.tau_end
-        self._lbx, self._ubx = lbx, ubx
+        lbx[self.n_c] = 1.0
+        ubx[self.n_c] = st.max_flight_time
+        lbx[self.n_c + 1:self.n_c + 1 + nt] = 0.0
+        ubx[self.n_c + 1:self.n_c + 1 + nt] = b.tau_end
+        self.lbx, self.ubx = lbx, ubx
 
         # scaled problem: z = D zhat; objective / J0 (J0 a parameter)
         D = ca.SX.sym("D", z_vars.numel())
@@ -226,38 +268,33 @@ class _NLP:
         gscale = ca.SX.sym("gscale", len(names))
         params = ca.vertcat(k, D, J0, gscale)
         subs = ca.substitute([J / J0, ca.vertcat(*g) / gscale], [z_vars], [D * zhat])
-        self._n_params = params.numel()
+        self.num_params = params.numel()
         nlp = {"x": zhat, "p": params, "f": subs[0], "g": subs[1]}
         opts = {
             "ipopt.print_level": 0,
             "print_time": False,
-            "ipopt.max_iter": self.max_iter,
+            "ipopt.max_iter": st.max_iter,
             "ipopt.tol": 1e-6,
             "ipopt.acceptable_tol": 1e-4,
             "ipopt.acceptable_iter": 10,
             # measured: monotone converges in half the iterations on effectiveness
             # and fails on efficiency, where adaptive succeeds
             "ipopt.mu_strategy": "monotone" if self.objective == "effectiveness" else "adaptive",
-            "ipopt.max_wall_time": self.max_time,
+            "ipopt.max_wall_time": st.max_time,
             "ipopt.sb": "yes",
         }
-        for key, value in self.solver_options.items():
+        for key, value in st.solver_options.items():
             opts[key if ("." in key or key in _CASADI_NLPSOL_OPTIONS) else f"ipopt.{key}"] = value
-        if self.lifted and self.derivatives == "structured":
-            opts["jac_g"], opts["hess_lag"] = self._structured_derivatives(
-                zhat, params, subs[1], trap)
-        # the time budget of a solve() call (fallbacks included) stops IPOPT mid-solve
-        self._stopper = _Deadline(zhat.numel(), len(names), params.numel())
-        self._deadline = np.inf
-        opts["iteration_callback"] = self._stopper
-        self._nlp, self._opts = nlp, opts
-        self._solver = _ipopt("trajectory", nlp, opts)
-        self._warm_solver = None  # built on the first warm start (IPOPT options are fixed)
+        if self.lifted and st.derivatives == "structured":
+            opts["jac_g"], opts["hess_lag"] = structured_derivatives(
+                self, zhat, params, subs[1], trap)
+        self.problem, self.options = nlp, opts
+        self.num_constraints = len(names)
         # the same scaled NLP as plain functions, for other solvers (benchmarks)
-        self._nlp_functions = ca.Function("nlp_fg", [zhat, params], [subs[0], subs[1]],
-                                          ["x", "p"], ["f", "g"])
-        self._eval = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
-                                 ["J", "energy", "out"])
+        self.functions = ca.Function("nlp_fg", [zhat, params], [subs[0], subs[1]],
+                                     ["x", "p"], ["f", "g"])
+        self.evaluate = ca.Function("eval", [z_vars, k], [J, energy, out], ["z", "k"],
+                                    ["J", "energy", "out"])
         self._lift_rows = names.count("lift")
 
     def grid(self):
@@ -266,11 +303,11 @@ class _NLP:
         ``num_points`` uniform points, the first and last interval each split into
         ``end_points + 1`` (where the level ends meet the first and last turn).
         """
-        b = self.basis
-        tau = np.linspace(0.0, b.tau_end, self.num_points)
-        if self.end_points:
+        b, st = self.basis, self.settings
+        tau = np.linspace(0.0, b.tau_end, st.num_points)
+        if st.end_points:
             h = tau[1] - tau[0]
-            extra = h * np.arange(1, self.end_points + 1) / (self.end_points + 1)
+            extra = h * np.arange(1, st.end_points + 1) / (st.end_points + 1)
             tau = np.sort(np.concatenate([tau, extra, b.tau_end - extra]))
         return tau
 
@@ -279,7 +316,7 @@ class _NLP:
         """The unit of altitude margins [m] (:func:`~.mission.altitude_span`)."""
         return altitude_span(self.mission)
 
-    def _integrand(self, jet, s, thrust):
+    def integrand(self, jet, s, thrust):
         """Eq. 7's integrand at grid points (columns of the tau-jet), per unit time."""
         w1, w2, w3, _ = self.weights
         snap2 = ca.sum1(jet[9:12, :] ** 2) * s ** 8
@@ -289,44 +326,47 @@ class _NLP:
             value = value + w3 * thrust / self.vehicle.kT
         return value
 
-    def _jet_numeric(self, C, mats):
+    def jet_numeric(self, C, mats):
+        """The tau-jet (v, a, j, snap of p; psi, psi', psi'') of coefficients C, (n, 15)."""
         rows = [mats[d] @ C[:, 0:3] for d in range(1, 5)] + [
             (mats[d] @ C[:, 3])[:, None] for d in range(3)]
         return np.hstack(rows)  # (n, 15)
 
-    def _evaluate_grid(self, C, Tf, k, tau=None, mats=None):
+    def evaluate_grid(self, C, Tf, k, tau=None, mats=None):
+        """The flat map's outputs (by name) of a trajectory on the grid or at ``tau``."""
         k = coefficient_vector(k)
         if mats is None:
-            mats = self._mats if tau is None else self.basis.matrices(tau, 4)
-        jet = self._jet_numeric(C, mats)
+            mats = self.mats if tau is None else self.basis.matrices(tau, 4)
+        jet = self.jet_numeric(C, mats)
         F = numeric_flat_map(self.vehicle)
         out = np.array(F.map(jet.shape[0])(jet.T, self.basis.tau_end / Tf, k))
         return {name: out[i] for i, name in enumerate(FLAT_OUTPUTS)}
 
-    def _primal(self, guess):
+    def primal(self, guess):
+        """The unscaled primal point of a guess (its jets on this grid when lifted)."""
         C = guess.coefficients
-        Y = self._jet_numeric(C, self._mats).T if self.lifted else np.zeros((0, 0))
+        Y = self.jet_numeric(C, self.mats).T if self.lifted else np.zeros((0, 0))
         return np.concatenate([C.ravel(order="F"), [guess.flight_time], guess.tau_targets,
                                Y.ravel(order="F")])
 
     def _scales(self, z0):
         nb = self.basis.num_basis
         D = np.ones_like(z0)
-        C = z0[:self._n_c].reshape(nb, 4, order="F")
+        C = z0[:self.n_c].reshape(nb, 4, order="F")
         for j in range(4):
             D[j * nb:(j + 1) * nb] = max(np.max(np.abs(C[:, j])), 1.0)
-        D[self._n_c] = max(z0[self._n_c], 1.0)
-        gscale = np.ones(len(self._names))
+        D[self.n_c] = max(z0[self.n_c], 1.0)
+        gscale = np.ones(len(self.names))
         if self.lifted:
-            Y = z0[self._n_c + 1 + self._nt:].reshape(JET_SIZE, -1, order="F")
+            Y = z0[self.n_c + 1 + self.nt:].reshape(JET_SIZE, -1, order="F")
             # one scale per derivative order (x, y, z alike: a level guess has z rows
             # of zeros), floored so that no lifted variable is blown up
             ys = np.empty(JET_SIZE)
             for d in range(4):
                 ys[3 * d:3 * d + 3] = max(np.max(np.abs(Y[3 * d:3 * d + 3])), 1.0)
             ys[12:] = np.maximum(np.max(np.abs(Y[12:]), axis=1), 1.0)
-            D[self._n_c + 1 + self._nt:] = np.tile(ys, self._grid_size)
-            gscale[:self._lift_rows] = np.tile(ys, self._grid_size)
+            D[self.n_c + 1 + self.nt:] = np.tile(ys, self.grid_size)
+            gscale[:self._lift_rows] = np.tile(ys, self.grid_size)
         return D, gscale
 
     def problem_data(self, k, guess, margin=None):
@@ -340,12 +380,66 @@ class _NLP:
         """
         # a scalar, or one margin per constraint row (after local refinements)
         k = coefficient_vector(k)
-        margin = self.margin if margin is None else np.asarray(margin, dtype=float)
-        z0 = guess.x if guess.x is not None else self._primal(guess)
-        D, gscale = self._scales(self._primal(guess) if guess.x is None else z0)
-        J0 = float(self._eval(z0, k)[0])
+        margin = self.settings.margin if margin is None else np.asarray(margin, dtype=float)
+        z0 = guess.x if guess.x is not None else self.primal(guess)
+        D, gscale = self._scales(self.primal(guess) if guess.x is None else z0)
+        J0 = float(self.evaluate(z0, k)[0])
         J0 = abs(J0) / 10.0 if np.isfinite(J0) and abs(J0) > 0 else 1.0
         p = np.concatenate([k, D, [J0], gscale])
-        return dict(x0=z0 / D, p=p, lbx=self._lbx / D, ubx=self._ubx / D,
-                    lbg=self._g_lb + margin * self._g_pad, ubg=self._g_ub - margin * self._g_pad,
+        return dict(x0=z0 / D, p=p, lbx=self.lbx / D, ubx=self.ubx / D,
+                    lbg=self.g_lb + margin * self.g_pad, ubg=self.g_ub - margin * self.g_pad,
                     D=D, J0=J0, gscale=gscale)
+
+
+class IpoptSolvers:
+    """IPOPT on a :class:`TrajectoryNLP`: the cold solver, a warm-start one, a deadline.
+
+    The warm-start solver (IPOPT's warm-start options: its options are fixed once a
+    solver is built) is built on first use. Every solve is stopped once the deadline
+    it is given passes (an iteration callback; IPOPT returns ``User_Requested_Stop``).
+
+    Parameters
+    ----------
+    nlp : TrajectoryNLP
+    """
+
+    #: IPOPT's options for a start from a primal point with its multipliers
+    WARM_START = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-6,
+                  "ipopt.warm_start_mult_bound_push": 1e-6, "ipopt.mu_init": 1e-5}
+
+    def __init__(self, nlp):
+        self.nlp = nlp
+        self._stopper = _Deadline(nlp.lbx.size, nlp.num_constraints, nlp.num_params)
+        self.options = dict(nlp.options, iteration_callback=self._stopper)
+        self.cold = ipopt_solver("trajectory", nlp.problem, self.options)
+        self._warm = None
+
+    @property
+    def deadline(self):
+        """The deadline armed for the solve under way (``inf`` between solves)."""
+        return self._stopper.deadline
+
+    def warm(self):
+        """The warm-start solver (built on first use)."""
+        if self._warm is None:
+            self._warm = ipopt_solver("trajectory_warm", self.nlp.problem,
+                                      dict(self.options, **self.WARM_START))
+        return self._warm
+
+    def solve(self, args, warm, deadline):
+        """One IPOPT solve of ``args`` (nlpsol's inputs); stopped at ``deadline``.
+
+        Returns
+        -------
+        (dict, dict, float)
+            The solution, IPOPT's stats, the wall time [s].
+        """
+        solver = self.warm() if warm else self.cold
+        self._stopper.deadline = deadline
+        try:
+            t0 = time.perf_counter()
+            sol = solver(**args)
+            elapsed = time.perf_counter() - t0
+        finally:
+            self._stopper.deadline = np.inf
+        return sol, solver.stats(), elapsed

@@ -169,17 +169,52 @@ def _xyz(p):
     return "(" + ", ".join(f"{float(v):.4g}" for v in p) + ")"
 
 
-class _Results:
-    """Mixin of TrajectoryOptimizer: building, sampling, checking and simulating results."""
+class TrajectoryAnalysis:
+    """Results of one NLP: built from a solution, sampled, checked, diagnosed, simulated.
 
-    def _result(self, z, k, stats, elapsed, source, J0, lam_x, lam_g, lam_p):
+    A collaborator of :class:`~.trajectory.TrajectoryOptimizer`, whose ``sample``,
+    ``check``, ``diagnose``, ``limit_profiles`` and ``simulate`` are these.
+
+    Parameters
+    ----------
+    nlp : TrajectoryNLP
+    """
+
+    def __init__(self, nlp):
+        self.nlp = nlp
+        self.mission, self.vehicle, self.basis = nlp.mission, nlp.vehicle, nlp.basis
+        self.settings = nlp.settings
+
+    def result(self, owner, z, k, stats, elapsed, source, J0, lam_x, lam_g, lam_p):
+        """The TrajectoryResult of IPOPT's solution ``z`` (unscaled), found by ``owner``.
+
+        Parameters
+        ----------
+        owner : TrajectoryOptimizer
+            What the result samples, checks and simulates itself with.
+        z : ndarray
+            The primal point.
+        k : ndarray
+            The design coefficients.
+        stats : dict
+            IPOPT's stats (``success``, ``return_status``, ``iter_count``).
+        elapsed : float
+            Wall time [s].
+        source : str
+            Where the start came from.
+        J0 : float
+            The objective's scale.
+        lam_x, lam_g, lam_p : ndarray or None
+            Unscaled multipliers (``lam_p`` of the scaled NLP: the parameters' ones).
+        """
+        nlp = self.nlp
         nb = self.basis.num_basis
-        C = z[:self._n_c].reshape(nb, 4, order="F")
-        Tf = float(z[self._n_c])
-        taus = z[self._n_c + 1:self._n_c + 1 + self._nt]
-        J, _, _ = self._eval(z, k)
+        C = z[:nlp.n_c].reshape(nb, 4, order="F")
+        Tf = float(z[nlp.n_c])
+        taus = z[nlp.n_c + 1:nlp.n_c + 1 + nlp.nt]
+        J, _, _ = nlp.evaluate(z, k)
         fine = np.linspace(0.0, self.basis.tau_end, 2001)
-        out = self._evaluate_grid(C, Tf, k, fine)
+        out = nlp.evaluate_grid(C, Tf, k, fine)
         dt = Tf / self.basis.tau_end * (fine[1] - fine[0])
         energy = float(np.trapezoid(out["thrust"], dx=dt))
         omega2 = float(np.trapezoid(out["thrust"] / self.vehicle.kT, dx=dt))
@@ -199,12 +234,12 @@ class _Results:
         sens = dict(zip(COEFFICIENT_NAMES, (-lam_p[:NUM_COEFFICIENTS] * J0).tolist()))
         return TrajectoryResult(
             success=bool(ok), message=str(stats.get("return_status", "unknown")),
-            iterations=_iterations(stats, self.max_iter), solve_time=elapsed,
+            iterations=_iterations(stats, self.settings.max_iter), solve_time=elapsed,
             flight_time=Tf, J_energy=energy, J_omega2=omega2, objective_value=float(J),
             target_times=taus * Tf / self.basis.tau_end,
             max_yaw_torque=maxima["yaw_torque"], coefficients=C, tau_targets=taus,
-            design_coefficients=k, objective=self.objective, guess_source=source,
-            maxima=maxima, objective_sensitivity=sens, _optimizer=self, _primal=z,
+            design_coefficients=k, objective=nlp.objective, guess_source=source,
+            maxima=maxima, objective_sensitivity=sens, _optimizer=owner, _primal=z,
             _lam_x=lam_x, _lam_g=lam_g)
 
     def sample(self, C, Tf, k, t):
@@ -213,7 +248,7 @@ class _Results:
         if np.any(t < -1e-9) or np.any(t > Tf * (1 + 1e-9)):
             raise ValueError(f"t must lie in [0, flight_time = {Tf:.6g}] s")
         tau = np.clip(t * self.basis.tau_end / Tf, 0.0, self.basis.tau_end)
-        out = self._evaluate_grid(C, Tf, k, tau)
+        out = self.nlp.evaluate_grid(C, Tf, k, tau)
         s = self.basis.tau_end / Tf
         pos = self.basis.matrix(tau) @ C[:, 0:3]
         vel = self.basis.matrix(tau, 1) @ C[:, 0:3] * s
@@ -263,7 +298,7 @@ class _Results:
                 over(smp["delta2"], -lim.deflection_max, lim.deflection_max)),
             "altitude": np.maximum(np.maximum(floor - z, z - m.altitude_max), 0.0),
         }
-        if self.yaw_model == "augmented":
+        if self.settings.yaw_model == "augmented":
             profiles["yaw_torque"] = over(smp["yaw_torque"], -lim.yaw_torque_max,
                                           lim.yaw_torque_max)
         return t, smp["position"], profiles
@@ -278,10 +313,10 @@ class _Results:
         viol["outlet"] = float(np.linalg.norm(ends["position"][1] - np.array(m.outlet)))
         if m.equal_end_speeds:
             viol["end_speeds"] = float(abs(ends["speed"][0] - ends["speed"][1]))
-        viol["target_miss"] = max(self._target_misses(result), default=0.0)
+        viol["target_miss"] = max(self.target_misses(result), default=0.0)
         return viol
 
-    def _target_misses(self, result):
+    def target_misses(self, result):
         """Distance [m] by which each target is missed (beyond its radius)."""
         m = self.mission
         if not m.targets:
@@ -299,13 +334,13 @@ class _Results:
         """
         m, lim = self.mission, self.mission.limits
         t, pos, profiles = self.limit_profiles(result, num_points)
-        spans = self._limit_spans()
+        spans = self.limit_spans()
         worst, value, at = None, 0.0, 0
         for name, values in profiles.items():
             i = int(np.argmax(values))
             if values[i] / spans[name] > value:
                 worst, value, at = name, values[i] / spans[name], i
-        misses = self._target_misses(result)
+        misses = self.target_misses(result)
         miss_i = int(np.argmax(misses)) if misses else -1
         missed = ""
         if misses and misses[miss_i] > 1e-3:
@@ -333,7 +368,7 @@ class _Results:
         others = []
         for name, values in profiles.items():
             i = int(np.argmax(values))
-            if name == worst or values[i] / spans[name] <= self.limit_tolerance:
+            if name == worst or values[i] / spans[name] <= self.settings.limit_tolerance:
                 continue
             size = np.degrees(values[i]) if bounds[name][2] == "deg" else values[i]
             others.append((values[i] / spans[name],
@@ -354,15 +389,45 @@ class _Results:
         end = "the outlet" if leg == n else f"target {leg + 1}"
         return f"between {start} and {end}"
 
-    def _limit_spans(self):
+    def limit_spans(self):
         """Each path limit's range (the unit of relative violations and margins)."""
         lim = self.mission.limits
         return {
             "alpha": lim.alpha_max - lim.alpha_min, "beta": 2 * lim.beta_max,
             "thrust": lim.thrust_max - lim.thrust_min, "bank": 2 * lim.bank_max,
             "deflection": 2 * lim.deflection_max, "yaw_torque": 2 * lim.yaw_torque_max,
-            "altitude": self.altitude_span,
+            "altitude": self.nlp.altitude_span,
         }
+
+    def relative_violation(self, violations):
+        """Largest limit violation (a :meth:`check` dict) as a fraction of its range."""
+        return max(violations.get(name, 0.0) / span
+                   for name, span in self.limit_spans().items())
+
+    def violation_score(self, result):
+        """How far a trajectory is from flyable: its violations summed, relative.
+
+        Every limit's largest violation on the check grid as a fraction of its range
+        (as the margin refinement measures it), plus the target misses over the
+        altitude unit (:attr:`~.nlp.TrajectoryNLP.altitude_span`); 0 for a trajectory
+        within its limits.
+        """
+        viol = result.check(self.settings.check_points)
+        spans = self.limit_spans()
+        return (sum(viol.get(name, 0.0) / span for name, span in spans.items())
+                + viol["target_miss"] / self.nlp.altitude_span)
+
+    def least_violating(self, first, other):
+        """Of two failed results, the one closer to flyable (the first on a tie)."""
+        def score(result):  # on the result's own basis (a grown one, maybe)
+            owner = result.optimizer
+            return (self if owner is None else owner.analysis).violation_score(result)
+
+        try:
+            better = score(other) < score(first)
+        except (ValueError, FloatingPointError):
+            return first
+        return other if better else first
 
     def simulate(self, result, num_points=201, with_yaw_torque=True, coefficients=None):
         """Forward simulation of a result's inputs (see TrajectoryResult.simulate)."""
@@ -380,8 +445,8 @@ class _Results:
             if last[0] != t:
                 # one time per call: the polynomial form is ~3x cheaper than de Boor's
                 mats = self.basis.polynomial_matrices([t * self.basis.tau_end / Tf], 4)
-                last[:] = t, self._evaluate_grid(result.coefficients, Tf,
-                                                 result.design_coefficients, mats=mats)
+                last[:] = t, self.nlp.evaluate_grid(result.coefficients, Tf,
+                                                    result.design_coefficients, mats=mats)
             return last[1]
 
         def u_of_t(t):

@@ -30,29 +30,31 @@ coefficients as NLP parameters:
   warm starts reuse the multipliers through a second solver with IPOPT's warm-start
   options.
 
-The optimizer is assembled from one mixin per job, each in its own module:
-:mod:`.nlp` (the NLP build and its numeric evaluation), :mod:`.derivatives` (the
-structured Jacobian and Hessian), :mod:`.guesses` (initial guesses), :mod:`.strategy`
-(cold and warm starts, fallbacks, margin refinement) and :mod:`.result` (the result,
-its sampling, limit check and forward simulation).
+The optimizer is composed of one collaborator per job, each in its own module and
+each an attribute: ``nlp`` (:class:`~.nlp.TrajectoryNLP`: the NLP build and its
+numeric evaluation, with the structured Jacobian and Hessian of :mod:`.derivatives`),
+``solvers`` (:class:`~.nlp.IpoptSolvers`: IPOPT, cold and warm, and the deadline),
+``guesses`` (:class:`~.guesses.InitialGuesses`), ``analysis``
+(:class:`~.result.TrajectoryAnalysis`: results, their sampling, limit check, diagnosis
+and forward simulation) and ``policy`` (:class:`~.strategy.SolvePolicy`: cold and warm
+starts, fallbacks, margin refinement, the time budget, the last cold solve). The
+optimizer's own methods are the public face of these.
 """
 
 from .bspline import BSplineBasis
-from .derivatives import _StructuredDerivatives
-from .guesses import Guess, _InitialGuesses
+from .guesses import Guess, InitialGuesses
 from .mission import load_mission
-from .nlp import _NLP
-from .result import TrajectoryError, TrajectoryResult, _Results
+from .nlp import IpoptSolvers, TrajectoryNLP
+from .result import TrajectoryAnalysis, TrajectoryError, TrajectoryResult
 from .settings import DERIVATIVES, OBJECTIVES, PAPER_WEIGHTS, TrajectorySettings
-from .strategy import _SolveStrategy
+from .strategy import SolvePolicy
 
 __all__ = ["DERIVATIVES", "OBJECTIVES", "PAPER_WEIGHTS", "Guess", "TrajectoryError",
            "TrajectoryOptimizer", "TrajectoryResult", "OptimizerCache", "OPTIMIZERS",
            "get_optimizer", "solve_trajectory"]
 
 
-class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveStrategy,
-                          _Results):
+class TrajectoryOptimizer:
     """The flat trajectory NLP of one mission and objective, built once.
 
     Parameters
@@ -76,7 +78,16 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
     Attributes
     ----------
     settings : TrajectorySettings
-        The settings it was built with (checked): equal settings, one NLP.
+        The settings it was built with (checked): equal settings, one NLP. Each field
+        is also a read-only attribute (``opt.num_points``, ``opt.time_budget``, ...).
+    basis_fallback, grid_fallback : tuple of int
+        The settings' fallbacks larger than this basis and finer than this grid.
+    nlp : TrajectoryNLP
+    solvers : IpoptSolvers
+    guesses : InitialGuesses
+    analysis : TrajectoryAnalysis
+    policy : SolvePolicy
+        The collaborators (see the module's docstring).
     """
 
     def __init__(self, mission=None, objective="efficiency", settings=None, cache=None,
@@ -93,24 +104,150 @@ class TrajectoryOptimizer(_NLP, _StructuredDerivatives, _InitialGuesses, _SolveS
         self.vehicle = self.mission.vehicle
         self.objective = objective
         self.basis = BSplineBasis(s.degree, s.num_breakpoints, s.tau_end)
-        # the settings the mixins read, as attributes
-        for name in ("num_points", "yaw_model", "margin", "weights", "min_forward_speed",
-                     "max_flight_time", "max_iter", "max_time", "time_budget", "lifted",
-                     "limit_tolerance", "max_refinements", "check_points", "level_ends",
-                     "warmup", "fallback", "derivatives", "end_points"):
-            setattr(self, name, getattr(s, name))
-        self.solver_options = dict(s.solver_options)
         # only larger bases and finer grids are fallbacks
         self.basis_fallback = tuple(n for n in s.basis_fallback if n > s.num_breakpoints)
         self.grid_fallback = tuple(n for n in s.grid_fallback if n > s.num_points)
-        self._warmup_optimum = None  # the effectiveness optimum given to solve()
-        self._cold_cache = None
         # where the warm-up's effectiveness twin and the grown-basis and finer-grid
         # problems are found (built once per settings there)
         self.cache = OPTIMIZERS if cache is None else cache
         if not isinstance(self.cache, OptimizerCache):
             raise ValueError(f"cache must be an OptimizerCache; got {type(cache).__name__}")
-        self._build()
+        self.nlp = TrajectoryNLP(self.mission, objective, self.basis, s)
+        self.solvers = IpoptSolvers(self.nlp)
+        self.analysis = TrajectoryAnalysis(self.nlp)
+        self.guesses = InitialGuesses(self.nlp, self.analysis)
+        self.policy = SolvePolicy(self)
+
+    @property
+    def solver_options(self):
+        """Extra IPOPT options of the settings (a copy)."""
+        return dict(self.settings.solver_options)
+
+    @property
+    def altitude_span(self):
+        """The unit of altitude margins [m] (:func:`~.mission.altitude_span`)."""
+        return self.nlp.altitude_span
+
+    # ---------------------------------------------------------------- solving
+    def solve(self, coefficients, initial_guess=None, *, warmup=None, deadline=None):
+        """Optimize the trajectory for one set of design coefficients.
+
+        See :meth:`.strategy.SolvePolicy.solve` (parameters, result, errors).
+        """
+        return self.policy.solve(coefficients, initial_guess, warmup, deadline)
+
+    def forget_solve(self):
+        """Forget the last cold solve: the next cold solve is a real one (benchmarks)."""
+        self.policy.forget_solve()
+
+    def cached_cold_solve(self, coefficients):
+        """The last cold solve's result if it was for exactly these coefficients."""
+        return self.policy.cached_cold_solve(coefficients)
+
+    def grid(self):
+        """The solver's grid in normalized time (:meth:`.nlp.TrajectoryNLP.grid`)."""
+        return self.nlp.grid()
+
+    def problem_data(self, k, guess, margin=None):
+        """The scaled NLP's data for one solve (:meth:`.nlp.TrajectoryNLP.problem_data`)."""
+        return self.nlp.problem_data(k, guess, margin)
+
+    # ---------------------------------------------------------------- starts
+    def initial_guess(self, coefficients):
+        """The checked Fourier guess, or the cubic-spline fallback."""
+        return self.guesses.initial_guess(coefficients)
+
+    def fourier_guess(self, coefficients):
+        """Fourier series through the waypoints (:meth:`~.guesses.InitialGuesses.fourier_guess`)."""
+        return self.guesses.fourier_guess(coefficients)
+
+    def spline_guess(self, coefficients):
+        """Cubic spline through the waypoints (:meth:`~.guesses.InitialGuesses.spline_guess`)."""
+        return self.guesses.spline_guess(coefficients)
+
+    def envelope_turn(self, coefficients, bank_fraction, alpha_fraction):
+        """A steady level turn's speed and radius.
+
+        See :meth:`~.guesses.InitialGuesses.envelope_turn`.
+        """
+        return self.guesses.envelope_turn(coefficients, bank_fraction, alpha_fraction)
+
+    def envelope_guess(self, coefficients, bank_fraction=0.7, alpha_fraction=0.5):
+        """A Dubins-path start (:meth:`~.guesses.InitialGuesses.envelope_guess`)."""
+        return self.guesses.envelope_guess(coefficients, bank_fraction, alpha_fraction)
+
+    def guess_violation(self, guess, coefficients, num_points=401):
+        """A start's relative limit violations.
+
+        See :meth:`~.guesses.InitialGuesses.guess_violation`.
+        """
+        return self.guesses.guess_violation(guess, coefficients, num_points)
+
+    def guess_target_miss(self, coefficients):
+        """How far the fitted Fourier guess misses the targets [m].
+
+        See :meth:`~.guesses.InitialGuesses.target_miss`.
+        """
+        return self.guesses.target_miss(coefficients)
+
+    def least_violation_start(self, coefficients):
+        """The least-violating start (:meth:`~.guesses.InitialGuesses.least_violation_start`)."""
+        return self.guesses.least_violation_start(coefficients)
+
+    # ---------------------------------------------------------------- results
+    def sample(self, C, Tf, k, t):
+        """Flat-map evaluation of a trajectory at times t [s] (see TrajectoryResult)."""
+        return self.analysis.sample(C, Tf, k, t)
+
+    def limit_profiles(self, result, num_points=1001):
+        """Every path limit's violation on an independent grid.
+
+        See :meth:`~.result.TrajectoryAnalysis.limit_profiles`.
+        """
+        return self.analysis.limit_profiles(result, num_points)
+
+    def profiles_of(self, C, Tf, k, num_points=1001):
+        """:meth:`limit_profiles` of spline coefficients C and flight time Tf [s]."""
+        return self.analysis.profiles_of(C, Tf, k, num_points)
+
+    def check(self, result, num_points=1001):
+        """Worst violation of every limit on an independent grid (see TrajectoryResult)."""
+        return self.analysis.check(result, num_points)
+
+    def diagnose(self, result, num_points=1001):
+        """One line: the limit (or target) a trajectory violates most, where, by how much."""
+        return self.analysis.diagnose(result, num_points)
+
+    def simulate(self, result, num_points=201, with_yaw_torque=True, coefficients=None):
+        """Forward simulation of a result's inputs (see TrajectoryResult.simulate)."""
+        return self.analysis.simulate(result, num_points, with_yaw_torque, coefficients)
+
+    def relative_violation(self, violations):
+        """Largest limit violation (a ``check`` dict) as a fraction of its limit's range."""
+        return self.analysis.relative_violation(violations)
+
+    def violation_score(self, result):
+        """How far a trajectory is from flyable.
+
+        See :meth:`~.result.TrajectoryAnalysis.violation_score`.
+        """
+        return self.analysis.violation_score(result)
+
+
+def _setting_property(name):
+    def get(self):
+        return getattr(self.settings, name)
+
+    return property(get, doc=f"``settings.{name}`` (read-only: settings are frozen).")
+
+
+for _name in ("num_points", "yaw_model", "margin", "weights", "min_forward_speed",
+              "max_flight_time", "max_iter", "max_time", "time_budget", "lifted",
+              "limit_tolerance", "max_refinements", "check_points", "level_ends", "warmup",
+              "fallback", "derivatives", "end_points"):
+    setattr(TrajectoryOptimizer, _name, _setting_property(_name))
+del _name
+
 
 class OptimizerCache:
     """TrajectoryOptimizers by their settings: each NLP is built once.

@@ -155,7 +155,7 @@ def table1(summary):
 
 
 def _figures(out, summary, results, default, mission, spec):
-    from . import plots
+    from .. import plots
 
     evals = [dict(phase=e["phase"], F=e["F"], success=e["success"],
                   feasible=e["success"] and all(g is not None and g <= 0 for g in e["G"]))
