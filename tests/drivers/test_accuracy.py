@@ -40,18 +40,20 @@ def _gls_predict(model, Xn, Y, at):
     mean = f @ beta + r @ Ri_rho
     u = F.T @ Ri_r - f.T
     mse = sigma2 * (1.0 - np.sum(r.T * Ri_r, axis=0) + np.sum(u * np.linalg.solve(A, u), axis=0))
-    scale = model._y_std * model._ysd
-    return (model._y_mean + model._y_std * (model._ym + model._ysd * mean),
+    post = model.posterior
+    scale = post.y_std * post.ysd
+    return (post.y_mean + post.y_std * (post.ym + post.ysd * mean),
             np.sqrt(np.maximum(mse, 0.0)) * scale)
 
 
 def _brute_force_loo(model):
     """Refit without point i (hyperparameters, nugget, input normalization fixed)."""
-    n = model._Xn.shape[0]
+    n = model.posterior.Xn.shape[0]
     means, sds = np.empty(n), np.empty(n)
     for i in range(n):
         keep = np.arange(n) != i
-        m, s = _gls_predict(model, model._Xn[keep], model._Y[keep], model._Xn[i:i + 1])
+        Xn, Y = model.posterior.Xn, model.posterior.Y
+        m, s = _gls_predict(model, Xn[keep], Y[keep], Xn[i:i + 1])
         means[i], sds[i] = m[0], s[0]
     return means, sds
 
@@ -70,8 +72,8 @@ def test_closed_form_leave_one_out_equals_refitting_without_each_point(poly, cor
     X, y = _data()
     model = KrigingSurrogate(n_start=2, poly=poly, corr=corr, seed=1).fit(X, y)
     # the reference implementation is the model's own posterior on all the data
-    mean, sd = _gls_predict(model, model._Xn, model._Y,
-                            (X[:5] + 0.01 - model._X_offset) / model._X_scale)
+    post = model.posterior
+    mean, sd = _gls_predict(model, post.Xn, post.Y, (X[:5] + 0.01 - post.x_offset) / post.x_scale)
     ours = model.predict(X[:5] + 0.01)
     np.testing.assert_allclose(mean, ours[0], rtol=0, atol=1e-9)
     np.testing.assert_allclose(sd, ours[1], rtol=0, atol=1e-9)
@@ -149,7 +151,7 @@ def test_the_driver_reports_leave_one_out_accuracy(tmp_path, capsys):
         acc["noise"]["loo_rmse_normalized"] * np.std(F), rel=1e-9)
     # the models the driver fitted are untouched by the report (copies were refitted)
     X = np.array([e["x"] for e in driver.evaluations])
-    assert driver.surrogates.models[0]._Xn.shape[0] == len(X) - 2  # before validation
+    assert driver.surrogates.models[0].posterior.Xn.shape[0] == len(X) - 2  # before validation
     state = json.loads((tmp_path / "ledger.checkpoint.json").read_text())
     assert state["final"] and state["surrogate_accuracy"] == acc  # JSON floats round-trip
     lines = [ln for ln in capsys.readouterr().out.splitlines() if "leave-one-out" in ln]

@@ -84,7 +84,7 @@ def test_the_likelihood_fits_run_in_the_workers_and_give_the_in_process_models(
     assert {(part, parts) for _, part, parts in in_pool} == {("0", "2"), ("1", "2")}
     for a, b in zip(serial.surrogates.models, pooled.surrogates.models):
         np.testing.assert_array_equal(a.theta, b.theta)
-        np.testing.assert_array_equal(a._gamma, b._gamma)
+        np.testing.assert_array_equal(a.posterior.gamma, b.posterior.gamma)
     for a, b in zip(serial.evaluations, pooled.evaluations):
         np.testing.assert_array_equal(a["x"], b["x"])
 

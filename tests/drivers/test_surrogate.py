@@ -38,10 +38,11 @@ def _wavy(n, seed=0):
 def test_mean_and_variance_equal_smts_prediction_for_every_trend_and_kernel(poly, corr):
     X, y = _wavy(22)
     model = KrigingSurrogate(n_start=1, seed=1, poly=poly, corr=corr).fit(X, y)
-    assert model._smt.options["poly"] == poly and model._smt.options["corr"] == corr
+    assert model.smt_model.options["poly"] == poly and model.smt_model.options["corr"] == corr
     P = np.random.default_rng(1).random((200, 3))
     mean, sd = model.predict(P)
     smt_mean, smt_sd = model.smt_predict(P)
+    post = model.posterior
     # to rounding: 1e-7 (one point of 200 differs by 2.9e-8 with scipy 1.15, the declared
     # minimum; a wrong trend or kernel is off by 4-120 % of the range)
     np.testing.assert_allclose(mean, smt_mean, rtol=1e-7, atol=1e-8 * np.ptp(y))
@@ -49,17 +50,17 @@ def test_mean_and_variance_equal_smts_prediction_for_every_trend_and_kernel(poly
     # of the trend): with a one-column (constant) trend that is exact, and ours equals
     # SMT's; with more columns SMT's is off (up to 40 % here, quadratic), and SMT's
     # value is reproduced from our factors with SMT's solve: the only difference
-    Pn = (P - model._X_offset) / model._X_scale
-    r = correlation(corr, Pn, model._Xn, model.theta)
-    rt = model._C_inv @ r.T
-    u_smt = solve_triangular(model._G.T, model._Ft.T @ rt - regression(poly, Pn).T,
+    Pn = (P - post.x_offset) / post.x_scale
+    r = correlation(corr, Pn, post.Xn, model.theta)
+    rt = post.C_inv @ r.T
+    u_smt = solve_triangular(post.G.T, post.Ft.T @ rt - regression(poly, Pn).T,
                              lower=False)
     terms = np.sum(rt ** 2, axis=0), np.sum(u_smt ** 2, axis=0)
-    mse_smt = model._sigma2 * (1.0 - terms[0] + terms[1])
-    scale2 = (model._y_std * model._ysd) ** 2
+    mse_smt = post.sigma2 * (1.0 - terms[0] + terms[1])
+    scale2 = post.scale ** 2
     # the variance is a difference of terms up to 1e6 times larger here (ill-conditioned
     # R): compare to rounding of those terms
-    rounding = 1e-10 * model._sigma2 * scale2 * (1.0 + terms[0] + terms[1])
+    rounding = 1e-10 * post.sigma2 * scale2 * (1.0 + terms[0] + terms[1])
     np.testing.assert_array_less(np.abs(np.maximum(mse_smt, 0.0) * scale2 - smt_sd ** 2),
                                  rounding)
     if poly == "constant":
@@ -74,22 +75,23 @@ def test_variance_is_the_universal_kriging_formula(poly, corr):
     X, y = _data(15, seed=2)
     model = KrigingSurrogate(n_start=1, poly=poly, corr=corr).fit(X, y)
     model.theta = np.array([3.0, 2.0, 4.0])  # well conditioned for the dense check
-    model._nugget = 1e-10
+    model.smt_nugget = 1e-10
     model.fit(X, y, full=False)
     P = np.random.default_rng(3).random((20, 3))
     _, sd = model.predict(P)
-    Xn = model._Xn
-    R = correlation(corr, Xn, Xn, model.theta) + model._nugget * np.eye(len(X))
+    post = model.posterior
+    Xn = post.Xn
+    R = correlation(corr, Xn, Xn, model.theta) + model.smt_nugget * np.eye(len(X))
     F = regression(poly, Xn)
-    Pn = (P - model._X_offset) / model._X_scale
+    Pn = (P - post.x_offset) / post.x_scale
     r = correlation(corr, Pn, Xn, model.theta)
     f = regression(poly, Pn)
     Ri = np.linalg.inv(R)
     A = F.T @ Ri @ F
     w = f - r @ Ri @ F
-    mse = model._sigma2 * (1 - np.einsum("ij,jk,ik->i", r, Ri, r)
+    mse = post.sigma2 * (1 - np.einsum("ij,jk,ik->i", r, Ri, r)
                            + np.einsum("ij,jk,ik->i", w, np.linalg.inv(A), w))
-    expected = np.sqrt(mse) * model._y_std * model._ysd
+    expected = np.sqrt(mse) * post.scale
     np.testing.assert_allclose(sd, expected, rtol=1e-7)
 
 
@@ -157,7 +159,7 @@ def test_likelihood_starts_run_in_parts_give_the_whole_fit_bitwise(warm):
             pieces.append(m.fit(X, y, part=part, parts=parts))
         best = best_fit(pieces)
         np.testing.assert_array_equal(best.theta, whole.theta)
-        np.testing.assert_array_equal(best._gamma, whole._gamma)
+        np.testing.assert_array_equal(best.posterior.gamma, whole.posterior.gamma)
         assert best.rlf == whole.rlf
     # the parts really are different starts: not every part finds the best
     assert len({tuple(p.theta) for p in pieces}) > 1
@@ -168,7 +170,7 @@ def test_a_correlation_matrix_that_does_not_factorize_gets_more_nugget_not_an_er
     X, y = _data(12, seed=6)
     X, y = np.vstack([X, X[:2]]), np.append(y, y[:2])
     model = KrigingSurrogate(n_start=1)
-    model.theta, model._nugget = np.array([1.0, 2.0, 0.5]), 0.0
+    model.theta, model.smt_nugget = np.array([1.0, 2.0, 0.5]), 0.0
     with pytest.warns(RuntimeWarning, match=r"not positive definite with SMT's nugget 0\.0e\+00"):
         model.fit(X, y, full=False)
     assert 0.0 < model.nugget <= 1e-12
@@ -176,9 +178,9 @@ def test_a_correlation_matrix_that_does_not_factorize_gets_more_nugget_not_an_er
     np.testing.assert_allclose(mean, y, atol=1e-6 * np.ptp(y))
     assert np.all(np.isfinite(sd))
     # SMT's own nugget needs no more (what every fit uses)
-    model._nugget = 100 * np.finfo(float).eps
+    model.smt_nugget = 100 * np.finfo(float).eps
     model.fit(X, y, full=False)
-    assert model.nugget == model._nugget
+    assert model.nugget == model.smt_nugget
 
 
 def test_predictions_sharing_distances_equal_each_models_own():

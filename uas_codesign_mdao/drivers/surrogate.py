@@ -11,6 +11,7 @@ hyperparameters are kept and only the posterior is updated with the new data (a
 Cholesky factorization), which is what "warm-starting" buys most of.
 """
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -101,6 +102,61 @@ def regression(poly, X):
     raise ValueError(f"poly must be one of {tuple(POLY)}; got {poly!r}")
 
 
+@dataclasses.dataclass(frozen=True)
+class KrigingPosterior:
+    """A fitted Kriging posterior: SMT's normalization and the GLS factors (read-only).
+
+    The output ``y`` is standardized twice, as SMT does: ``ys = (y - y_mean) / y_std``
+    (by the surrogate), then ``Y = (ys - ym) / ysd`` (SMT's own, ``ddof=1``); inputs as
+    ``Xn = (X - x_offset) / x_scale``.
+
+    Attributes
+    ----------
+    x_offset, x_scale : ndarray (d,)
+    Xn : ndarray (n, d)
+        The normalized training designs.
+    Y : ndarray (n,)
+        The normalized training outputs.
+    y_mean, y_std, ym, ysd : float
+        The two standardizations of the output.
+    sigma2 : float
+        The process variance (MLE, of ``Y``).
+    gamma, beta : ndarray
+        ``R^-1 (Y - F beta)`` and the GLS trend coefficients.
+    Ft, G : ndarray
+        ``C^-1 F`` and the R factor of its QR (C: the Cholesky factor of R).
+    C_inv, G_inv_T, FtC : ndarray
+        ``C^-1``, ``G^-T`` and ``G^-T Ft' C^-1``: a prediction is then two matrix
+        products per batch of candidates.
+    """
+
+    x_offset: np.ndarray
+    x_scale: np.ndarray
+    Xn: np.ndarray
+    Y: np.ndarray
+    y_mean: float
+    y_std: float
+    ym: float
+    ysd: float
+    sigma2: float
+    gamma: np.ndarray
+    beta: np.ndarray
+    Ft: np.ndarray
+    G: np.ndarray
+    C_inv: np.ndarray
+    G_inv_T: np.ndarray
+    FtC: np.ndarray
+
+    @property
+    def scale(self):
+        """Output units per unit of ``Y`` (the standard deviation's factor)."""
+        return self.y_std * self.ysd
+
+    def to_output(self, value):
+        """``Y``-scale values (means) in the output's units."""
+        return self.y_mean + self.y_std * (self.ym + self.ysd * value)
+
+
 class KrigingSurrogate:
     """One output's universal Kriging model on inputs in the unit cube.
 
@@ -117,6 +173,19 @@ class KrigingSurrogate:
         SMT kernel (:data:`CORR`).
     seed : int
         SMT's random state for the multistart.
+
+    Attributes
+    ----------
+    theta : ndarray or None
+        The correlation lengths of the last full fit (kept by a posterior update).
+    smt_nugget : float
+        The nugget SMT fitted with (100 machine epsilons); ``nugget`` is the one the
+        last factorization used (larger only when it had to be).
+    posterior : KrigingPosterior or None
+        The fitted posterior.
+    smt_model : smt.surrogate_models.KRG or None
+        SMT's model of the last full fit when it ran in one part (for comparisons
+        with SMT's own prediction, :meth:`smt_predict`).
     """
 
     def __init__(self, n_start=5, hyper_opt="Cobyla", poly="linear", corr="matern52", seed=0):
@@ -130,7 +199,9 @@ class KrigingSurrogate:
         self.corr = corr
         self.seed = int(seed)
         self.theta = None
-        self._smt = None
+        self.smt_model = None
+        self.posterior = None
+        self.smt_nugget = 100.0 * np.finfo(float).eps  # SMT's default, until a fit says
 
     # ------------------------------------------------------------------ fitting
     def fit(self, X, y, full=True, part=0, parts=1):
@@ -148,10 +219,10 @@ class KrigingSurrogate:
         y = np.asarray(y, dtype=float).ravel()
         if X.shape[0] < 2:
             raise ValueError("a Kriging fit needs at least 2 points")
-        self._y_mean, self._y_std = float(np.mean(y)), float(np.std(y))
-        if not self._y_std > 0:
-            self._y_std = 1.0
-        ys = (y - self._y_mean) / self._y_std
+        y_mean, y_std = float(np.mean(y)), float(np.std(y))
+        if not y_std > 0:
+            y_std = 1.0
+        ys = (y - y_mean) / y_std
         self.rlf, self.first_best = None, None
         if full or self.theta is None:
             options = dict(poly=self.poly, corr=self.corr, print_global=False,
@@ -177,14 +248,14 @@ class KrigingSurrogate:
                     return self
             # (a part's model is of a class local to this module: not kept, it would
             # not pickle back from a worker; only smt_predict, for tests, needs it)
-            self._smt = model if parts == 1 else None
+            self.smt_model = model if parts == 1 else None
             self.theta = np.array(model.optimal_theta, dtype=float)
-            self._nugget = float(model.options["nugget"])
+            self.smt_nugget = float(model.options["nugget"])
             self.rlf = float(model.optimal_rlf_value)
             self.first_best = getattr(model, "first_best", None)
             if self.first_best is None:
                 self.first_best = part
-        self._posterior(X, ys)
+        self._posterior(X, ys, y_mean, y_std)
         return self
 
     def n_starts(self):
@@ -198,12 +269,12 @@ class KrigingSurrogate:
         n = 1 if self.theta is not None else self.n_start
         return 2 + (n if n > 1 else 0)
 
-    def _posterior(self, X, ys):
+    def _posterior(self, X, ys, y_mean, y_std):
         # SMT's normalization and GLS equations, with the hyperparameters fixed
-        self._X_offset = X.mean(axis=0)
+        x_offset = X.mean(axis=0)
         scale = X.std(axis=0, ddof=1)
-        self._X_scale = np.where(scale > 0, scale, 1.0)
-        Xn = (X - self._X_offset) / self._X_scale
+        x_scale = np.where(scale > 0, scale, 1.0)
+        Xn = (X - x_offset) / x_scale
         ym, ysd = ys.mean(), ys.std(ddof=1)
         ysd = ysd if ysd > 0 else 1.0
         Y = (ys - ym) / ysd
@@ -216,16 +287,15 @@ class KrigingSurrogate:
         Yt = solve_triangular(C, Y, lower=True)
         beta = solve_triangular(G, Q.T @ Yt)
         rho = Yt - Ft @ beta
-        self._sigma2 = float(rho @ rho) / n
-        self._gamma = solve_triangular(C.T, rho)
-        self._beta = beta
-        self._Ft, self._G = Ft, G  # (for tests: SMT's variance from the same factors)
-        self._Xn, self._Y, self._ym, self._ysd = Xn, Y, ym, ysd
         # explicit inverses of the triangular factors: prediction is then two matrix
         # products per batch of candidates
-        self._C_inv = solve_triangular(C, np.eye(n), lower=True)
-        self._G_inv_T = solve_triangular(G.T, np.eye(G.shape[0]), lower=True)
-        self._FtC = self._G_inv_T @ Ft.T @ self._C_inv          # (k, n)
+        C_inv = solve_triangular(C, np.eye(n), lower=True)
+        G_inv_T = solve_triangular(G.T, np.eye(G.shape[0]), lower=True)
+        self.posterior = KrigingPosterior(
+            x_offset=x_offset, x_scale=x_scale, Xn=Xn, Y=Y, y_mean=y_mean, y_std=y_std,
+            ym=ym, ysd=ysd, sigma2=float(rho @ rho) / n, gamma=solve_triangular(C.T, rho),
+            beta=beta, Ft=Ft, G=G, C_inv=C_inv, G_inv_T=G_inv_T,
+            FtC=G_inv_T @ Ft.T @ C_inv)  # FtC: (k, n)
 
     def _cholesky(self, R):
         """Lower Cholesky factor of R with ``1 + nugget`` on its diagonal.
@@ -237,7 +307,7 @@ class KrigingSurrogate:
         ending the run; ``self.nugget`` is the one used.
         """
         diagonal = np.diag_indices(R.shape[0])
-        nugget = self._nugget
+        nugget = self.smt_nugget
         while True:
             R[diagonal] = 1.0 + nugget
             try:
@@ -249,9 +319,9 @@ class KrigingSurrogate:
                                       f"nugget of {nugget:.1e}") from None
                 nugget = max(10.0 * nugget, 1e-15)
                 continue
-            if nugget != self._nugget:
+            if nugget != self.smt_nugget:
                 warnings.warn(f"Kriging correlation matrix not positive definite with SMT's "
-                              f"nugget {self._nugget:.1e} (near-duplicate designs?): "
+                              f"nugget {self.smt_nugget:.1e} (near-duplicate designs?): "
                               f"factorized with {nugget:.1e}", RuntimeWarning, stacklevel=3)
             self.nugget = nugget
             return C
@@ -260,15 +330,16 @@ class KrigingSurrogate:
     def predict(self, X, _dist=None):
         """Posterior mean and standard deviation at X (p, d), in the output's units."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        Xn = (X - self._X_offset) / self._X_scale
-        r = correlation(self.corr, Xn, self._Xn, self.theta, _dist)  # (p, n)
+        post = self.posterior
+        Xn = (X - post.x_offset) / post.x_scale
+        r = correlation(self.corr, Xn, post.Xn, self.theta, _dist)  # (p, n)
         f = regression(self.poly, Xn)
-        mean = f @ self._beta + r @ self._gamma
-        rt = self._C_inv @ r.T                                                    # (n, p)
-        u = self._FtC @ r.T - self._G_inv_T @ f.T
-        mse = self._sigma2 * (1.0 - np.sum(rt ** 2, axis=0) + np.sum(u ** 2, axis=0))
-        scale = self._y_std * self._ysd
-        mean = self._y_mean + self._y_std * (self._ym + self._ysd * mean)
+        mean = f @ post.beta + r @ post.gamma
+        rt = post.C_inv @ r.T                                                    # (n, p)
+        u = post.FtC @ r.T - post.G_inv_T @ f.T
+        mse = post.sigma2 * (1.0 - np.sum(rt ** 2, axis=0) + np.sum(u ** 2, axis=0))
+        scale = post.y_std * post.ysd
+        mean = post.y_mean + post.y_std * (post.ym + post.ysd * mean)
         return mean, np.sqrt(np.maximum(mse, 0.0)) * scale
 
     def leave_one_out(self):
@@ -290,29 +361,31 @@ class KrigingSurrogate:
         (ndarray, ndarray)
             Means and standard deviations (n,), in the output's units.
         """
-        n = self._Xn.shape[0]
-        if n < 2 + self._G.shape[0]:
-            raise ValueError(f"leave-one-out needs more than {1 + self._G.shape[0]} points "
+        post = self.posterior
+        n = post.Xn.shape[0]
+        if n < 2 + post.G.shape[0]:
+            raise ValueError(f"leave-one-out needs more than {1 + post.G.shape[0]} points "
                              f"for the {self.poly} trend; got {n}")
         # P = C^-T (I - Q Q') C^-1 with Q = Ft G^-1, so P = C_inv' C_inv - FtC' FtC
-        p_diag = np.sum(self._C_inv ** 2, axis=0) - np.sum(self._FtC ** 2, axis=0)
-        a = self._gamma
-        mean = self._Y - a / p_diag
-        sigma2 = (n * self._sigma2 - a ** 2 / p_diag) / (n - 1)
+        p_diag = np.sum(post.C_inv ** 2, axis=0) - np.sum(post.FtC ** 2, axis=0)
+        a = post.gamma
+        mean = post.Y - a / p_diag
+        sigma2 = (n * post.sigma2 - a ** 2 / p_diag) / (n - 1)
         mse = np.maximum(sigma2, 0.0) * np.maximum(1.0 / p_diag - self.nugget, 0.0)
-        scale = self._y_std * self._ysd
-        return (self._y_mean + self._y_std * (self._ym + self._ysd * mean),
+        scale = post.y_std * post.ysd
+        return (post.y_mean + post.y_std * (post.ym + post.ysd * mean),
                 np.sqrt(mse) * scale)
 
     def smt_predict(self, X):
         """SMT's own prediction with the last full fit's model (for tests)."""
-        if self._smt is None:
+        if self.smt_model is None:
             raise RuntimeError("no SMT model kept: the last full fit ran in parts")
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        mean = self._smt.predict_values(X).ravel()
-        var = self._smt.predict_variances(X).ravel()
-        return (self._y_mean + self._y_std * mean,
-                np.sqrt(np.maximum(var, 0.0)) * self._y_std)
+        mean = self.smt_model.predict_values(X).ravel()
+        var = self.smt_model.predict_variances(X).ravel()
+        post = self.posterior
+        return (post.y_mean + post.y_std * mean,
+                np.sqrt(np.maximum(var, 0.0)) * post.y_std)
 
 
 def predict_all(models, X):
@@ -326,11 +399,12 @@ def predict_all(models, X):
     shared = {}
     out = []
     for m in models:
-        key = (m._Xn.shape, m._X_offset.tobytes(), m._X_scale.tobytes())
+        post = m.posterior
+        key = (post.Xn.shape, post.x_offset.tobytes(), post.x_scale.tobytes())
         if key not in shared:
-            shared[key] = (m._Xn, distances((X - m._X_offset) / m._X_scale, m._Xn))
+            shared[key] = (post.Xn, distances((X - post.x_offset) / post.x_scale, post.Xn))
         Xn, dist = shared[key]
-        out.append(m.predict(X, dist if np.array_equal(Xn, m._Xn) else None))
+        out.append(m.predict(X, dist if np.array_equal(Xn, post.Xn) else None))
     return out
 
 
