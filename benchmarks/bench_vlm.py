@@ -25,7 +25,7 @@ import warnings
 import numpy as np
 
 from uas_codesign_mdao.aero import NAMED_DESIGNS, DesignOutOfBoundsWarning, analyze_design
-from uas_codesign_mdao.aero.avl_backend import _import_optvl, _quiet_fd, avl_input_file
+from uas_codesign_mdao.aero.avl_backend import avl_input_file, import_optvl, quiet_fortran_output
 from uas_codesign_mdao.aero.geometry import PlanformOptions
 
 QUANTITIES = ["CL", "CL_alpha", "CDi", "e", "Cm_alpha", "x_np", "Cn_beta", "Cl_beta",
@@ -43,18 +43,18 @@ def timings(fn, repeats):
 
 def avl_loaded(design, opts):
     """An AVL model of the design, loaded once; returns a callable doing one analysis."""
-    OVLSolver = _import_optvl()
+    OVLSolver = import_optvl()
     tmp = tempfile.mkdtemp()
     path = os.path.join(tmp, "design.avl")
     with open(path, "w") as fh:
         fh.write(avl_input_file(**design, options=opts))
-    with _quiet_fd():
+    with quiet_fortran_output():
         solver = OVLSolver(geo_file=path)
         solver.set_variable("alpha", 6.0)
         solver.set_variable("beta", 0.0)
 
     def run():
-        with _quiet_fd():
+        with quiet_fortran_output():
             solver.avl.update_surfaces()  # rebuild the lattice: the AIC is refactorized
             solver.execute_run()
             solver.get_stab_derivs()

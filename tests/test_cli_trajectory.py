@@ -103,16 +103,21 @@ def test_bad_flags_are_one_line_before_any_work(tmp_path, capsys, monkeypatch, f
     assert not out.exists()
 
 
-def test_help_gives_the_basis_size_rule_and_it_is_the_basis():
-    help_text = " ".join(build_parser()._subparsers._group_actions[0]
-                         .choices["trajectory"].format_help().split())
+def _trajectory_help(capsys):
+    with pytest.raises(SystemExit):
+        main(["trajectory", "--help"])
+    return " ".join(capsys.readouterr().out.split())
+
+
+def test_help_gives_the_basis_size_rule_and_it_is_the_basis(capsys):
+    help_text = _trajectory_help(capsys)
     assert "num_breakpoints - 1 + degree functions per flat output (default 13)" in help_text
     for degree in (4, 6, 8):
         for breakpoints in (2, 8, 50):
             assert BSplineBasis(degree, breakpoints).num_basis == breakpoints - 1 + degree
 
 
-def test_default_settings_are_the_codesigns(monkeypatch):
+def test_default_settings_are_the_codesigns(monkeypatch, capsys):
     """Without flags the command flies exactly the co-design's trajectory settings."""
     import openmdao.api as om
 
@@ -135,13 +140,11 @@ def test_default_settings_are_the_codesigns(monkeypatch):
     args = build_parser().parse_args(["trajectory"])
     assert set(built) == {"efficiency", "effectiveness"}
     for objective, options in built.items():
-        assert cli._trajectory_settings(objective, args) == options
+        assert cli.trajectory_options_of_args(objective, args) == options
     assert built["efficiency"]["max_iter"] == 200  # the help's default is the co-design's
-    assert "(default 200, the co-design's" in " ".join(
-        build_parser()._subparsers._group_actions[0].choices["trajectory"]
-        .format_help().split())
+    assert "(default 200, the co-design's" in _trajectory_help(capsys)
     args = build_parser().parse_args(["trajectory", "--max-iter", "7", "--num-points", "51"])
-    assert cli._trajectory_settings("efficiency", args) == dict(
+    assert cli.trajectory_options_of_args("efficiency", args) == dict(
         built["efficiency"], max_iter=7, num_points=51)
 
 

@@ -165,3 +165,26 @@ def test_a_script_a_test_runs_imports_the_checkout_under_test(tmp_path):
     out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert pathlib.Path(out).resolve() == ROOT / "uas_codesign_mdao" / "__init__.py"
+
+
+def test_tests_benchmarks_and_examples_use_no_private_names_of_the_package():
+    """Through public interfaces only: no ``obj._name`` attribute and no ``_name`` import
+    in tests, benchmarks or examples (the compat modules' own tests import them)."""
+    attribute = re.compile(r"\.(_[a-z][A-Za-z0-9_]*)\b")
+    private_import = re.compile(r"^\s*from [\w.]+ import .*\b(_[a-z]\w*)|^\s*import [\w.]*\._[a-z]")
+    # not private: dunders, namedtuple's API, CPython's own
+    allowed = {"_replace", "_asdict", "_fields", "_make", "_getframe", "_exit"}
+    found = []
+    for folder in ("tests", "benchmarks", "examples"):
+        for path in sorted((ROOT / folder).rglob("*.py")):
+            for number, line in enumerate(path.read_text().splitlines(), 1):
+                # code, not comments or ``quoted`` names in docstrings
+                code = re.sub(r"``.*?``", "", line.split("#", 1)[0])
+                names = {m for m in attribute.findall(code) if m not in allowed}
+                names -= {n for n in names if n.startswith("__")}
+                if names or private_import.search(code):
+                    found.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
+    compat = {"tests/drivers/test_om_compat.py", "tests/test_package.py"}
+    found = [f for f in found if f.split(":", 1)[0] not in compat
+             or "_om_compat" not in f and "_smt_compat" not in f]
+    assert not found, "\n".join(found)

@@ -109,11 +109,11 @@ def test_the_flags_are_the_declarations(capsys):
             assert getattr(defaults, f.name) == f.default
     args = parser.parse_args(["run", "--initial", "8", "--infill", "4", "--cold-starts",
                               "--cd0", "0.02", "--num-points", "51", "--workers", "1"])
-    assert cli._spec_of_args(args) == CodesignSpec(
+    assert cli.spec_of_args(args) == CodesignSpec(
         aero=AeroSpec(cd0=0.02), trajectory=TrajectorySpec(options={"num_points": 51}),
         driver=DriverSpec(n_initial=8, max_infill=4, warm_start=False),
         execution=ExecutionSpec(workers=1))
-    assert cli._spec_of_args(parser.parse_args(["run"])) == CodesignSpec()
+    assert cli.spec_of_args(parser.parse_args(["run"])) == CodesignSpec()
 
 
 def test_the_builders_defaults_are_the_specs():

@@ -306,6 +306,16 @@ def restore_after_failed_steps():
     _install()
 
 
+def stop_restoring_failed_steps():
+    """Undo :func:`restore_after_failed_steps`: OpenMDAO's own methods are back.
+
+    Unless a :func:`restoring_failed_steps` block is open (then after it).
+    """
+    _STATE["permanent"] = False
+    if not restoring():
+        _uninstall()
+
+
 def restoring():
     """True while failed steps are undone (a block open, or installed for good)."""
     return _STATE["permanent"] or _STATE["open"] > 0

@@ -1,6 +1,10 @@
 """Public API, used as ``import uas_codesign_mdao.api as uas``."""
 
-from ._om_compat import restore_after_failed_steps, restoring_failed_steps
+from ._om_compat import (
+    restore_after_failed_steps,
+    restoring_failed_steps,
+    stop_restoring_failed_steps,
+)
 from .aero import (
     DESIGN_BOUNDS,
     NAMED_DESIGNS,
@@ -53,5 +57,5 @@ __all__ = [
     "BSplineBasis", "Mission", "MissionError", "TrajectoryOptimizer", "TrajectoryResult",
     "TrajectorySettings", "Vehicle", "load_mission", "simulate", "solve_trajectory",
     "MultiObjectiveBayesianDriver",
-    "restore_after_failed_steps", "restoring_failed_steps",
+    "restore_after_failed_steps", "restoring_failed_steps", "stop_restoring_failed_steps",
 ]

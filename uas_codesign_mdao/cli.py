@@ -123,8 +123,18 @@ def _check_model_args(args):
     _aero_spec(args)
 
 
-def _spec_of_args(args):
-    """The co-design's specification of ``run``'s flags (checked: a SpecError names one)."""
+def spec_of_args(args):
+    """The co-design's specification of ``run``'s flags (checked: a SpecError names one).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``build_parser().parse_args(["run", ...])``.
+
+    Returns
+    -------
+    CodesignSpec
+    """
     return CodesignSpec(aero=_aero_spec(args),
                         trajectory=TrajectorySpec(options=_solver_options(args)),
                         driver=DriverSpec(**_part_of_args(DriverSpec, args)),
@@ -316,7 +326,7 @@ def cmd_run(args):
     from .study import run
 
     _check_solver_flags(args)
-    summary = run(args.out, _spec_of_args(args), mission=args.mission,
+    summary = run(args.out, spec_of_args(args), mission=args.mission,
                   progress=not args.quiet, figures=not args.no_figures)
     _study_summary(summary, args.out, _written(args, _RUN_FILES))
     return 0
@@ -378,8 +388,19 @@ def _check_trajectory_args(args):
                          f"got {args.num_samples}")
 
 
-def _trajectory_settings(objective, args):
-    """TrajectoryOptimizer options of one objective: the co-design's, where no flag is set."""
+def trajectory_options_of_args(objective, args):
+    """TrajectoryOptimizer options of one objective: the co-design's, where no flag is set.
+
+    Parameters
+    ----------
+    objective : {'efficiency', 'effectiveness'}
+    args : argparse.Namespace
+        A command's parsed solver flags (``trajectory``, ``run``, ``sequential``).
+
+    Returns
+    -------
+    dict
+    """
     return trajectory_settings(objective, _solver_options(args))
 
 
@@ -471,7 +492,7 @@ def cmd_trajectory(args):
                   else (args.objective,))
     failed = 0
     for objective in objectives:
-        options = _trajectory_settings(objective, args)
+        options = trajectory_options_of_args(objective, args)
         optimizer = get_optimizer(mission, objective, **options)
         result = optimizer.solve(k)
         settings = optimizer.settings.as_dict()
@@ -531,7 +552,8 @@ def cmd_check_mission(args):
     print(f"  tightest steady level turn {env.r_sustained:.1f} m at {env.v_sustained:.1f} m/s, "
           f"bank {np.degrees(env.bank_sustained):.0f} deg; steepest steady climb "
           f"{np.degrees(env.climb_max):.1f} deg at {env.v_climb:.1f} m/s")
-    options = {obj: _trajectory_settings(obj, args) for obj in ("effectiveness", "efficiency")}
+    options = {obj: trajectory_options_of_args(obj, args)
+               for obj in ("effectiveness", "efficiency")}
     every = TrajectorySettings.of(**options["effectiveness"]).as_dict()
     grid = {name: every[name] for name in ("num_points", "margin", "limit_tolerance",
                                            "check_points", "max_flight_time")}

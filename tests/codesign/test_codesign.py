@@ -222,21 +222,19 @@ def test_cli_run_whose_every_doe_design_fails_ends_in_one_line(tmp_path, capsys)
 def test_every_builder_has_the_aircraft_models_defaults():
     """AERO_SETTINGS is the one list of the aircraft model's defaults: every builder,
     the study and the CLI take the same ones."""
-    import argparse
     import inspect
 
     from uas_codesign_mdao import cli, codesign, study
 
     builders = [codesign.build_codesign_problem, codesign.build_sequential_problem,
-                codesign.evaluate_design, codesign.ledger_metadata, codesign._aero, study.run]
+                codesign.evaluate_design, codesign.ledger_metadata, study.run]
     for builder in builders:
         params = inspect.signature(builder).parameters
         for name, default in codesign.AERO_SETTINGS.items():
             if name in params:
                 assert params[name].default == default, (builder.__name__, name)
-    parser = argparse.ArgumentParser()
-    cli._model_args(parser)
-    args = parser.parse_args([])
-    for name, default in codesign.AERO_SETTINGS.items():
-        if name != "lattice":
-            assert getattr(args, name) == default, name
+    for command in ("aero", "designs", "run", "trajectory", "sequential"):
+        args = cli.build_parser().parse_args([command])
+        for name, default in codesign.AERO_SETTINGS.items():
+            if name != "lattice":
+                assert getattr(args, name) == default, (command, name)

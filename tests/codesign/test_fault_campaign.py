@@ -116,14 +116,15 @@ def test_injected_non_convergence_is_recorded_and_the_run_goes_on(tmp_path, monk
             if draw < 1 / 3:
                 options = dict(self.options["trajectory_options"] or {})
                 options.update(max_iter=2, fallback=False)
-                saved = self._optimizer
-                self._optimizer = get_optimizer(self.options["mission"],
-                                                self.options["objective"], **options)
+                faulty = get_optimizer(self.options["mission"], self.options["objective"],
+                                       **options)
+                # the component's optimizer solves this design as the faulty one does
+                self.optimizer.solve = faulty.solve
                 try:
                     return super().compute(inputs, outputs, discrete_inputs,
                                            discrete_outputs)
                 finally:
-                    self._optimizer = saved
+                    del self.optimizer.solve
             return super().compute(inputs, outputs, discrete_inputs, discrete_outputs)
 
     monkeypatch.setattr(codesign, "TrajectoryComp", FaultyTrajectoryComp)

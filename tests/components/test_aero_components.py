@@ -100,7 +100,8 @@ def test_vlm_comp_partials_and_values():
     expected = analyze_design(**NAMED_DESIGNS["default"], **COARSE)
     for name in ("CL", "Cm_alpha", "Cn_beta", "CL_de", "Cl_da"):
         assert_near_equal(prob.get_val(name), expected[name], 1e-12)
-    assert prob.model._var_allprocs_abs2meta["output"]["comp.CL_alpha"]["units"] == "1/rad"
+    meta = prob.model.get_io_metadata(iotypes="output", metadata_keys=["units"])
+    assert meta["comp.CL_alpha"]["units"] == "1/rad"
 
 
 def test_coefficients_comp_partials_for_both_models():
@@ -516,8 +517,7 @@ def test_a_finite_difference_step_past_the_tolerance_says_so_and_restores(level)
                                 out_stream=None)
     for name, value in before.items():
         assert prob.get_val(name)[0] == value[0], name
-    comp = prob.model._get_subsystem("aero.geometry")
-    assert comp._inputs["taper"][0] == 1.0
+    assert prob.get_val("aero.geometry.taper", from_src=False)[0] == 1.0
     prob.run_model()
     assert prob.get_val("kD")[0] == pytest.approx(
         _bound_problem(ON_BOUNDS[0]).get_val("kD")[0], rel=1e-14)

@@ -159,8 +159,8 @@ def test_a_failed_partial_step_leaves_the_component_as_it_was():
     prob = _picky_problem(None)
     with compat.restoring_failed_steps(), pytest.raises(om.AnalysisError, match="past 1"):
         prob.check_partials(method="fd", step=0.1, out_stream=None)
-    comp = prob.model._get_subsystem("c")
-    assert comp._inputs["x"][0] == 1.0 and comp._outputs["y"][0] == 1.0
+    # the component's own input (not its source) and output
+    assert prob.get_val("c.x", from_src=False)[0] == 1.0 and prob.get_val("c.y")[0] == 1.0
 
 
 def test_restoring_is_opt_in_installed_once_and_changes_nothing_on_success():
@@ -196,6 +196,5 @@ def test_restoring_is_opt_in_installed_once_and_changes_nothing_on_success():
             pass
         assert FiniteDifference.compute_approx_col_iter is method
     finally:
-        compat._STATE["permanent"] = False
-        compat._uninstall()
-    assert FiniteDifference.compute_approx_col_iter is original
+        compat.stop_restoring_failed_steps()
+    assert FiniteDifference.compute_approx_col_iter is original and not compat.restoring()

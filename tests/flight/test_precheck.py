@@ -134,11 +134,11 @@ def test_envelope_with_a_zero_lift_angle():
     v_max = brentq(lambda V: _trim_by_the_forward_model(k, V)[1] - 25.0, 60.0, 200.0)
     assert env.v_level_max == pytest.approx(v_max, rel=1e-3)
     # the energy bound's drag floor is the least drag power over every direction of v_b
-    from uas_codesign_mdao.flight.precheck import _drag_floor
+    from uas_codesign_mdao.flight.precheck import drag_floor
     angles = np.linspace(0.0, 2 * math.pi, 200001)
     vx, vz = np.cos(angles), np.sin(angles)
     power = k["kD"] * vx ** 2 + k["kL"] * vz ** 2 + k["kL"] * t0 * vx * vz
-    floor = _drag_floor(k["kL"], k["kD"], t0)
+    floor = drag_floor(k["kL"], k["kD"], t0)
     assert floor <= power.min() + 1e-15 and floor == pytest.approx(power.min(), rel=1e-7)
     assert floor < k["kD"]  # the zero-lift angle lowers it below kD
 

@@ -42,7 +42,7 @@ else:
     prob = build_codesign_problem(driver_options=options, recorder=f"{out}/cases.sql")
     driver = prob.driver
     par = prob.model.trajectories
-    owners = {s.name: rank for s in par._subsystems_myproc}
+    owners = {s.name: rank for s in par.system_iter(recurse=False)}  # the local ones
 prob.run_driver()
 prob.cleanup()
 owners = MPI.COMM_WORLD.gather(owners, root=0)
@@ -53,7 +53,7 @@ if rank == 0:
     result = {"x": [np.asarray(e["x"]).tolist() for e in driver.evaluations],
               "F": [np.asarray(e["F"]).tolist() for e in driver.evaluations],
               "success": [bool(e["success"]) for e in driver.evaluations],
-              "colors": driver._n_colors, "owners": owners, "fits": fits,
+              "colors": driver.n_colors, "owners": owners, "fits": fits,
               "thetas": thetas, "same_models": all(t == thetas for t in same_models),
               "model_comm_size": prob.model.comm.size}
     with open(f"{out}/result.json", "w") as fh:

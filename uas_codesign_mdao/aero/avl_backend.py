@@ -31,7 +31,8 @@ _INSTALL_HINT = (
 )
 
 
-def _import_optvl():
+def import_optvl():
+    """Optvl's ``OVLSolver`` (an ImportError saying what to install when it is missing)."""
     # optvl copies its shared library into a temporary folder and imports it from
     # there; with the temp folder itself on sys.path (a script run from /tmp) the
     # import collides, so load it with that entry hidden.
@@ -50,14 +51,14 @@ def _import_optvl():
 def avl_available():
     """True when the optvl package can be imported."""
     try:
-        _import_optvl()
+        import_optvl()
     except ImportError:
         return False
     return True
 
 
 @contextlib.contextmanager
-def _quiet_fd():
+def quiet_fortran_output():
     """Silence AVL's Fortran output, which bypasses sys.stdout."""
     sys.stdout.flush()
     saved = os.dup(1)
@@ -143,7 +144,7 @@ def solve_avl(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=N
     dict
         The same quantities as :func:`uas_codesign_mdao.aero.vlm.solve_vlm`.
     """
-    OVLSolver = _import_optvl()
+    OVLSolver = import_optvl()
     opts = options or PlanformOptions()
     text = avl_input_file(taper, sweep_le, twist_tip, control_fraction, opts)
     geo = planform_properties(taper, sweep_le, control_fraction, opts)
@@ -151,7 +152,7 @@ def solve_avl(taper, sweep_le, twist_tip, control_fraction, alpha=6.0, options=N
         path = os.path.join(tmp, "design.avl")
         with open(path, "w") as fh:
             fh.write(text)
-        with _quiet_fd():
+        with quiet_fortran_output():
             solver = OVLSolver(geo_file=path)
             solver.set_variable("alpha", float(alpha))
             solver.set_variable("beta", 0.0)

@@ -210,6 +210,14 @@ class MultiObjectiveBayesianDriver(Driver):
         return self.comm
 
     @property
+    def n_colors(self):
+        """Model evaluations run at once under MPI: the processes over ``procs_per_model``.
+
+        1 without MPI (and until the problem is set up).
+        """
+        return self._n_colors
+
+    @property
     def _under_mpi(self):
         return bool(MPI) and self._problem_comm is not None and self._problem_comm.size > 1
 

@@ -204,7 +204,7 @@ def _axial_normal(a, kL, kD, t0, kDi=0.0, suction=0.0):
             (1.0 - suction) * lift + suction * (n / c - polar * s / c))
 
 
-def _drag_floor(kL, kD, t0, suction=0.0):
+def drag_floor(kL, kD, t0, suction=0.0):
     """Least drag power per V^3 over every direction of the velocity in body axes.
 
     Eq. 6a: the least ``(kD v_bx^2 + kL v_bz^2 + kL t0 v_bx v_bz) / (v_bx^2 + v_bz^2)``
@@ -431,7 +431,7 @@ def _flight_time(m, k, max_flight_time):
     thrust = 1.01 * lim.thrust_max
     # eq. 6a's part loses cos(beta)^2 at a sideslip, the polar's (kD V^2 and more) not
     suction = float(k[7])
-    tilt = _drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])))
+    tilt = drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])))
     c = ((1.0 - suction) * tilt * math.cos(min(2.0 * lim.beta_max, math.pi / 2)) ** 2
          + suction * float(k[1]))
     work = veh.mass * veh.g * (m.outlet[2] - m.inlet[2])
