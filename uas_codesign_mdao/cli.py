@@ -770,7 +770,7 @@ def main(argv=None):
     if args.command is None:
         parser.print_help()
         return 0
-    from .drivers.evaluation import AllDesignsFailedError
+    from .drivers.core import AllDesignsFailedError
     from .drivers.ledger import LedgerError
     from .flight.mission import MissionError
     from .study import FlatModelWarning, StudyError, StudyWarning

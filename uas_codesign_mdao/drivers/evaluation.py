@@ -9,7 +9,8 @@
   warm start of a design is the nearest successful design finished before its batch
   was proposed, so it depends neither on the number of workers nor on the order in
   which designs finish.
-* :func:`doe_waves`, :func:`ledger_signature`, :func:`warm_start_defaults`.
+* :func:`ledger_signature`, :func:`warm_start_defaults` (and, from :mod:`.core`,
+  :func:`doe_waves` and :class:`AllDesignsFailedError`).
 """
 
 import json
@@ -18,6 +19,7 @@ import pathlib
 import numpy as np
 
 from .. import _om_compat as compat
+from .core import AllDesignsFailedError, doe_waves
 from .ledger import Ledger, LedgerError, LedgerView, decode_value, encode_value
 
 __all__ = ["AllDesignsFailedError", "EvaluationBook", "LedgerView", "ModelIO", "doe_waves",
@@ -74,17 +76,6 @@ def open_ledger(path, signature, resume, checkpoint):
     if not resume:
         pathlib.Path(checkpoint).unlink(missing_ok=True)
     return Ledger(path, signature, resume=resume)
-
-
-def doe_waves(n, waves):
-    """Slices of a DoE of ``n`` designs evaluated one after the other.
-
-    Each wave is as large as all before it: for 4 the ends are n/8, n/4, n/2, n, so a
-    warm-started wave starts from every design of the earlier ones.
-    """
-    ends = sorted({max(1, int(np.ceil(n / 2 ** (waves - 1 - w)))) for w in range(waves)})
-    starts = [0] + ends[:-1]
-    return [slice(a, b) for a, b in zip(starts, ends)]
 
 
 def warm_start_defaults(problem, pairs, where):
@@ -173,10 +164,6 @@ class ModelIO:
         if ok:
             return values
         return np.full(self.layout.n_obj, np.nan), np.full(self.layout.n_con, np.nan), None
-
-
-class AllDesignsFailedError(RuntimeError):
-    """Every design of the initial DoE failed: there is nothing to fit a surrogate to."""
 
 
 class EvaluationBook:

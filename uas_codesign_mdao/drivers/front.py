@@ -97,17 +97,6 @@ def predict_front(predict, dim, n_obj, n_con, use_success, pop_size, generations
     return U[order], Fp[order]
 
 
-def predict_and_choose(predict, layout, use_success, settings, seed):
-    """The predicted front as reported, and the designs to validate (unit cube).
-
-    ``settings``: ``front_pop_size``, ``front_generations``, ``n_validate`` (the
-    driver's options); the other arguments as :func:`predict_front`'s.
-    """
-    U, Fp = predict_front(predict, layout.dim, layout.n_obj, layout.n_con, use_success,
-                          settings["front_pop_size"], settings["front_generations"], seed)
-    return predicted_set(layout, U, Fp), U[validation_choice(len(U), settings["n_validate"])]
-
-
 def validation_choice(n_points, n_validate):
     """Indices of ``n_validate`` points spread evenly along a sorted front of ``n_points``."""
     n = min(n_validate, n_points)

@@ -77,13 +77,6 @@ class Surrogates:
         self.refit_every = refit_every
         self.multistart_every = multistart_every
 
-    @classmethod
-    def from_options(cls, n_models, options):
-        """The surrogates a driver's options (``n_start``, ``poly``, ...) ask for."""
-        return cls(n_models, options["n_start"], options["hyper_opt"], options["poly"],
-                   options["corr"], options["seed"], options["refit_every"],
-                   options["multistart_every"])
-
     @staticmethod
     def targets(F, G, ok):
         """What the response models are trained on: ``[F, G]`` with failures imputed.
@@ -383,9 +376,9 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
     ref_scaled : ndarray
     n_obj : int
     rng : numpy.random.Generator
-    settings : mapping
+    settings : AcquisitionSettings
         ``n_candidates``, ``ga_pop_size``, ``ga_generations``, ``polish``,
-        ``front_candidates``, ``front_sigma``.
+        ``front_candidates``, ``front_sigma`` (:class:`.core.AcquisitionSettings`).
     front_X : ndarray or None
         The designs (unit cube) of ``front_F``, for :func:`around_front`.
 
@@ -416,11 +409,9 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
             front_F = F[on_front] if feas.size else None
             front_X = X[on_front] if feas.size else None
         value = acquisition(surrogates, front_F, ref_scaled, n_obj, use_success)
-        local = around_front(rng, front_X, settings["front_candidates"],
-                             settings["front_sigma"])
-        u = maximize(value, rng, exclude, dim, settings["n_candidates"],
-                     settings["ga_pop_size"], settings["ga_generations"], settings["polish"],
-                     local)
+        local = around_front(rng, front_X, settings.front_candidates, settings.front_sigma)
+        u = maximize(value, rng, exclude, dim, settings.n_candidates, settings.ga_pop_size,
+                     settings.ga_generations, settings.polish, local)
         exclude = np.vstack([exclude, u])
         batch.append(u)
     acq_time = time.perf_counter() - t_acq - fit_time

@@ -268,7 +268,7 @@ class ProblemLayout:
             Driver-scaled F and G (what is optimized) instead of model units.
         """
         ev = evaluations
-        X = np.array([e["x"] for e in ev]).reshape(len(ev), -1)
+        X = np.array([e["x"] for e in ev], dtype=float).reshape(len(ev), self.dim)
         F = np.array([e["F"] for e in ev], dtype=float).reshape(len(ev), self.n_obj)
         G = np.array([e["G"] for e in ev], dtype=float).reshape(len(ev), self.n_con)
         ok = np.array([e["success"] for e in ev], dtype=bool)

@@ -17,11 +17,13 @@ continues a crashed run. ``om.AnalysisError``, the ``failure_exceptions`` and
 non-finite outputs are failed designs; any other exception stops the run with its
 traceback (the ledger keeps every finished evaluation).
 
-The parts: :mod:`.layout` (the problem flattened, options checked), :mod:`.evaluation`
-(designs on the model, the ledger, warm starts), :mod:`.infill` (surrogates,
-acquisition, its maximization), :mod:`.front` (evaluated and predicted fronts),
-:mod:`.evaluators` (serial, process pool, MPI). This class: the options, the loop and
-the glue.
+The parts: :mod:`.core` (the algorithm as ask and tell, no OpenMDAO: DoE waves, fit
+schedule, proposals, believer, validation), :mod:`.layout` (the problem flattened,
+options checked), :mod:`.evaluation` (designs on the model, the ledger, warm starts),
+:mod:`.infill` (surrogates, acquisition, its maximization), :mod:`.front` (evaluated and
+predicted fronts), :mod:`.evaluators` (serial, process pool, MPI). This class is the
+adapter: the options, mapping variables, evaluating and recording what the core asks
+for, checkpoints and printing.
 """
 
 import pathlib
@@ -35,10 +37,22 @@ from threadpoolctl import threadpool_limits
 
 from .. import _om_compat as compat
 from . import evaluation, evaluators, front
-from .infill import Surrogates, accuracy_line, kriging_believer
+from .core import (
+    AcquisitionSettings,
+    AllDesignsFailedError,
+    BayesianOptimizer,
+    FrontSettings,
+    MOBOSettings,
+    SurrogateSettings,
+)
+from .infill import accuracy_line
 from .layout import ProblemLayout, RunPlan
 from .ledger import write_checkpoint
 from .surrogate import CORR, POLY
+
+#: the core's defaults: the options below declare these (one source of truth)
+_DEFAULT = MOBOSettings()
+_SURROGATE, _ACQUISITION, _FRONT = _DEFAULT.surrogate, _DEFAULT.acquisition, _DEFAULT.front
 
 
 class MultiObjectiveBayesianDriver(Driver):
@@ -78,6 +92,9 @@ class MultiObjectiveBayesianDriver(Driver):
         ``loo_r2``, ``loo_coverage_95``, ``n`` (:meth:`.infill.Surrogates.accuracy`).
     surrogates : Surrogates
         The fitted Kriging models (after the run).
+    core : BayesianOptimizer
+        The ask/tell algorithm the run drove (:mod:`.core`; its settings are
+        :meth:`core_settings`).
     """
 
     def __init__(self, **kwargs):
@@ -91,7 +108,7 @@ class MultiObjectiveBayesianDriver(Driver):
         self.ref_point = None
         self.hv_history, self.timing, self.evaluations = [], [], []
         self.surrogate_accuracy = {}
-        self.layout = self.surrogates = None
+        self.layout = self.surrogates = self.core = None
         self._problem_comm = None
         self._color, self._n_colors = 0, 1
         # OpenMDAO's convention: printed by `openmdao cite script.py` (print_citations)
@@ -109,10 +126,11 @@ class MultiObjectiveBayesianDriver(Driver):
         declare("doe_points", default=None, allow_none=True,
                 desc="Initial designs in physical units replacing the LHS: a dict of "
                      "design variable name -> array (n, size), or an array (n, d)")
-        declare("max_infill", default=100, types=int, desc="Number of infill evaluations")
-        declare("batch_size", default=1, types=int, lower=1,
+        declare("max_infill", default=_DEFAULT.max_infill, types=int,
+                desc="Number of infill evaluations")
+        declare("batch_size", default=_DEFAULT.batch_size, types=int, lower=1,
                 desc="Designs proposed per iteration (Kriging believer beyond the first)")
-        declare("seed", default=0, types=int, lower=0, upper=2**32 - 1,
+        declare("seed", default=_DEFAULT.seed, types=int, lower=0, upper=2**32 - 1,
                 desc="Seed of every random choice (NumPy's range, [0, 2**32 - 1])")
         declare("workers", default=1, types=int, lower=1,
                 desc="Local worker processes (fork) evaluating a batch's designs, the DoE "
@@ -126,49 +144,52 @@ class MultiObjectiveBayesianDriver(Driver):
                      "units, before driver scaling), one value per objective entry, on "
                      "the worse side of the front (below it for a maximized objective); "
                      "None: the DoE's worst value plus 10 % of its range, per objective")
-        declare("poly", default="linear", values=list(POLY),
+        declare("poly", default=_SURROGATE.poly, values=list(POLY),
                 desc="Kriging trend (SMT poly)")
-        declare("corr", default="auto", values=list(CORR) + ["auto"],
+        declare("corr", default=_SURROGATE.corr, values=list(CORR) + ["auto"],
                 desc="Kriging kernel (SMT corr); 'auto': per response, at every "
                      "likelihood fit, the Matern 5/2 or 3/2 fit of higher leave-one-out "
                      "likelihood (the co-design's: 'matern52')")
         declare("failure_exceptions", default=(), types=(tuple, list), recordable=False,
                 desc="Exception classes, besides om.AnalysisError, that mark a design as "
                      "failed (the run goes on); any other exception stops the run")
-        declare("n_start", default=5, types=int, lower=1,
+        declare("n_start", default=_SURROGATE.n_start, types=int, lower=1,
                 desc="Likelihood multistarts of the first full fit of each surrogate")
-        declare("refit_every", default=5, types=int, lower=1,
+        declare("refit_every", default=_SURROGATE.refit_every, types=int, lower=1,
                 desc="Re-estimate hyperparameters every this many iterations (one start "
                      "from the previous ones); in between only the posterior is updated")
-        declare("multistart_every", default=25, types=int, lower=0,
+        declare("multistart_every", default=_SURROGATE.multistart_every, types=int,
+                lower=0,
                 desc="Re-estimate hyperparameters from scratch (n_start starts) every this "
                      "many iterations; 0: only at the first fit")
-        declare("hyper_opt", default="Cobyla", values=["Cobyla", "TNC"],
+        declare("hyper_opt", default=_SURROGATE.hyper_opt, values=["Cobyla", "TNC"],
                 desc="SMT likelihood optimizer")
         declare("acquisition", default="ehvi", values=["ehvi"],
                 desc="Acquisition function (exact expected hypervolume improvement)")
         declare("constraint_handling", default="pof", values=["pof"],
                 desc="Constraints enter as the probability of feasibility")
-        declare("ga_pop_size", default=50, types=int, lower=4,
+        declare("ga_pop_size", default=_ACQUISITION.ga_pop_size, types=int, lower=4,
                 desc="Acquisition GA population (paper: 1000; see the benchmark)")
-        declare("ga_generations", default=30, types=int, lower=1,
+        declare("ga_generations", default=_ACQUISITION.ga_generations, types=int, lower=1,
                 desc="Acquisition GA generations (paper: 100; see the benchmark)")
-        declare("polish", default=True, types=bool,
+        declare("polish", default=_ACQUISITION.polish, types=bool,
                 desc="Refine the GA's best design with L-BFGS-B on the acquisition")
-        declare("n_candidates", default=2000, types=int, lower=1,
+        declare("n_candidates", default=_ACQUISITION.n_candidates, types=int, lower=1,
                 desc="Random candidates whose best seed the GA population")
-        declare("front_candidates", default=500, types=int, lower=0,
+        declare("front_candidates", default=_ACQUISITION.front_candidates, types=int,
+                lower=0,
                 desc="Candidates near the evaluated front's designs, scored with the "
                      "random ones for the GA's seed (front design + normal step of "
                      "front_sigma per unit-cube coordinate); 0: random candidates only "
                      "(the co-design's)")
-        declare("front_sigma", default=0.05, types=float, lower=1e-6, upper=1.0,
+        declare("front_sigma", default=_ACQUISITION.front_sigma, types=float, lower=1e-6,
+                upper=1.0,
                 desc="Standard deviation (unit cube) of the steps of front_candidates")
-        declare("front_pop_size", default=100, types=int, lower=4,
+        declare("front_pop_size", default=_FRONT.pop_size, types=int, lower=4,
                 desc="NSGA-II population for the predicted front")
-        declare("front_generations", default=100, types=int, lower=1,
+        declare("front_generations", default=_FRONT.generations, types=int, lower=1,
                 desc="NSGA-II generations for the predicted front")
-        declare("n_validate", default=5, types=int, lower=0,
+        declare("n_validate", default=_FRONT.n_validate, types=int, lower=0,
                 desc="Designs of the predicted front evaluated on the true model")
         declare("ledger_file", default=None, allow_none=True, types=(str, pathlib.Path),
                 desc="Evaluation ledger (JSON lines); None: mobo_ledger.jsonl in the "
@@ -287,8 +308,12 @@ class MultiObjectiveBayesianDriver(Driver):
             evaluations=self.evaluations)
         self.model_io = evaluation.ModelIO(self, layout, opts["warm_start"],
                                            self._carry_defaults, plan.failures)
-        self.surrogates = Surrogates.from_options(layout.n_obj + layout.n_con, opts)
         self._evaluator = evaluators.for_driver(self)
+        given = None if plan.given_ref is None else layout.scaled_f(plan.given_ref)
+        self.core = BayesianOptimizer(
+            plan.doe_unit, layout.n_obj, layout.n_con, self.core_settings(), ref_point=given,
+            fit_evaluator=self._evaluator, share=self._share, where=self.msginfo)
+        self.surrogates = self.core.surrogates
         try:
             # one BLAS thread here as in every worker: a two-thread BLAS rounds the
             # likelihood differently and moves SMT's fitted correlation lengths by 1e-4
@@ -298,42 +323,62 @@ class MultiObjectiveBayesianDriver(Driver):
         finally:
             self._evaluator.close()
 
+    def core_settings(self):
+        """The options as the ask/tell core's grouped settings (:class:`.core.MOBOSettings`)."""
+        o = self.options
+        return MOBOSettings(
+            max_infill=o["max_infill"], batch_size=o["batch_size"], seed=o["seed"],
+            doe_waves=o["doe_waves"] if o["warm_start"] else 1,
+            surrogate=SurrogateSettings(
+                poly=o["poly"], corr=o["corr"], n_start=o["n_start"],
+                refit_every=o["refit_every"], multistart_every=o["multistart_every"],
+                hyper_opt=o["hyper_opt"]),
+            acquisition=AcquisitionSettings(
+                ga_pop_size=o["ga_pop_size"], ga_generations=o["ga_generations"],
+                polish=o["polish"], n_candidates=o["n_candidates"],
+                front_candidates=o["front_candidates"], front_sigma=o["front_sigma"]),
+            front=FrontSettings(pop_size=o["front_pop_size"],
+                                generations=o["front_generations"],
+                                n_validate=o["n_validate"]))
+
     def _run_loop(self):
-        opts, layout, plan = self.options, self.layout, self._plan
-        t0 = time.perf_counter()
-        waves = opts["doe_waves"] if opts["warm_start"] else 1
-        for wave in evaluation.doe_waves(len(plan.doe_unit), waves):
-            self._evaluate(plan.doe_unit[wave], "doe", 0)
-        self._stop_if_all_failed()
-        if plan.given_ref is not None:
-            self._ref_scaled, self.ref_point = layout.scaled_f(plan.given_ref), plan.given_ref
-        else:
-            self._ref_scaled = front.derive_ref_point(*self._data()[1:], where=self.msginfo)
-            self.ref_point = layout.unscaled_f(self._ref_scaled)
-        self._record_iteration(0, 0.0, 0.0, t0)
-        if plan.given_ref is not None and self.hv_history[0] == 0.0:
-            issue_warning(
-                f"no feasible DoE design dominates ref_point {np.asarray(plan.given_ref).tolist()}"
-                " (model units): the hypervolume is 0 and stays so until a design beats the "
-                "reference in every objective; give one on the worse side of every feasible "
-                "value of interest, or None (the DoE's worst + 10 % of its range)",
-                prefix=self.msginfo, category=DriverWarning)
-        remaining, iteration = opts["max_infill"], 0
-        while remaining > 0:
-            iteration += 1
-            q = min(opts["batch_size"], remaining)
-            batch, fit_time, acq_time = self._propose(iteration, q)
-            t_eval = time.perf_counter()
-            self._evaluate(batch, "infill", iteration)
-            remaining -= q
-            self._record_iteration(iteration, fit_time, acq_time, t_eval)
-        self._predict_and_validate(iteration + 1)
+        """Evaluate and record what the core asks for, until it is done."""
+        opts, layout, plan, core = self.options, self.layout, self._plan, self.core
+        t_eval = time.perf_counter()
+        while not core.done:
+            ask = core.ask()
+            if ask.phase != "doe":
+                t_eval = time.perf_counter()
+            entries = self._evaluate(ask.X, ask.phase, ask.iteration) if len(ask.X) else []
+            try:
+                done = core.tell(*layout.arrays(entries, scaled=True))
+            except AllDesignsFailedError:
+                self._stop_if_all_failed()  # the same error, with the first failure's message
+                raise
+            if done is None:
+                continue
+            if done.phase == "doe":
+                self.ref_point = (plan.given_ref if plan.given_ref is not None
+                                  else layout.unscaled_f(core.ref_point))
+            self._record_iteration(done, t_eval)
+            if done.phase == "doe" and plan.given_ref is not None and \
+                    self.hv_history[0] == 0.0:
+                issue_warning(
+                    "no feasible DoE design dominates ref_point "
+                    f"{np.asarray(plan.given_ref).tolist()} (model units): the hypervolume "
+                    "is 0 and stays so until a design beats the reference in every "
+                    "objective; give one on the worse side of every feasible value of "
+                    "interest, or None (the DoE's worst + 10 % of its range)",
+                    prefix=self.msginfo, category=DriverWarning)
+            if done.phase == "validation":
+                self.predicted_front = front.predicted_set(layout, *core.predicted)
+                self.validated_front = front.validated_set(layout, entries)
         self.pareto = front.pareto_set(layout, self.evaluations)
         self.surrogate_accuracy = self.surrogates.accuracy(
-            *self._data(), layout.row_names(), layout.response_scale())
+            *core.data(), layout.row_names(), layout.response_scale())
         for name, metrics in self.surrogate_accuracy.items() if opts["verbose"] else ():
             print(f"[MOBO] {accuracy_line(name, metrics)}", flush=True)
-        self._save_checkpoint(iteration + 1, final=True)
+        self._save_checkpoint(core.iteration, final=True)
         return self.pareto["index"].size == 0
 
     def _stop_if_all_failed(self):
@@ -341,7 +386,7 @@ class MultiObjectiveBayesianDriver(Driver):
         doe = [e for e in self.evaluations if e.get("phase", "doe") == "doe"]
         if doe and not any(e["success"] for e in doe):
             first = min(doe, key=lambda e: e["index"])
-            raise evaluation.AllDesignsFailedError(
+            raise AllDesignsFailedError(
                 f"every one of the {len(doe)} DoE designs failed; the first (evaluation "
                 f"{first['index']}): {first.get('msg') or 'no message'}; every evaluation is "
                 f"in {self.ledger_file}")
@@ -349,51 +394,25 @@ class MultiObjectiveBayesianDriver(Driver):
     def _evaluate(self, units, phase, iteration):
         return self._book.evaluate(units, phase, iteration, self._evaluator)
 
-    def _data(self):
-        """X (unit cube), F, G (driver-scaled) and success of every evaluation."""
-        return self.layout.arrays(self.evaluations, scaled=True)
+    def _record_iteration(self, done, t_eval):
+        """Hypervolume (model units) and timing of a completed :class:`.core.Iteration`.
 
-    def _record_iteration(self, iteration, fit_time, acq_time, t_eval, report=True):
-        """Hypervolume (model units) and timing after an iteration; checkpoint, report."""
-        hv = front.front_hypervolume(*self._data()[1:], self._ref_scaled)
-        self.hv_history.append(hv / self.layout.volume_scale())
-        self.timing.append(dict(iteration=iteration, fit=fit_time, acquisition=acq_time,
-                                evaluation=time.perf_counter() - t_eval))
-        if iteration and report:
-            self._save_checkpoint(iteration)
-        if self.options["verbose"] and report:
-            t = self.timing[-1]
-            print(f"[MOBO] iteration {iteration:3d}  evaluations {len(self.evaluations):4d}  "
-                  f"hypervolume {self.hv_history[-1]:.6g}  fit {t['fit']:.2f} s  "
-                  f"acquisition {t['acquisition']:.2f} s  evaluation {t['evaluation']:.2f} s",
-                  flush=True)
-
-    def _propose(self, iteration, q):
-        """Fit the surrogates and propose ``q`` designs (unit cube, rows).
-
-        Returns
-        -------
-        (ndarray, float, float)
-            The designs, seconds spent fitting and maximizing the acquisition.
+        Then a checkpoint and the report line, but not after the validations.
         """
-        t_fit = time.perf_counter()
-        use_success = self._fit(iteration)  # on every rank: the fits are spread over them
-        fit_time = time.perf_counter() - t_fit
-        batch, believer_time, acq_time = self._share(
-            lambda: self._acquire(iteration, q, use_success))
-        return batch, fit_time + believer_time, acq_time
-
-    def _fit(self, iteration):
-        return self.surrogates.fit(*self._data(), iteration, self._evaluator)
-
-    def _acquire(self, iteration, q, use_success):
-        """Maximize the acquisition ``q`` times, Kriging believer between (rank 0)."""
-        rng = np.random.default_rng([self.options["seed"], iteration])
-        data = self._data()
-        idx = front.evaluated_front(*data[1:])
-        return kriging_believer(self.surrogates, data, data[1][idx] if idx.size else None, q,
-                                use_success, self._ref_scaled, self.layout.n_obj, rng,
-                                self.options, data[0][idx] if idx.size else None)
+        self.hv_history.append(done.hypervolume / self.layout.volume_scale())
+        self.timing.append(dict(iteration=done.iteration, fit=done.fit,
+                                acquisition=done.acquisition,
+                                evaluation=time.perf_counter() - t_eval))
+        if done.phase == "validation":
+            return
+        if done.iteration:
+            self._save_checkpoint(done.iteration)
+        if self.options["verbose"]:
+            t = self.timing[-1]
+            print(f"[MOBO] iteration {done.iteration:3d}  evaluations "
+                  f"{len(self.evaluations):4d}  hypervolume {self.hv_history[-1]:.6g}  "
+                  f"fit {t['fit']:.2f} s  acquisition {t['acquisition']:.2f} s  "
+                  f"evaluation {t['evaluation']:.2f} s", flush=True)
 
     def _save_checkpoint(self, iteration, final=False):
         if not self._is_root:
@@ -405,15 +424,3 @@ class MultiObjectiveBayesianDriver(Driver):
         if final:
             state["surrogate_accuracy"] = self.surrogate_accuracy
         write_checkpoint(self._checkpoint, state)
-
-    def _predict_and_validate(self, iteration):
-        """NSGA-II on the surrogate means; evaluate a spread of the predicted front."""
-        use_success = self._fit(0)  # a full refit on all the data, on every rank
-        rng = np.random.default_rng([self.options["seed"], iteration])
-        self.predicted_front, chosen = self._share(lambda: front.predict_and_choose(
-            self.surrogates.predict, self.layout, use_success, self.options,
-            int(rng.integers(2 ** 31))))
-        t0 = time.perf_counter()
-        entries = self._evaluate(chosen, "validation", iteration) if len(chosen) else []
-        self.validated_front = front.validated_set(self.layout, entries)
-        self._record_iteration(iteration, 0.0, 0.0, t0, report=False)
