@@ -290,7 +290,7 @@ FAST_TIER = (
 COMPAT_TIER = FAST_TIER + (
     "drivers/test_scaling.py", "drivers/test_setup_checks.py", "drivers/test_model_errors.py",
     "drivers/test_non_finite_outputs.py", "drivers/test_mobo_driver.py",
-    "drivers/test_ledger_faults.py", "test_docs_reproducers.py",
+    "drivers/test_ledger_faults.py", "drivers/test_core.py", "test_docs_reproducers.py",
 )
 
 

@@ -125,3 +125,16 @@ def test_the_core_imports_no_openmdao():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip() == "False"
+
+
+def test_the_docs_example_runs_and_prints_what_it_says(capsys):
+    """docs/mobo.md's ask/tell block, executed; its comment is its output."""
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).parents[2] / "docs" / "mobo.md").read_text()
+    section = text.split("## The algorithm without OpenMDAO", 1)[1].split("\n## ", 1)[0]
+    code = re.search(r"```python\n(.*?)```", section, re.S)[1]
+    exec(compile(code, "docs/mobo.md (ask/tell block)", "exec"), {})
+    expected = re.search(r"print\(.*\)\s+# (.*)", code)[1]
+    assert capsys.readouterr().out.strip() == expected

@@ -155,3 +155,23 @@ def test_checkpoints_get_the_permissions_the_umask_gives(tmp_path, umask):
     mode = (tmp_path / "state.json").stat().st_mode & 0o777
     assert mode == 0o666 & ~umask == (tmp_path / "plain.json").stat().st_mode & 0o777
     assert json.loads((tmp_path / "state.json").read_text()) == {"a": 1}
+
+
+@pytest.mark.parametrize("acquisition, resumes", [("ehvi", True), ("qnehvi", False)])
+def test_a_ledger_with_the_retired_single_value_options_resumes(finished, tmp_path,
+                                                                 acquisition, resumes):
+    """Ledgers written when ``acquisition`` and ``constraint_handling`` were options (each
+    with one allowed value) still resume; any other value was never this driver's."""
+    path, lines, reference = finished
+    header = json.loads(lines[0])
+    header["signature"].update(acquisition=acquisition, constraint_handling="pof")
+    target = tmp_path / "ledger.jsonl"
+    target.write_text("\n".join([json.dumps(header)] + lines[1:]))
+    if not resumes:
+        with pytest.raises(LedgerError, match=r"differs in: acquisition"):
+            _run(restart_from=str(target))
+        return
+    driver, comp = _run(restart_from=str(target))
+    assert comp.evaluations == 0  # every evaluation from the ledger
+    np.testing.assert_array_equal([e["F"] for e in driver.evaluations],
+                                  [e["F"] for e in reference.evaluations])

@@ -27,8 +27,8 @@ __all__ = ["AllDesignsFailedError", "EvaluationBook", "LedgerView", "ModelIO", "
 
 #: driver options that change a run's result: part of the ledger's signature
 SIGNATURE_OPTIONS = ("max_infill", "batch_size", "seed", "poly", "corr", "n_start",
-                     "refit_every", "multistart_every", "hyper_opt", "acquisition",
-                     "constraint_handling", "ga_pop_size", "ga_generations", "polish",
+                     "refit_every", "multistart_every", "hyper_opt",
+                     "ga_pop_size", "ga_generations", "polish",
                      "n_candidates", "front_pop_size", "front_generations", "n_validate")
 
 

@@ -27,6 +27,12 @@ import zlib
 import numpy as np
 
 
+#: options that had a single allowed value and are gone: a ledger written with them at
+#: that value resumes (they never changed a result)
+RETIRED_OPTIONS = {"acquisition": "ehvi", "constraint_handling": "pof"}
+_NOT_RETIRED = object()
+
+
 class LedgerError(RuntimeError):
     """The ledger cannot be used to resume this run (message says why)."""
 
@@ -212,7 +218,8 @@ class Ledger:
 
     def _read(self):
         records = _records(self.path)
-        theirs = records[0]["signature"]
+        theirs = {k: v for k, v in records[0]["signature"].items()
+                  if RETIRED_OPTIONS.get(k, _NOT_RETIRED) != v}
         if theirs != self.signature:
             diff = sorted(k for k in set(theirs) | set(self.signature)
                           if theirs.get(k) != self.signature.get(k))

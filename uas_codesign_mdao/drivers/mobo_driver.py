@@ -164,10 +164,6 @@ class MultiObjectiveBayesianDriver(Driver):
                      "many iterations; 0: only at the first fit")
         declare("hyper_opt", default=_SURROGATE.hyper_opt, values=["Cobyla", "TNC"],
                 desc="SMT likelihood optimizer")
-        declare("acquisition", default="ehvi", values=["ehvi"],
-                desc="Acquisition function (exact expected hypervolume improvement)")
-        declare("constraint_handling", default="pof", values=["pof"],
-                desc="Constraints enter as the probability of feasibility")
         declare("ga_pop_size", default=_ACQUISITION.ga_pop_size, types=int, lower=4,
                 desc="Acquisition GA population (paper: 1000; see the benchmark)")
         declare("ga_generations", default=_ACQUISITION.ga_generations, types=int, lower=1,
