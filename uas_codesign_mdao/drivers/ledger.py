@@ -26,7 +26,6 @@ import zlib
 
 import numpy as np
 
-
 #: options that had a single allowed value and are gone: a ledger written with them at
 #: that value resumes (they never changed a result)
 RETIRED_OPTIONS = {"acquisition": "ehvi", "constraint_handling": "pof"}
