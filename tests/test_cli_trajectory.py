@@ -93,7 +93,9 @@ def test_bad_flags_are_one_line_before_any_work(tmp_path, capsys, monkeypatch, f
                                                 message):
     import uas_codesign_mdao.flight as flight
 
-    monkeypatch.setattr(cli, "_flat_coefficients", _no_work, raising=False)
+    from uas_codesign_mdao.cli import flight_commands
+
+    monkeypatch.setattr(flight_commands, "flat_coefficients", _no_work)
     monkeypatch.setattr(flight, "get_optimizer", _no_work)
     out = tmp_path / "out"
     assert main(["trajectory", *flags, "--out", str(out)]) == 2
