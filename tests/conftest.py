@@ -278,7 +278,7 @@ FAST_TIER = (
     "aero/test_vlm.py", "aero/test_geometry.py", "aero/test_drag.py",
     "flight/test_bspline.py", "flight/test_mission.py", "flight/test_mission_suite.py",
     "flight/test_dubins.py", "flight/test_performance.py", "flight/test_dynamics_flatness.py",
-    "flight/test_precheck.py", "components/test_aero_components.py",
+    "flight/test_precheck.py", "components/test_aero_components.py", "components/test_checks.py",
     "drivers/test_om_compat.py", "drivers/test_infill.py", "drivers/test_subset_selection.py",
     "drivers/test_acquisition.py", "test_spec.py",
 )

@@ -92,7 +92,6 @@ def _no_work(*args, **kwargs):
 def test_bad_flags_are_one_line_before_any_work(tmp_path, capsys, monkeypatch, flags,
                                                 message):
     import uas_codesign_mdao.flight as flight
-
     from uas_codesign_mdao.cli import flight_commands
 
     monkeypatch.setattr(flight_commands, "flat_coefficients", _no_work)

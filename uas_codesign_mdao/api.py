@@ -29,6 +29,8 @@ from .components import (
     StabilityComp,
     TrajectoryComp,
     VortexLatticeComp,
+    check_partials,
+    check_totals,
 )
 from .drivers import MultiObjectiveBayesianDriver
 from .flight import (
@@ -58,4 +60,5 @@ __all__ = [
     "TrajectorySettings", "Vehicle", "load_mission", "simulate", "solve_trajectory",
     "MultiObjectiveBayesianDriver",
     "restore_after_failed_steps", "restoring_failed_steps", "stop_restoring_failed_steps",
+    "check_partials", "check_totals",
 ]

@@ -30,6 +30,7 @@ import warnings
 
 import numpy as np
 import openmdao.api as om
+from openmdao.core.system import System
 
 from .aero import DESIGN_BOUNDS, DESIGN_UNITS, NAMED_DESIGNS
 from .components import AeroGroup, ProfileDragComp, TrajectoryComp
@@ -172,8 +173,8 @@ def _spec_of_keywords(driver_options, warm_start=True, trajectory_options=None, 
     return spec, runtime
 
 
-def build_codesign_problem(spec=None, *, mission=None, driver_options=None, recorder=None,
-                           **settings):
+def build_codesign_problem(spec=None, *, aero=None, mission=None, driver_options=None,
+                           recorder=None, **settings):
     """The nested multi-objective co-design problem (paper eq. 1, section IV).
 
     Parameters
@@ -183,6 +184,15 @@ def build_codesign_problem(spec=None, *, mission=None, driver_options=None, reco
         trajectory options, driver settings and execution. Default
         ``CodesignSpec()``, the paper's budget and settings, which ``uas-codesign run``
         also runs. Instead of it the settings may be given as keywords (below).
+    aero : om.System, optional
+        Your own aircraft model instead of the package's aero chain (``AeroGroup``):
+        any OpenMDAO system (promoted into the model) with the design variables as
+        inputs (taper, sweep_le [deg], twist_tip [deg], control_fraction) and as outputs
+        the flat-model coefficients the trajectories fly (:data:`AERO_OUTPUTS`: kL, kD
+        [kg/m]; k_l, k_m, k_n [kg]; alpha_0 [rad]; kDi [m/kg]; suction [-]; alpha_0 =
+        kDi = suction = 0 is the paper's eq. 6a) and the stability derivatives Cm_alpha,
+        Cn_beta [1/rad]. The spec's aircraft part (``spec.aero``) is then unused and
+        must be the default; the system's class enters the ledger's signature.
     mission : None, path, dict or Mission
         The survey mission (None: the paper's, ``missions/survey.yaml``).
     driver_options : dict, optional
@@ -224,8 +234,19 @@ def build_codesign_problem(spec=None, *, mission=None, driver_options=None, reco
         if unknown:
             raise TypeError(f"driver_options {unknown} are settings of the problem: give "
                             "them in spec.driver (DriverSpec)")
+    if aero is not None:
+        if not isinstance(aero, System):
+            raise TypeError(f"aero must be an OpenMDAO System (a Group or component); got "
+                            f"{type(aero).__name__}")
+        if spec.aero != AeroSpec():
+            raise TypeError("spec.aero (the package's aircraft model settings) given beside "
+                            "aero=: your system is the aircraft model; leave spec.aero at "
+                            "its default")
     prob = om.Problem(reports=False)
-    _aero(prob, mission, spec.aero)
+    if aero is None:
+        _aero(prob, mission, spec.aero)
+    else:
+        prob.model.add_subsystem("aero", aero, promotes=["*"])
     _trajectories(prob.model, mission, spec.trajectory)
     _design_variables(prob.model)
     prob.model.add_objective("J_energy", units="N*s")
@@ -238,13 +259,36 @@ def build_codesign_problem(spec=None, *, mission=None, driver_options=None, reco
     options.update(runtime)
     options["ledger_metadata"] = {**spec.ledger_metadata(mission_record(mission)[1]),
                                   **(runtime.get("ledger_metadata") or {})}
+    if aero is not None:
+        options["ledger_metadata"]["aero_system"] = (f"{type(aero).__module__}."
+                                                     f"{type(aero).__qualname__}")
     if spec.driver.warm_start:
         options.setdefault("warm_start", dict(WARM_START))
     prob.driver = MultiObjectiveBayesianDriver(**options)
     _attach(prob.driver, recorder)
     prob.setup()
+    if aero is not None:
+        _check_aero_outputs(prob)
     set_design(prob, NAMED_DESIGNS["default"])
     return prob
+
+
+#: what an aircraft model gives the co-design (promoted outputs; ``aero=`` of
+#: :func:`build_codesign_problem`): the flat-model coefficients and the stability
+#: derivatives
+AERO_OUTPUTS = (*COEFFICIENT_NAMES, "Cm_alpha", "Cn_beta")
+
+
+def _check_aero_outputs(prob):
+    """A user's aero system must give every output the co-design reads (named if not)."""
+    outputs = prob.model.list_outputs(val=False, prom_name=True, out_stream=None,
+                                      all_procs=True)
+    given = {meta["prom_name"] for name, meta in outputs if name.startswith("aero.")}
+    missing = [name for name in AERO_OUTPUTS if name not in given]
+    if missing:
+        raise ValueError(f"aero must output {', '.join(AERO_OUTPUTS)} (promoted); missing: "
+                         f"{', '.join(missing)} (alpha_0 = kDi = suction = 0 is the paper's "
+                         "eq. 6a: output them as zeros for it)")
 
 
 def build_sequential_problem(coefficient_model="paper", calibration=None, recorder=None,

@@ -22,6 +22,7 @@ from uas_codesign_mdao.aero.coefficients import COEFFICIENT_NAMES, PAPER_REFEREN
 from uas_codesign_mdao.aero.drag import profile_drag
 from uas_codesign_mdao.api import restoring_failed_steps
 from uas_codesign_mdao.codesign import DESIGN_UNITS, set_design
+from uas_codesign_mdao.components.checks import check_partials, check_totals
 
 COARSE = dict(num_chordwise=4, num_spanwise=12)
 K_NAMES = list(COEFFICIENT_NAMES)
@@ -34,29 +35,11 @@ def _problem(comp, name="comp"):
     return prob
 
 
-def check_component_partials(prob, method="fd", **kw):
-    """The shared partials check: declared (cs or analytic) against an independent FD."""
-    prob.run_model()
-    data = prob.check_partials(method=method, form="central", step=1e-6, out_stream=None,
-                               **kw)
-    assert_check_partials(data, atol=1e-6, rtol=1e-5)
-    return data
-
-
-def assert_totals_match(data, rtol, atol):
-    """Every sub-Jacobian of check_totals (OpenMDAO 3.45's assert_check_totals stops at
-    the first one)."""
-    assert data
-    for key, entry in data.items():
-        np.testing.assert_allclose(entry["J_fwd"], entry["J_fd"], rtol=rtol, atol=atol,
-                                   err_msg=str(key))
-
-
 def test_geometry_comp_partials_and_values():
     prob = _problem(uas.GeometryComp(**COARSE))
     prob.set_val("sweep_le", 30.0, units="deg")
     prob.set_val("control_fraction", 0.55)
-    check_component_partials(prob)
+    check_partials(prob)
     assert_near_equal(prob.get_val("S"), 0.06 + 0.12 * 1.47, 1e-14)
     # the lattice is no output of the geometry (the vortex lattice builds its own)
     with pytest.raises(KeyError, match="mesh"):
@@ -67,7 +50,7 @@ def test_lattice_mesh_comp_partials_and_values():
     prob = _problem(uas.LatticeMeshComp(**COARSE))
     prob.set_val("sweep_le", 30.0, units="deg")
     prob.set_val("control_fraction", 0.55)
-    check_component_partials(prob)
+    check_partials(prob)
     assert prob.get_val("mesh").shape == (5, 13, 3)
     assert prob.get_val("elevon_mask").shape == (12, 4)
     # the lattice the vortex lattice solves
@@ -96,7 +79,7 @@ def test_the_aero_group_outputs_the_lattice_only_when_asked():
 
 def test_vlm_comp_partials_and_values():
     prob = _problem(uas.VortexLatticeComp(**COARSE))
-    check_component_partials(prob)
+    check_partials(prob)
     expected = analyze_design(**NAMED_DESIGNS["default"], **COARSE)
     for name in ("CL", "Cm_alpha", "Cn_beta", "CL_de", "Cl_da"):
         assert_near_equal(prob.get_val(name), expected[name], 1e-12)
@@ -109,7 +92,7 @@ def test_coefficients_comp_partials_for_both_models():
         for drag, zero_lift in (("profile", "lattice"), ("paper", "none")):
             prob = _problem(uas.AeroCoefficientsComp(coefficient_model=model, drag_model=drag,
                                                      zero_lift_angle=zero_lift, **COARSE))
-            data = check_component_partials(prob)
+            data = check_partials(prob)
             # every declared dependence is there, none silently missing
             pairs = {key for key in data["comp"]}
             assert (("kD", "CD0") in pairs) == (drag == "profile")
@@ -120,11 +103,11 @@ def test_profile_drag_and_performance_partials():
     prob = _problem(uas.ProfileDragComp(**COARSE))
     prob.set_val("taper", 0.3)
     prob.set_val("sweep_le", 20.0, units="deg")
-    check_component_partials(prob)
+    check_partials(prob)
     prob = _problem(uas.FlatPerformanceComp())
     prob.set_val("alpha_0", 0.9, units="deg")
     prob.set_val("suction", 0.0)  # eq. 6a's tilt, closed forms (complex steps in suction)
-    check_component_partials(prob)
+    check_partials(prob)
     # the polar's best L/D comes from a maximization (to about 1e-13 in tan(alpha)): a
     # larger difference step keeps that noise out of the reference
     prob = _problem(uas.FlatPerformanceComp())
@@ -138,11 +121,8 @@ def test_profile_drag_and_performance_partials():
     chain = om.Problem(reports=False)
     chain.model.add_subsystem("aero", uas.AeroGroup(**COARSE), promotes=["*"])
     chain.setup(force_alloc_complex=True)
-    chain.run_model()
-    data = chain.check_totals(of=["kD", "alpha_0", "LD_cruise", "LD_max"],
-                              wrt=["taper", "sweep_le", "twist_tip"], method="fd",
-                              form="central", step=1e-6, out_stream=None)
-    assert_totals_match(data, rtol=1e-5, atol=1e-10)
+    check_totals(chain, of=["kD", "alpha_0", "LD_cruise", "LD_max"],
+                 wrt=["taper", "sweep_le", "twist_tip"], rtol=1e-5, atol=1e-10)
     tot = chain.compute_totals(of=["kD", "alpha_0"], wrt=["twist_tip"],
                                return_format="flat_dict")
     assert tot["kD", "twist_tip"][0, 0] == 0.0  # the profile drag is the planform's
@@ -167,7 +147,7 @@ def test_a_given_cd0_is_an_input_of_the_group():
 def test_stability_comp_analytic_partials():
     prob = _problem(uas.StabilityComp())
     prob.set_val("x_cg", 0.15)
-    check_component_partials(prob, method="cs")
+    check_partials(prob, method="cs")
 
 
 def _aero_group(**kw):
@@ -279,9 +259,7 @@ def test_cg_partials_are_the_moment_transfer():
     assert tot["k_m", "x_cg"][0, 0] == pytest.approx(-q * 0.7 * val["CL_alpha"], rel=1e-9)
     assert tot["CL", "x_cg"][0, 0] == 0.0
     # and the whole chain's totals against finite differences
-    data = prob.check_totals(of=of, wrt=["x_cg"], method="fd", form="central", step=1e-6,
-                             out_stream=None)
-    assert_totals_match(data, rtol=1e-6, atol=1e-9)
+    check_totals(prob, of=of, wrt=["x_cg"], rtol=1e-6, atol=1e-9)
 
 
 def test_cg_is_an_input_not_an_option():
@@ -461,9 +439,9 @@ def test_check_totals_with_every_design_variable_on_a_bound(design, method):
         form="backward" if design["control_fraction"] == 1.0 else "forward")
     with warnings.catch_warnings():
         warnings.simplefilter("error", DesignOutOfBoundsWarning)
-        data = prob.check_totals(method=method, out_stream=None, **inwards)
-    # differences of step 1e-6 carry a truncation error ~ 1e-6 |f''|
-    assert_totals_match(data, rtol=2e-4 if method == "fd" else 1e-9, atol=1e-8)
+        # differences of step 1e-6 carry a truncation error ~ 1e-6 |f''|
+        data = check_totals(prob, method=method, rtol=2e-4 if method == "fd" else 1e-9,
+                            atol=1e-8, **inwards)
     # the checks are not trivially zero: the elevon derivatives move with f_C, on both
     # bounds (on the upper one, forward differences would step past it, where the elevon
     # covers the whole outer wing whatever f_C, and find zero)

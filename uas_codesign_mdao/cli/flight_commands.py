@@ -80,9 +80,9 @@ def cmd_trajectory(args):
     """
     import pathlib
 
+    from .. import plots
     from ..flight import get_optimizer, load_mission
     from ..trajectory_io import write_trajectory
-    from .. import plots
 
     check_trajectory_args(args)
     mission = load_mission(args.mission)

@@ -79,9 +79,9 @@ class VortexLatticeComp(om.ExplicitComponent):
         for name, (unit, desc) in VLM_OUTPUTS.items():
             self.add_output(name, val=0.0, units=_UNITS[unit], desc=desc)
         if self.options["backend"] == "avl":
-            from ..aero.avl_backend import _import_optvl
+            from ..aero.avl_backend import import_optvl
 
-            _import_optvl()  # fail at setup, with the install hint, not mid-run
+            import_optvl()  # fail at setup, with the install hint, not mid-run
             # central differences whose steps stay inside the bound tolerance, so that
             # they evaluate on a bound; AVL's strip layout moves with the elevon edge,
             # so every output depends on control_fraction there
