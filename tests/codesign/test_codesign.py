@@ -91,6 +91,33 @@ def test_sequential_baseline_returns_a_stable_design():
     assert paper.get_val("LD_cruise")[0] < 3 < 10 < paper.get_val("LD_lattice")[0]
 
 
+def test_the_sequential_command_writes_its_design_and_trajectories(tmp_path, capsys):
+    """uas-codesign sequential --mission FILE --out DIR: the step-1 design and both
+    steps' numbers in sequential.json (units stated), the trajectories beside it, equal to
+    the library's (build_sequential_problem, evaluate_design)."""
+    import uas_codesign_mdao
+    from uas_codesign_mdao.trajectory_io import read_trajectory
+
+    survey = pathlib.Path(uas_codesign_mdao.__file__).parent / "missions" / "survey.yaml"
+    out = tmp_path / "baseline"
+    assert main(["sequential", "--mission", str(survey), "--out", str(out)]) == 0
+    record = json.loads((out / "sequential.json").read_text())
+    assert record["step1_airframe"]["converged"] and record["mission"]
+    assert record["units"]["J_energy"] == "N*s" and record["units"]["sweep_le"] == "deg"
+    prob = build_sequential_problem(mission=str(survey))
+    prob.run_driver()
+    assert record["design"] == pytest.approx(design_of(prob), rel=1e-12)
+    step2 = record["step2_trajectories"]
+    assert step2["success"] and step2["Cm_alpha"] <= -1e-3 + 1e-6
+    for objective, name in (("efficiency", "J_energy"), ("effectiveness", "J_time")):
+        table = read_trajectory(out / f"trajectory_{objective}.json")
+        assert table.metadata["architecture"] == "sequential"
+        assert table.time[-1] == pytest.approx(table.metadata["flight_time"], rel=1e-12)
+        assert table.metadata[name] == pytest.approx(step2[name], rel=1e-12)
+        assert (out / f"trajectory_{objective}.csv").exists()
+    assert f"wrote {out / 'sequential.json'}" in capsys.readouterr().out
+
+
 def test_choose_designs_extremes_and_knee():
     F = np.array([[1.0, 10.0], [2.0, 3.0], [3.0, 2.5], [10.0, 1.0]])
     assert choose_designs(F) == {"best J_energy": 0, "best J_time": 3, "knee": 1}

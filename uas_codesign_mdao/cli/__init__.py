@@ -107,6 +107,13 @@ def _check_mission_flags(p):
     solver_args(p)
 
 
+def _sequential_flags(p):
+    _mission_flags(p)
+    p.add_argument("--out", default=None,
+                   help="also write sequential.json and the trajectories' CSV and JSON "
+                        "files into this folder (default: print only)")
+
+
 def _xdsm_flags(p):
     p.add_argument("--out", default="xdsm", help="output folder (default xdsm)")
     p.add_argument("--no-pdf", action="store_true", help="only the .tex files")
@@ -123,7 +130,7 @@ COMMANDS = {
                                    "trajectories", _trajectory_flags),
     "check-mission": (cmd_check_mission, "pre-check a mission file and solve it once per "
                                          "objective", _check_mission_flags),
-    "sequential": (cmd_sequential, "the sequential baseline (paper Fig. 1)", _mission_flags),
+    "sequential": (cmd_sequential, "the sequential baseline (paper Fig. 1)", _sequential_flags),
     "xdsm": (cmd_xdsm, "write the XDSM diagrams", _xdsm_flags),
 }
 

@@ -1,5 +1,7 @@
 """``uas-codesign sequential`` and ``xdsm``: the paper's Fig. 1 baseline and the diagrams."""
 
+import json
+import pathlib
 import sys
 
 from .arguments import check_model_args, model_settings
@@ -10,7 +12,10 @@ def cmd_sequential(args):
 
     The airframe alone for the flat model's maximum L/D in level flight at 22 m/s, subject
     to stability (SLSQP), then that design's two trajectory optimizations: the same
-    aircraft model (drag, zero-lift angle, coefficients) in both steps.
+    aircraft model (drag, zero-lift angle, coefficients) in both steps. With --out:
+    sequential.json (the design, both steps' results with their units, the aircraft
+    model's settings, the mission) and, per objective, trajectory_OBJECTIVE.csv and
+    .json (as the trajectory command writes them).
     """
     from .._om_compat import restoring_failed_steps
     from ..codesign import build_sequential_problem, design_of, evaluate_design
@@ -28,12 +33,50 @@ def cmd_sequential(args):
           f"{prob.get_val('LD_lattice')[0]:.3f}; " + ", ".join(f"{k} {v:.4g}" for k, v in
                                                                 design.items()))
     res = evaluate_design(design, mission=args.mission, **settings)
+    if args.out is not None:
+        step1 = dict(converged=bool(ok), LD_cruise=float(prob.get_val("LD_cruise")[0]),
+                     alpha_trim=float(prob.get_val("alpha_trim", units="deg")[0]),
+                     LD_max=float(prob.get_val("LD_max")[0]),
+                     LD_lattice=float(prob.get_val("LD_lattice")[0]))
+        for path in _write_sequential(pathlib.Path(args.out), design, step1, res, settings,
+                                      args.mission):
+            print(f"wrote {path}")
     if not res["success"]:
         print(f"step 2 (trajectories): {res['message']}")
         return 1
     print(f"step 2 (trajectories): J_energy {res['J_energy']:.2f} N s, J_time "
           f"{res['J_time']:.3f} s")
     return 0
+
+
+#: units of what sequential.json holds (the rest is dimensionless)
+SEQUENTIAL_UNITS = {"sweep_le": "deg", "twist_tip": "deg", "alpha_trim": "deg",
+                    "J_energy": "N*s", "J_time": "s", "Cm_alpha": "1/rad", "Cn_beta": "1/rad"}
+
+
+def _write_sequential(out, design, step1, res, settings, mission):
+    """sequential.json and the trajectories' CSV and JSON files in ``out``."""
+    from ..flight import load_mission
+    from ..trajectory_io import write_trajectory
+
+    out.mkdir(parents=True, exist_ok=True)
+    step2 = {name: res[name] for name in ("success", "message", "J_energy", "J_time",
+                                          "Cm_alpha", "Cn_beta")}
+    step2 = {k: (None if isinstance(v, float) and v != v else v) for k, v in step2.items()}
+    flown = load_mission(mission)
+    record = {"design": design, "step1_airframe": step1, "step2_trajectories": step2,
+              "aircraft_model": settings, "mission": flown.name, "units": SEQUENTIAL_UNITS}
+    path = out / "sequential.json"
+    path.write_text(json.dumps(record, indent=2) + "\n")
+    written = [path]
+    for objective in ("efficiency", "effectiveness"):
+        result = res.get(f"{objective}_result")
+        if result is None:
+            continue
+        extra = {"design": design, **settings, "architecture": "sequential"}
+        written += write_trajectory(result, out / f"trajectory_{objective}", flown, 201,
+                                    result.optimizer.settings.as_dict(), extra)
+    return written
 
 
 def cmd_xdsm(args):
