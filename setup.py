@@ -63,6 +63,7 @@ setup(
             f"{name}=uas_codesign_mdao.components:{name}" for name in COMPONENTS
         ],
         "openmdao_group": [f"{name}=uas_codesign_mdao.components:{name}" for name in GROUPS],
+        "openmdao_command": ["uas_xdsm=uas_codesign_mdao.xdsm:openmdao_command"],
         "openmdao_driver": [
             "MultiObjectiveBayesianDriver=uas_codesign_mdao.drivers:MultiObjectiveBayesianDriver"
         ],

@@ -191,8 +191,9 @@ def test_xdsm_without_pdflatex_says_the_pdfs_were_not_built(tmp_path, capsys, mo
     assert notes == ["uas-codesign xdsm: PDFs not built: pdflatex not found (install a LaTeX "
                      "distribution with TikZ, e.g. TeX Live; or pass --no-pdf); the .tex files "
                      "are written"]
-    assert captured.out.split() == [str(out / "codesign.tex"), str(out / "sequential.tex")]
-    for name in ("codesign", "sequential"):
+    names = ("codesign", "codesign_nested", "sequential")
+    assert captured.out.split() == [str(out / f"{name}.tex") for name in names]
+    for name in names:
         assert r"\begin{document}" in (out / f"{name}.tex").read_text()
         assert not (out / f"{name}.pdf").exists()
     # --no-pdf asks for none: nothing to say

@@ -44,6 +44,13 @@ def test_openmdao_plugin_entry_points():
                          capture_output=True, text=True, check=True).stdout
     for name in COMPONENTS + ["AeroGroup", "MultiObjectiveBayesianDriver"]:
         assert name in out
+    commands = {ep.name: ep for ep in entry_points(group="openmdao_command")}
+    import uas_codesign_mdao.xdsm as xdsm
+
+    assert commands["uas_xdsm"].load() is xdsm.openmdao_command
+    listed = subprocess.run(["openmdao", "--help"], capture_output=True, text=True,
+                            check=True).stdout
+    assert "uas_xdsm" in listed  # OpenMDAO's command line offers it
 
 
 def test_console_script_is_installed():

@@ -337,3 +337,20 @@ def restoring_failed_steps():
         _STATE["open"] -= 1
         if not restoring():
             _uninstall()
+
+
+def run_script_at_final_setup(path, user_args, post, problem=None):
+    """Run a user's script and call ``post(prob)`` after its Problem's final_setup; exit.
+
+    What OpenMDAO's own ``openmdao <command> script.py`` tools do (its private
+    ``hooks._register_hook`` and ``file_utils._load_and_exec``): the script runs until
+    its problem (the one named ``problem``, or the first) is set up, then ``post`` runs
+    and the process ends.
+    """
+    from openmdao.utils import hooks
+    from openmdao.utils.file_utils import _load_and_exec
+
+    # once: drawing the diagram runs final_setup again
+    hooks._register_hook("final_setup", "Problem", inst_id=problem, post=post, exit=True,
+                         ncalls=1)
+    _load_and_exec(path, user_args)

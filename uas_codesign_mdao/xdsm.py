@@ -1,16 +1,30 @@
-"""XDSM diagrams (pyXDSM) built from live OpenMDAO problems.
+"""XDSM diagrams (pyXDSM) of any OpenMDAO problem, built from the live model.
 
-Block names are the components' paths in the model (``aero.geometry``,
-``trajectories.efficiency``, ...), edge labels the promoted variable names, so the
-diagram is the model: every component and every connection between components (and
-from the driver's design variables, and to its objectives and constraints) appears.
+:func:`xdsm_of` draws a set-up problem: the driver's block, named after the driver (its
+``xdsm_label`` if it has one, else its class and optimizer) with what it returns (a
+Pareto front for a multi-objective driver, a set of cases for a DOE driver, an optimal
+design otherwise, or the driver's ``xdsm_returns``); one block per component (its path
+in the model), stacked where a ``ParallelGroup`` runs them side by side; every
+connection between components, from the driver's design variables and to its
+objectives and constraints, labelled by the promoted variable names. A component that
+runs an optimization of its own declares it with a method ``xdsm_inner_loop()``
+returning a dict (``TrajectoryComp`` does)::
 
-* :func:`codesign_xdsm`: the nested multi-objective co-design (the MOBO driver, the
-  aero chain, the two nested trajectory optimizers);
-* :func:`sequential_xdsm`: the sequential approach of the paper's Fig. 1 (airframe
-  optimized for L/D, then the trajectories of the one design).
+    {"optimizer": "inner optimizer's label",
+     "analyses": [(name, label), ...],               # the inner loop's blocks, in order
+     "connections": [(source, target, [labels]), ...],  # among "optimizer" and names
+     "result": [labels]}                              # what the inner optimizer finds
 
-``.tex`` (and ``.tikz``) files always; PDF when ``pdflatex`` exists.
+It is drawn as one sub-optimization block, or with ``expand=True`` as its inner loop:
+the inner optimizer (which receives the component's inputs and gives its outputs) and
+its analyses. ``then=`` appends the components of a second problem run after the
+first (the paper's Fig. 1: the airframe optimized, then its trajectories), connected by
+promoted names.
+
+* :func:`codesign_xdsm`: the nested co-design (blocks, or the nested loops expanded);
+* :func:`sequential_xdsm`: the sequential approach of the paper's Fig. 1;
+* :func:`write_diagrams`: the three as ``.tex`` (and PDF with ``pdflatex``), what
+  ``uas-codesign xdsm`` writes; ``openmdao uas_xdsm script.py`` draws a user's script.
 """
 
 import pathlib
@@ -19,8 +33,7 @@ import subprocess
 import warnings
 
 from openmdao.core.component import Component
-
-from .components import TrajectoryComp
+from openmdao.core.parallel_group import ParallelGroup
 
 _AUTO_IVC = "_auto_ivc"
 #: how to get pyXDSM (the package's ``xdsm`` extra)
@@ -82,33 +95,153 @@ def model_graph(prob):
     return components, {k: sorted(v) for k, v in edges.items()}
 
 
-def _diagram(prob, driver_name, driver_label, extra=None):
-    from pyxdsm.XDSM import FUNC, LEFT, OPT, SUBOPT, XDSM
+def driver_label(driver):
+    """The driver block's label: ``driver.xdsm_label``, else its class (and optimizer)."""
+    label = getattr(driver, "xdsm_label", None)
+    if label:
+        return label
+    name = type(driver).__name__
+    if "optimizer" in driver.options:
+        name += f" ({driver.options['optimizer']})"
+    return name
 
+
+def driver_returns(driver):
+    """What the driver gives back: ``driver.xdsm_returns``, else by what it is."""
+    from openmdao.drivers.doe_driver import DOEDriver
+
+    returns = getattr(driver, "xdsm_returns", None)
+    if returns:
+        return returns
+    if isinstance(driver, DOEDriver):
+        return "DOE cases"
+    if type(driver).__name__ == "Driver":
+        return "model outputs"  # the plain driver runs the model once
+    return "Pareto front" if driver.supports["multiple_objectives"] else "optimal design"
+
+
+def _inner_loop(comp):
+    """The component's ``xdsm_inner_loop()`` declaration, or None."""
+    declare = getattr(comp, "xdsm_inner_loop", None)
+    return declare() if callable(declare) else None
+
+
+def _parallel_paths(prob):
+    """Paths of every ParallelGroup of the model."""
+    return {g.pathname for g in prob.model.system_iter(recurse=True, typ=ParallelGroup)}
+
+
+class _Builder:
+    """One diagram: blocks, connections, outputs and the process, in pyXDSM."""
+
+    def __init__(self, expand):
+        from pyxdsm.XDSM import XDSM
+
+        self.x = XDSM(use_sfmath=False)
+        self.expand = expand
+        self.entry, self.exit = {}, {}  # path -> the node its inputs enter / outputs leave
+        self.process = []
+
+    def add_problem(self, prob, components, edges):
+        from pyxdsm.XDSM import FUNC, SUBOPT
+
+        parallel = _parallel_paths(prob)
+        for path, comp in components:
+            node = path.replace(".", "_")
+            stack = path.rsplit(".", 1)[0] in parallel if "." in path else False
+            loop = _inner_loop(comp)
+            if loop is None:
+                self.x.add_system(node, FUNC, _tex(path), stack=stack)
+                self.entry[path] = self.exit[path] = node
+                self.process.append(node)
+                continue
+            if not self.expand:
+                self.x.add_system(node, SUBOPT, _tex(path), stack=stack)
+                self.entry[path] = self.exit[path] = node
+                self.process.append(node)
+                continue
+            opt = f"{node}_opt"
+            self.x.add_system(opt, SUBOPT, _tex(f"{path}: {loop['optimizer']}"), stack=stack)
+            nodes = {"optimizer": opt}
+            for name, label in loop["analyses"]:
+                nodes[name] = f"{node}_{name}"
+                self.x.add_system(nodes[name], FUNC, _tex(label), stack=stack)
+            for src, tgt, labels in loop["connections"]:
+                self.x.connect(nodes[src], nodes[tgt], [_tex(v) for v in labels])
+            self.x.add_output(opt, [_tex(v) for v in loop["result"]], side="right")
+            self.entry[path] = self.exit[path] = opt
+            self.process.extend([opt] + [nodes[n] for n, _ in loop["analyses"]] + [opt])
+        for (src, tgt), labels in edges.items():
+            self.x.connect(self.exit.get(src, src), self.entry.get(tgt, tgt),
+                           [_tex(v) for v in labels])
+
+
+def xdsm_of(prob, expand=False, then=None):
+    """The pyXDSM diagram of a set-up problem (see the module docstring).
+
+    Parameters
+    ----------
+    prob : om.Problem
+        Set up (``final_setup`` is run here).
+    expand : bool
+        Draw every nested optimization (a component with ``xdsm_inner_loop()``) as its
+        inner loop instead of one block.
+    then : om.Problem, optional
+        A problem run after ``prob`` on its result: its components are appended, fed by
+        the components of ``prob`` whose promoted outputs they take as inputs.
+
+    Returns
+    -------
+    pyxdsm.XDSM.XDSM
+    """
+    from pyxdsm.XDSM import LEFT, OPT
+
+    require_pyxdsm()
     components, edges = model_graph(prob)
-    x = XDSM(use_sfmath=False)
-    x.add_system(driver_name, OPT, _tex(driver_label))
-    names = {"driver": driver_name}
-    for path, comp in components:
-        node = path.replace(".", "_")
-        names[path] = node
-        style = SUBOPT if isinstance(comp, TrajectoryComp) else FUNC
-        x.add_system(node, style, _tex(path))
-    for (src, tgt), labels in edges.items():
-        x.connect(names[src], names[tgt], [_tex(v) for v in labels])
-    if extra:
-        extra(x, names)
-    x.add_output(driver_name, [_tex(v) for v in ("Pareto front",)] if driver_label.startswith(
-        "MultiObjective") else [_tex("optimal design")], side=LEFT)
-    x.add_process([driver_name] + [names[p] for p, _ in components] + [driver_name],
-                  arrow=True)
-    return x, components, edges
+    b = _Builder(expand)
+    b.x.add_system("driver", OPT, _tex(driver_label(prob.driver)))
+    b.entry["driver"] = b.exit["driver"] = "driver"
+    b.add_problem(prob, components, edges)
+    b.x.add_output("driver", [_tex(driver_returns(prob.driver))], side=LEFT)
+    b.x.add_process(["driver"] + b.process + ["driver"], arrow=True)
+    if then is not None:
+        later, later_edges = model_graph(then)
+        produced = _promoted_outputs(prob)
+        # fed by the first problem's components (by promoted name), and among themselves
+        feeds = {}
+        for name, meta in then.model.list_inputs(out_stream=None, prom_name=True,
+                                                 return_format="dict").items():
+            source = produced.get(meta["prom_name"])
+            if source is not None:
+                feeds.setdefault((source, name.rsplit(".", 1)[0]), set()).add(
+                    meta["prom_name"])
+        own = {k: v for k, v in later_edges.items() if "driver" not in k}
+        start = len(b.process)
+        b.add_problem(then, later, {**own, **{k: sorted(v) for k, v in feeds.items()}})
+        for path, _ in later:
+            for (src, tgt), labels in later_edges.items():
+                if src == path and tgt == "driver":
+                    b.x.add_output(b.exit[path], [_tex(v) for v in labels], side="right")
+        b.x.add_process(b.process[start:], arrow=True)
+    return b.x
 
 
-def codesign_xdsm(prob):
-    """The pyXDSM diagram of a co-design problem (from :func:`build_codesign_problem`)."""
-    x, _, _ = _diagram(prob, "driver", "MultiObjectiveBayesianDriver (EHVI x PoF)")
-    return x
+def _promoted_outputs(prob):
+    """Promoted output name -> the path of the component computing it."""
+    outputs = prob.model.list_outputs(val=False, prom_name=True, out_stream=None,
+                                      return_format="dict")
+    return {meta["prom_name"]: name.rsplit(".", 1)[0] for name, meta in outputs.items()
+            if not name.startswith(_AUTO_IVC)}
+
+
+def codesign_xdsm(prob, expand=False):
+    """The diagram of a co-design problem (from :func:`build_codesign_problem`).
+
+    ``expand``: each trajectory optimization drawn as its inner loop (trajectory
+    optimizer, flat map, flight model; x_T, u_T, g_T, J_T), the paper's nested
+    architecture.
+    """
+    return xdsm_of(prob, expand=expand)
 
 
 def sequential_xdsm(prob, trajectory_prob):
@@ -116,31 +249,37 @@ def sequential_xdsm(prob, trajectory_prob):
 
     ``prob`` is :func:`build_sequential_problem`'s; ``trajectory_prob`` a problem whose
     trajectory components take the optimized design's coefficients (their blocks are
-    appended, fed by the coefficient component after the optimizer has converged).
+    appended, fed by the component of ``prob`` that computes them).
     """
-    from pyxdsm.XDSM import SUBOPT
+    return xdsm_of(prob, then=_trajectories_only(trajectory_prob))
 
-    def extra(x, names):
-        for comp in trajectory_prob.model.system_iter(recurse=True, typ=TrajectoryComp):
-            path = comp.pathname
-            node = path.replace(".", "_")
-            x.add_system(node, SUBOPT, _tex(path))
-            x.connect(names["aero.coefficients"], node,
-                      [_tex(v) for v in ("kL", "kD", "k_l", "k_m", "k_n")])
-            x.add_output(node, [_tex("J_energy") if comp.options["objective"] == "efficiency"
-                                else _tex("J_time")], side="right")
 
-    x, _, _ = _diagram(prob, "driver", "ScipyOptimizeDriver (SLSQP, max L/D)", extra)
-    return x
+def _trajectories_only(prob):
+    """``prob``'s trajectory components as a problem of their own (inputs unconnected)."""
+    import openmdao.api as om
+
+    from .components import TrajectoryComp
+
+    alone = om.Problem(reports=False)
+    for comp in prob.model.system_iter(recurse=True, typ=TrajectoryComp):
+        alone.model.add_subsystem(comp.name, TrajectoryComp(**{
+            k: comp.options[k] for k in ("objective", "mission", "trajectory_options")}),
+            promotes_inputs=["*"])
+        alone.model.add_objective(f"{comp.name}.J_energy" if comp.options["objective"]
+                                  == "efficiency" else f"{comp.name}.J_time")
+    alone.setup()
+    return alone
 
 
 def write_diagrams(out, pdf=True, note=None):
-    """Write both diagrams into folder ``out``; returns the written files.
+    """Write the co-design (blocks and nested), and the sequential diagram into ``out``.
 
-    pyXDSM and the folder are checked before anything is made. The ``.tex`` (and
-    ``.tikz``) files are always written; with ``pdf`` the PDFs too when ``pdflatex``
-    exists and succeeds. Otherwise ``note`` (default: ``warnings.warn``) gets one line
-    saying that PDFs were not built, and why.
+    ``codesign.tex`` (every nested trajectory optimization one block),
+    ``codesign_nested.tex`` (each drawn as its inner loop) and ``sequential.tex`` (the
+    paper's Fig. 1). pyXDSM and the folder are checked before anything is made. The
+    ``.tex`` (and ``.tikz``) files are always written; with ``pdf`` the PDFs too when
+    ``pdflatex`` exists and succeeds. Otherwise ``note`` (default: ``warnings.warn``)
+    gets one line saying that PDFs were not built, and why. Returns the written files.
     """
     from .codesign import build_codesign_problem, build_sequential_problem
     from .study import check_output_folder
@@ -152,7 +291,12 @@ def write_diagrams(out, pdf=True, note=None):
     # the problems are only set up: nothing is written into out by them
     codesign = build_codesign_problem(driver_options=dict(ledger_file=str(out / "unused.jsonl")))
     diagrams = {"codesign": codesign_xdsm(codesign),
+                "codesign_nested": codesign_xdsm(codesign, expand=True),
                 "sequential": sequential_xdsm(build_sequential_problem(), codesign)}
+    return _write(diagrams, out, pdf, note)
+
+
+def _write(diagrams, out, pdf, note):
     out.mkdir(parents=True, exist_ok=True)
     build = pdf and shutil.which("pdflatex") is not None
     if pdf and not build:
@@ -175,3 +319,34 @@ def write_diagrams(out, pdf=True, note=None):
                 (out / f"{name}.{ext}").unlink(missing_ok=True)
             written.append(out / f"{name}.pdf")
     return written
+
+
+# ------------------------------------------------- `openmdao uas_xdsm script.py`
+def _openmdao_setup_parser(parser):
+    parser.add_argument("file", nargs=1, help="Python script that sets up a Problem")
+    parser.add_argument("-o", "--out", default="xdsm", help="output folder (default xdsm)")
+    parser.add_argument("--expand", action="store_true",
+                        help="draw nested optimizations as their inner loops")
+    parser.add_argument("--no-pdf", action="store_true", help="only the .tex file")
+    parser.add_argument("-p", "--problem", default=None, help="the Problem's name")
+
+
+def _openmdao_exec(options, user_args):
+    from . import _om_compat as compat
+
+    out = pathlib.Path(options.out)
+
+    def draw(prob):
+        require_pyxdsm()
+        stem = pathlib.Path(options.file[0]).stem
+        for path in _write({stem: xdsm_of(prob, expand=options.expand)}, out,
+                           not options.no_pdf, lambda text: print(f"uas_xdsm: {text}")):
+            print(path)
+
+    compat.run_script_at_final_setup(options.file[0], user_args, draw, options.problem)
+
+
+def openmdao_command():
+    """The ``openmdao uas_xdsm`` command (OpenMDAO's ``openmdao_command`` entry point)."""
+    return (_openmdao_setup_parser, _openmdao_exec,
+            "draw the XDSM diagram of the problem a script sets up")

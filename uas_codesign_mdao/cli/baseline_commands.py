@@ -82,8 +82,11 @@ def _write_sequential(out, design, step1, res, settings, mission):
 def cmd_xdsm(args):
     """Write the XDSM diagrams of both architectures.
 
-    The sequential approach (paper Fig. 1) and the nested multi-objective co-design, as
-    .tex, and PDF when pdflatex exists.
+    The nested multi-objective co-design (codesign: each trajectory optimization one
+    block; codesign_nested: each drawn as its inner loop, the trajectory optimizer with
+    the flat map and flight model) and the sequential approach (paper Fig. 1), as .tex,
+    and PDF when pdflatex exists. 'openmdao uas_xdsm script.py' draws any script's
+    problem.
     """
     from ..xdsm import write_diagrams
 

@@ -183,6 +183,22 @@ class TrajectoryComp(om.ExplicitComponent):
             value = result.maxima[key]
             outputs[name] = np.degrees(value) if angle else value
 
+    def xdsm_inner_loop(self):
+        """The nested optimization of this component, for XDSM diagrams (the paper's notation).
+
+        The trajectory optimizer (IPOPT) varies the flat trajectory x_T (spline
+        coefficients, flight time, target times); the flat map gives the inputs and
+        states u_T along it; the flight model the limits g_T and the objective J_T.
+        """
+        objective = "J_energy" if self.options["objective"] == "efficiency" else "J_time"
+        return {"optimizer": f"trajectory optimizer ({self.options['objective']}, IPOPT)",
+                "analyses": [("flat_map", "flat map: u_T(x_T)"),
+                             ("flight_model", "flight model: g_T, J_T")],
+                "connections": [("optimizer", "flat_map", ["x_T"]),
+                                ("flat_map", "flight_model", ["u_T"]),
+                                ("flight_model", "optimizer", ["g_T", "J_T"])],
+                "result": ["x_T* (the optimal trajectory)", objective]}
+
     def _given_guess(self, state):
         """A warm start from another design's ``optimum``, or None to start cold.
 

@@ -111,6 +111,9 @@ class MultiObjectiveBayesianDriver(Driver):
         self.layout = self.surrogates = self.core = None
         self._problem_comm = None
         self._color, self._n_colors = 0, 1
+        #: the XDSM block's label and what it returns (uas_codesign_mdao.xdsm)
+        self.xdsm_label = "MultiObjectiveBayesianDriver (EHVI x PoF)"
+        self.xdsm_returns = "Pareto front"
         # OpenMDAO's convention: printed by `openmdao cite script.py` (print_citations)
         self.cite = ("The method: J. Wauters, T. Lefebvre and G. Crevecoeur, "
                      "Multi-Objective Co-Design for Mission-Specific Development of Unmanned "
