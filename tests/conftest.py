@@ -280,7 +280,7 @@ FAST_TIER = (
     "flight/test_dubins.py", "flight/test_performance.py", "flight/test_dynamics_flatness.py",
     "flight/test_precheck.py", "components/test_aero_components.py", "components/test_checks.py",
     "drivers/test_om_compat.py", "drivers/test_infill.py", "drivers/test_subset_selection.py",
-    "drivers/test_acquisition.py", "test_spec.py",
+    "drivers/test_acquisition.py", "test_spec.py", "test_plots.py",
 )
 
 #: the compatibility tier (``pytest -m compat``): the fast tier and the tests of what

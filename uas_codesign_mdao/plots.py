@@ -32,9 +32,75 @@ _PHASE_STYLE = {"doe": dict(marker="o", color="0.6", label="DoE"),
                 "validation": dict(marker="s", color="tab:green", label="validation")}
 
 
+def _same_designs(chosen, rtol=1e-9):
+    """Chosen designs grouped by their point: [(names, point), ...] (one label each)."""
+    groups = []
+    for name, point in (chosen or {}).items():
+        point = np.asarray(point, float)
+        for names, other in groups:
+            if np.allclose(point, other, rtol=rtol, atol=0.0):
+                names.append(name)
+                break
+        else:
+            groups.append(([name], point))
+    return [(", ".join(names), point) for names, point in groups]
+
+
+def _place_labels(fig, ax, groups):
+    """Annotate each (text, point), moving labels up until none overlaps another."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    placed, annotations = [], []
+    for text, point in sorted(groups, key=lambda g: (g[1][0], g[1][1])):
+        offset = [12.0, 10.0]
+        ann = ax.annotate(text, point, textcoords="offset points", xytext=offset, fontsize=8,
+                          arrowprops=dict(arrowstyle="-", lw=0.5, color="0.4"), zorder=6,
+                          bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none",
+                                    alpha=0.8))
+        for _ in range(40):  # up in steps of a line until it is clear of the others
+            box = ann.get_window_extent(renderer)
+            if not any(box.overlaps(other) for other in placed):
+                break
+            offset[1] += 11.0
+            ann.xyann = tuple(offset)
+        placed.append(ann.get_window_extent(renderer))
+        annotations.append(ann)
+    return annotations
+
+
+def _robust_limits(values, keep):
+    """Axis limits around ``keep`` (always shown) and the bulk of ``values``.
+
+    The bulk: values within 3 interquartile ranges of the quartiles; beyond are outliers
+    (drawn at the edge, counted in a note).
+    """
+    values = np.asarray(values, float)
+    values = values[np.isfinite(values)]
+    keep = np.asarray(keep, float)
+    keep = keep[np.isfinite(keep)]
+    if not values.size and not keep.size:
+        return None
+    q1, q3 = np.percentile(values, [25, 75]) if values.size else (keep.min(), keep.max())
+    spread = max(q3 - q1, 1e-12)
+    bulk = values[(values >= q1 - 3 * spread) & (values <= q3 + 3 * spread)]
+    both = np.concatenate([bulk, keep])
+    lo, hi = both.min(), both.max()
+    pad = 0.05 * max(hi - lo, 1e-9 * max(abs(hi), 1.0))
+    return lo - pad, hi + pad
+
+
 def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=None,
                 labels=("J_energy [N s]", "J_time [s]")):
-    """Objective space of a study.
+    """Objective space of a study: every design, and the evaluated front zoomed in.
+
+    Left, every evaluated design by phase (DoE, infill, validation), the infeasible
+    (unstable) ones and the default design; outliers beyond three interquartile ranges
+    are drawn at the edge and counted in a note, failed designs (no objectives) are
+    counted in the legend. Right, the evaluated front alone, with the surrogates'
+    predicted front (NSGA-II on the Kriging means, labelled as such), the validated
+    designs and the chosen designs labelled (coinciding ones under one label, labels
+    moved apart until none overlaps).
 
     Parameters
     ----------
@@ -48,37 +114,92 @@ def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=N
     default : (float, float), optional
     chosen : dict of name -> (float, float), optional
         Designs to label (extremes, knee).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
-    fig, ax = _figure((7, 5))
-    for phase, style in _PHASE_STYLE.items():
-        F = np.array([e["F"] for e in evaluations if e["phase"] == phase and e["success"]
-                      and e["feasible"]]).reshape(-1, 2)
-        if len(F):
-            ax.scatter(F[:, 0], F[:, 1], s=18, alpha=0.8, **style)
-    bad = np.array([e["F"] for e in evaluations if e["success"] and not e["feasible"]])
-    if len(bad):
-        ax.scatter(bad[:, 0], bad[:, 1], s=14, marker="x", color="tab:red",
-                   label="unstable (infeasible)")
-    if predicted is not None and len(predicted):
-        P = predicted[np.argsort(predicted[:, 0])]
-        ax.plot(P[:, 0], P[:, 1], "-", color="tab:orange", lw=1.2, label="predicted front")
-    if len(front):
-        F = front[np.argsort(front[:, 0])]
-        ax.step(F[:, 0], F[:, 1], where="post", color="k", lw=1.5, label="evaluated front")
-    if default is not None:
-        ax.scatter([default[0]], [default[1]], marker="*", s=220, color="tab:purple",
-                   zorder=5, label="default design")
-    for i, (name, point) in enumerate((chosen or {}).items()):
-        # stacked labels: the chosen designs can nearly coincide
-        ax.annotate(name, point, textcoords="offset points", xytext=(14, 8 + 12 * i),
-                    fontsize=8, arrowprops=dict(arrowstyle="-", lw=0.5, color="0.4"))
-    ax.set_xlabel(labels[0])
-    ax.set_ylabel(labels[1])
-    ax.set_title("Pareto front: efficiency vs effectiveness")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    fig, (ax, zoom) = _figure((12, 5), 1, 2)
+    ok = [e for e in evaluations if e["success"]]
+    failed = len(evaluations) - len(ok)
+    front = np.asarray(front, float).reshape(-1, 2)
+    F_all = np.array([e["F"] for e in ok], float).reshape(-1, 2)
+    P = (np.zeros((0, 2)) if predicted is None
+         else np.asarray(predicted, float).reshape(-1, 2))
+    P = P[np.argsort(P[:, 0])]
+    anchors = np.vstack([front, P] + ([np.asarray(default, float)[None]]
+                                      if default is not None else []))
+    limits = [_robust_limits(F_all[:, j], anchors[:, j]) for j in range(2)]
+    outside = np.zeros(len(F_all), bool)
+    for j, lim in enumerate(limits):
+        if lim is not None:
+            outside |= (F_all[:, j] < lim[0]) | (F_all[:, j] > lim[1])
+
+    def clipped(F):
+        if not len(F):
+            return F
+        F = F.copy()
+        for j, lim in enumerate(limits):
+            if lim is not None:
+                F[:, j] = np.clip(F[:, j], *lim)
+        return F
+
+    for axes in (ax, zoom):
+        for phase, style in _PHASE_STYLE.items():
+            F = np.array([e["F"] for e in ok if e["phase"] == phase and e["feasible"]]
+                         ).reshape(-1, 2)
+            if len(F):
+                axes.scatter(*clipped(F).T, s=18, alpha=0.8, **style)
+        bad = np.array([e["F"] for e in ok if not e["feasible"]]).reshape(-1, 2)
+        if len(bad):
+            axes.scatter(*clipped(bad).T, s=14, marker="x", color="tab:red",
+                         label="unstable (infeasible)")
+        if len(front):
+            F = front[np.argsort(front[:, 0])]
+            axes.step(F[:, 0], F[:, 1], where="post", color="k", lw=1.5,
+                      label="evaluated front")
+        if default is not None:
+            axes.scatter([default[0]], [default[1]], marker="*", s=220, color="tab:purple",
+                         zorder=5, label="default design")
+    predicted_label = "predicted front (surrogates' means, NSGA-II)"
+    for axes in (ax, zoom):
+        if len(P):
+            axes.plot(*P.T, "-", color="tab:orange", lw=1.2, label=predicted_label)
+    if failed:
+        ax.scatter([], [], marker="", label=f"{failed} failed (no objectives)")
+    for j, lim in enumerate(limits):
+        if lim is not None:
+            (ax.set_xlim if j == 0 else ax.set_ylim)(*lim)
+    if outside.any():
+        ax.text(0.99, 0.01, f"{int(outside.sum())} outlying designs drawn at the edge",
+                transform=ax.transAxes, ha="right", va="bottom", fontsize=7, color="0.3")
+    ax.set_title("every design")
+    ax.legend(fontsize=7, loc="best")
+    # the zoom: the evaluated front (and the chosen designs) with a margin
+    box = np.vstack([front] + [np.asarray(p, float)[None] for p in (chosen or {}).values()])
+    if len(box):
+        span = np.maximum(box.max(axis=0) - box.min(axis=0),
+                          1e-3 * np.maximum(np.abs(box.max(axis=0)), 1.0))
+        lo, hi = box.min(axis=0) - 0.15 * span, box.max(axis=0) + 0.25 * span
+        zoom.set_xlim(lo[0], hi[0])
+        zoom.set_ylim(lo[1], hi[1])
+        shown = np.all((P >= lo) & (P <= hi), axis=1)
+        if len(P) and not shown.any():
+            zoom.text(0.01, 0.01, "the predicted front lies outside this view (left): the "
+                      "validated designs are its true values", transform=zoom.transAxes,
+                      fontsize=7, color="tab:orange", va="bottom")
+    zoom.set_title("the evaluated front")
+    zoom.legend(fontsize=7, loc="upper right")
+    for axes in (ax, zoom):
+        axes.set_xlabel(labels[0])
+        axes.set_ylabel(labels[1])
+        axes.grid(alpha=0.3)
+    fig.suptitle("Pareto front: efficiency vs effectiveness")
     fig.tight_layout()
+    # after the layout: the labels are kept apart where they will be drawn
+    _place_labels(fig, zoom, _same_designs(chosen))
     fig.savefig(path, dpi=120)
+    return fig
 
 
 def _terrain_extent(points, pad=0.15):
@@ -291,28 +412,63 @@ def trajectory_history_plot(path, trajectories, limits, title="time histories",
     return fig
 
 
-def planform_plot(path, designs):
-    """Planforms (both halves) with their elevons.
+def planform_plot(path, designs, bar=0.2):
+    """Planforms (both halves) with their elevons, CG and neutral point, to one scale.
 
     Parameters
     ----------
-    designs : dict of label -> dict(taper, sweep_le, control_fraction, ...)
+    path : str or path
+    designs : dict of label -> dict
+        ``taper``, ``sweep_le`` [deg], ``twist_tip`` [deg], ``control_fraction``, and
+        optionally ``x_cg`` and ``x_np`` [m aft of the root leading edge].
+    bar : float
+        Length of the scale bar [m].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per design, all on the same scale (shared axes), nose up (the flight
+        direction arrow), a scale bar of ``bar`` m in the first.
     """
     n = len(designs)
-    fig, axes = _figure((3.2 * n, 3.4), 1, n, squeeze=False)
-    for ax, (label, d) in zip(axes[0], designs.items()):
+    fig, axes = _figure((3.2 * n, 3.3), 1, n, squeeze=False, sharex=True, sharey=True)
+    for k, (ax, (label, d)) in enumerate(zip(axes[0], designs.items())):
         shapes = planform_outline(d["taper"], d["sweep_le"], d["control_fraction"])
         for sign in (1.0, -1.0):
             o, e = shapes["outline"], shapes["elevon"]
-            ax.fill(sign * o[:, 1], -o[:, 0], color="0.85", ec="k", lw=1.0)
-            ax.fill(sign * e[:, 1], -e[:, 0], color="tab:blue", alpha=0.6, lw=0.8)
+            ax.fill(sign * o[:, 1], -o[:, 0], color="0.85", ec="k", lw=1.0,
+                    label="planform" if sign > 0 else None)
+            ax.fill(sign * e[:, 1], -e[:, 0], color="tab:blue", alpha=0.6, lw=0.8,
+                    label="elevon" if sign > 0 else None)
+        balance = []
+        if "x_cg" in d:
+            ax.plot([0.0], [-d["x_cg"]], marker="o", ms=7, mfc="white", mec="k", mew=1.5,
+                    ls="none", label="CG")
+            balance.append(f"CG {d['x_cg']:.3f} m")
+        if "x_np" in d:
+            ax.plot([0.0], [-d["x_np"]], marker="^", ms=7, color="tab:red", ls="none",
+                    label="neutral point")
+            balance.append(f"NP {d['x_np']:.3f} m")
         ax.set_aspect("equal")
         ax.set_title(f"{label}\ntaper {d['taper']:.2f}, sweep {d['sweep_le']:.1f} deg,\n"
-                     f"twist {d['twist_tip']:.1f} deg, f_C {d['control_fraction']:.2f}",
+                     f"twist {d['twist_tip']:.1f} deg, f_C {d['control_fraction']:.2f}"
+                     + (f"\n{', '.join(balance)} (aft of the root LE)" if balance else ""),
                      fontsize=8)
         ax.axis("off")
-    fig.tight_layout()
+    first = axes[0][0]
+    x0, x1 = first.get_xlim()
+    y0, y1 = first.get_ylim()
+    # a scale bar and the flight direction (nose up: x aft is drawn downwards)
+    first.plot([x0, x0 + bar], [y1, y1], color="k", lw=2)
+    first.text(x0 + bar / 2, y1, f"{bar:g} m", ha="center", va="bottom", fontsize=7)
+    first.annotate("flight", (x1, y1), xytext=(x1, y1 - 0.15 * (y1 - y0)), fontsize=7,
+                   ha="center", va="top", arrowprops=dict(arrowstyle="->", lw=1.0))
+    handles, names = first.get_legend_handles_labels()
+    fig.legend(handles, names, loc="lower center", ncol=len(names), fontsize=7,
+               frameon=False)
+    fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
     fig.savefig(path, dpi=120)
+    return fig
 
 
 def hypervolume_plot(path, history):

@@ -168,6 +168,7 @@ def _figures(out, summary, results, default, mission, spec):
                       (default["J_energy"], default["J_time"]), chosen)
     plots.hypervolume_plot(out / "hypervolume.png", results["hv_history"])
     designs = {"default": summary["default"], **summary["chosen"]}
+    designs = {name: {**d, **_balance(d, spec)} for name, d in designs.items()}
     plots.planform_plot(out / "planforms.png", designs)
     flown = load_mission(mission)
     solved = {"default": default}
@@ -182,6 +183,18 @@ def _figures(out, summary, results, default, mission, spec):
         plots.trajectory_plot(out / f"trajectories_{objective}.png", trajectories,
                               [t.position for t in flown.targets], flown.inlet,
                               flown.outlet, title=f"{objective} optimum")
+
+
+def _balance(design, spec):
+    """The design's CG (the CG rule, DEFAULT_X_CG) and neutral point [m], from the lattice."""
+    from ..aero import analyze_design
+    from ..aero.designs import DEFAULT_X_CG
+
+    x_cg = DEFAULT_X_CG
+    lattice = {} if spec.aero.lattice is None else dict(
+        num_chordwise=spec.aero.lattice[0], num_spanwise=spec.aero.lattice[1])
+    aero = analyze_design(**{k: design[k] for k in DESIGN_NAMES}, x_cg=x_cg, **lattice)
+    return {"x_cg": x_cg, "x_np": float(aero["x_np"])}
 
 
 def _ledger_optima(out, indices):
