@@ -1,6 +1,7 @@
 """The study's figures contain what they must (drawn from made-up data, no solves)."""
 
 import numpy as np
+from matplotlib.colors import to_rgba
 
 from uas_codesign_mdao import plots
 
@@ -46,6 +47,11 @@ def test_the_pareto_figure_zooms_on_the_front_and_labels_each_design_once(tmp_pa
     for entry in ("default design", "unstable (infeasible)", "1 failed (no objectives)",
                   "predicted front (surrogates' means, NSGA-II)", "evaluated front"):
         assert entry in legend, entry
+    # each chosen design ringed in its colour, the one the trajectory figure draws it in
+    rings = {tuple(c.get_offsets()[0]): c.get_edgecolor()[0] for c in zoom.collections
+             if len(c.get_offsets()) == 1 and c.get_sizes()[0] == 90}
+    assert np.allclose(rings[tuple(FRONT[0])], to_rgba(plots.design_colour("best J_energy")))
+    assert np.allclose(rings[tuple(FRONT[-1])], to_rgba(plots.design_colour("best J_time")))
     # the predicted front lies outside the zoom: said so
     assert any("predicted front lies outside this view" in t for t in _texts(fig))
 

@@ -27,6 +27,16 @@ def _figure(figsize, *grid, **kwargs):
     fig = Figure(figsize=figsize)
     return fig, fig.subplots(*grid, **kwargs)
 
+#: one colour per design, the same in every figure of a study (others: matplotlib's cycle)
+DESIGN_COLOURS = {"default": "tab:purple", "best J_energy": "tab:orange",
+                  "best J_time": "tab:green", "knee": "tab:red"}
+
+
+def design_colour(name):
+    """The colour of a design (by its label; merged labels take their first name's)."""
+    return DESIGN_COLOURS.get(str(name).split(",")[0].strip())
+
+
 _PHASE_STYLE = {"doe": dict(marker="o", color="0.6", label="DoE"),
                 "infill": dict(marker=".", color="tab:blue", label="infill"),
                 "validation": dict(marker="s", color="tab:green", label="validation")}
@@ -159,8 +169,8 @@ def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=N
             axes.step(F[:, 0], F[:, 1], where="post", color="k", lw=1.5,
                       label="evaluated front")
         if default is not None:
-            axes.scatter([default[0]], [default[1]], marker="*", s=220, color="tab:purple",
-                         zorder=5, label="default design")
+            axes.scatter([default[0]], [default[1]], marker="*", s=220,
+                         color=design_colour("default"), zorder=5, label="default design")
     predicted_label = "predicted front (surrogates' means, NSGA-II)"
     for axes in (ax, zoom):
         if len(P):
@@ -197,7 +207,11 @@ def pareto_plot(path, evaluations, front, predicted=None, default=None, chosen=N
     fig.suptitle("Pareto front: efficiency vs effectiveness")
     fig.tight_layout()
     # after the layout: the labels are kept apart where they will be drawn
-    _place_labels(fig, zoom, _same_designs(chosen))
+    groups = _same_designs(chosen)
+    for text, point in groups:  # ringed in the colour the other figures draw it in
+        zoom.scatter([point[0]], [point[1]], s=90, facecolors="none", lw=1.6,
+                     edgecolors=design_colour(text) or "k", zorder=6)
+    _place_labels(fig, zoom, groups)
     fig.savefig(path, dpi=120)
     return fig
 
@@ -262,7 +276,8 @@ def trajectory_plot(path, trajectories, targets, inlet, outlet, title="trajector
                          ((ax_ + bx) / 2, (ay + by) / 2), fontsize=7, color="0.25",
                          textcoords="offset points", xytext=(4, -10))
     for label, (t, p) in samples.items():
-        line, = top.plot(p[:, 0], p[:, 1], lw=1.4, label=label, gid="path")
+        line, = top.plot(p[:, 0], p[:, 1], lw=1.4, label=label, gid="path",
+                         color=design_colour(label))
         side.plot(t, p[:, 2], lw=1.4, color=line.get_color(), label=label, gid="path")
         if mission is not None and mission.ridges:
             floor = (mission.altitude_min + mission.clearance
