@@ -5,7 +5,7 @@ Thin wrappers over pymoo, so that the driver and the tests use one definition.
 
 import numpy as np
 from pymoo.indicators.hv import HV
-from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting as _NonDominatedSorting
 
 
 def non_dominated(F):
@@ -15,7 +15,7 @@ def non_dominated(F):
         return np.zeros(0, dtype=int)
     _, first = np.unique(F, axis=0, return_index=True)
     first = np.sort(first)
-    front = NonDominatedSorting().do(F[first], only_non_dominated_front=True)
+    front = _NonDominatedSorting().do(F[first], only_non_dominated_front=True)
     return np.sort(first[front])
 
 

@@ -38,7 +38,7 @@ from scipy.integrate import solve_ivp
 #: is used only with S > 0).
 COEFFICIENT_NAMES = ("kL", "kD", "k_l", "k_m", "k_n", "alpha_0", "kDi", "suction")
 NUM_COEFFICIENTS = len(COEFFICIENT_NAMES)
-#: |alpha_0| accepted [rad]: beyond it the wing is no longer a wing at cruise
+#: abs(alpha_0) accepted [rad]: beyond it the wing is no longer a wing at cruise
 ALPHA_0_MAX = np.radians(20.0)
 #: Accepted leading-edge suction: [0, 1] and SUCTION_TOLERANCE past either end (for
 #: finite-difference steps off the ends; the blend is continued linearly there)
@@ -214,7 +214,7 @@ def rotation(psi, phi, theta, lib=np):
 
 
 def euler_rates(phi, theta, omega, lib=np):
-    """(psi', phi', theta') from body rates for the ZXY sequence (singular at |phi| = 90)."""
+    """(psi', phi', theta') from body rates for the ZXY sequence (singular at ``|phi| = 90``)."""
     cph, sph = lib.cos(phi), lib.sin(phi)
     cth, sth = lib.cos(theta), lib.sin(theta)
     wx, wy, wz = omega

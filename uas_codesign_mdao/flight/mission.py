@@ -95,7 +95,7 @@ class Mission:
     altitude_min, altitude_max : float
         Altitude band [m] (ground clearance and ceiling).
     equal_end_speeds : bool
-        Impose |v(0)| = |v(T_f)|.
+        Impose equal speeds at the ends, ``|v(0)| = |v(T_f)|``.
     limits : Limits
     ridges : tuple of Ridge
     clearance : float

@@ -39,7 +39,7 @@ class TrajectoryResult:
     target_times : ndarray
         When each target is touched [s].
     max_yaw_torque : float
-        Largest |r_z| on a fine grid [N m].
+        Largest ``|r_z|`` on a fine grid [N m].
     coefficients : ndarray (num_basis, 4)
         Spline coefficients of x, y, z, psi (in normalized time tau).
     """

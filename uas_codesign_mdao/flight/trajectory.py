@@ -20,7 +20,7 @@ coefficients as NLP parameters:
   range); after the solve a 1001-point check finds any overshoot between grid
   points, and the margin is raised and the problem re-solved from the solution;
   altitude band and terrain clearance; targets touched exactly (or within their
-  radius); |v(0)| = |v(T_f)|; by default (a departure from the paper, see
+  radius); ``|v(0)| = |v(T_f)|``; by default (a departure from the paper, see
   ``level_ends``) wings level and not rotating at the inlet and outlet;
 * trapezoidal objective with the paper's weights w = (1e-4, 1e-2, 1e-3, 1e-1),
   scaled by its value at the initial guess;
