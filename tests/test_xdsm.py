@@ -164,3 +164,33 @@ def test_openmdao_uas_xdsm_draws_a_users_script(tmp_path):
                               str(tmp_path / "pdf")], capture_output=True, text=True,
                              cwd=tmp_path)
         assert (tmp_path / "pdf" / "my_model.pdf").stat().st_size > 1000, res.stdout
+
+
+def test_a_submodel_with_its_own_optimizer_is_a_nested_optimization():
+    """om.SubmodelComp whose problem has a driver: one block, or expanded into that
+    driver and its components (the sequential baseline's airframe step)."""
+    inner = om.Problem(reports=False)
+    inner.model.add_subsystem("design", om.IndepVarComp("w", 1.0), promotes=["*"])
+    inner.model.add_subsystem("m", om.ExecComp("J = (w - 2) ** 2 + p"), promotes=["*"])
+    inner.model.add_design_var("w", lower=0.0, upper=5.0)
+    inner.model.add_objective("J")
+    inner.driver = om.ScipyOptimizeDriver(optimizer="SLSQP")
+    outer = om.Problem(reports=False)
+    outer.model.add_subsystem("sub", om.SubmodelComp(problem=inner, inputs=["p"],
+                                                     outputs=["w", "J"]), promotes=["*"])
+    outer.model.add_subsystem("after", om.ExecComp("y = 3 * w"), promotes=["*"])
+    outer.setup()
+    blocks = xdsm_of(outer)
+    assert [(s.node_name, s.style) for s in blocks.systems] == [
+        ("driver", "Optimization"), ("sub", "SubOptimization"), ("after", "Function")]
+    assert _connections(blocks)[("sub", "after")] == {t("w")}
+    nested = xdsm_of(outer, expand=True)
+    assert [(s.node_name, s.style, s.label) for s in nested.systems] == [
+        ("driver", "Optimization", t("Driver")),
+        ("sub_opt", "SubOptimization", t("sub: ScipyOptimizeDriver (SLSQP)")),
+        ("sub_m", "Function", t("m")),  # the IndepVarComp is the inner driver's variable
+        ("after", "Function", t("after"))]
+    connections = _connections(nested)
+    assert connections[("sub_opt", "sub_m")] == {t("w")}      # the inner design variable
+    assert connections[("sub_m", "sub_opt")] == {t("J")}      # the inner objective
+    assert connections[("sub_opt", "after")] == {t("w")}

@@ -316,6 +316,10 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
         Set up, starting from the default design.
     """
     prob = om.Problem(reports=False)
+    # the design as outputs: what the one-problem baseline (build_sequential) passes on
+    design = prob.model.add_subsystem("design", om.IndepVarComp(), promotes=["*"])
+    for name, units in DESIGN_UNITS.items():
+        design.add_output(name, float(NAMED_DESIGNS["default"][name]), units=units)
     aero = _aero(prob, mission, AeroSpec(
         coefficient_model=coefficient_model, calibration=calibration, drag_model=drag_model,
         cd0=cd0, zero_lift_angle=zero_lift_angle, lattice=lattice,
@@ -349,6 +353,48 @@ def attach_recorder(driver, recorder):
     A recorder added after ``setup`` starts at the next ``final_setup`` (``run_driver``).
     """
     _attach(driver, recorder)
+
+
+#: what the sequential baseline's airframe step passes on (build_sequential)
+SEQUENTIAL_OUTPUTS = (*DESIGN_UNITS, *COEFFICIENT_NAMES, "Cm_alpha", "Cn_beta", "LD_cruise",
+                      "LD_max", "alpha_trim", "LD_lattice", "CD0")
+
+
+def build_sequential(mission=None, trajectory_options=None, maxiter=50, **aero):
+    """The sequential baseline (paper Fig. 1) as one problem: airframe, then trajectories.
+
+    The airframe optimization of :func:`build_sequential_problem` (SLSQP on the flat
+    model's L/D at 22 m/s under the stability constraints) runs inside an
+    ``om.SubmodelComp`` (``airframe``), which gives the optimized design and its
+    coefficients (:data:`SEQUENTIAL_OUTPUTS`) to the two trajectory optimizations of the
+    co-design (``trajectories``: the same components, options and mission). One
+    ``run_model`` runs both steps; the airframe's SLSQP reports through
+    ``prob.model.airframe.problem.driver.result``.
+
+    Parameters
+    ----------
+    mission : None, path, dict or Mission
+    trajectory_options : dict, optional
+        Both trajectory components' options (default the co-design's).
+    maxiter : int
+        SLSQP's iteration limit.
+    **aero
+        The aircraft model's settings (:data:`AERO_SETTINGS`).
+
+    Returns
+    -------
+    om.Problem
+        Set up; its driver runs the model once.
+    """
+    step1 = build_sequential_problem(mission=mission, maxiter=maxiter, **aero)
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("airframe", om.SubmodelComp(
+        problem=step1, outputs=list(SEQUENTIAL_OUTPUTS)), promotes=["*"])
+    _trajectories(prob.model, mission, TrajectorySpec(options=trajectory_options))
+    prob.driver.xdsm_label = "sequential design (paper Fig. 1): run once"
+    prob.driver.xdsm_returns = "the airframe's optimum and its trajectories"
+    prob.setup()
+    return prob
 
 
 def _attach(driver, recorder):

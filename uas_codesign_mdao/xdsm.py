@@ -22,7 +22,8 @@ first (the paper's Fig. 1: the airframe optimized, then its trajectories), conne
 promoted names.
 
 * :func:`codesign_xdsm`: the nested co-design (blocks, or the nested loops expanded);
-* :func:`sequential_xdsm`: the sequential approach of the paper's Fig. 1;
+* :func:`sequential_xdsm`: the sequential approach of the paper's Fig. 1 (one problem:
+  the airframe's optimization in a SubmodelComp, then the trajectories);
 * :func:`write_diagrams`: the three as ``.tex`` (and PDF with ``pdflatex``), what
   ``uas-codesign xdsm`` writes; ``openmdao uas_xdsm script.py`` draws a user's script.
 """
@@ -59,15 +60,20 @@ def model_graph(prob):
     Returns
     -------
     components : list of (path, component)
-        In execution order, without OpenMDAO's automatic independent variables.
+        In execution order, without independent variables (OpenMDAO's automatic ones and
+        any ``IndepVarComp``: their design variables come from the driver, the rest are
+        fixed inputs).
     edges : dict of (source path, target path) -> sorted promoted names
         Component-to-component connections; the source is ``'driver'`` for inputs fed by
         design variables, the target ``'driver'`` for objectives and constraints.
     """
+    from openmdao.core.indepvarcomp import IndepVarComp
+
     prob.final_setup()
     model = prob.model
+    independent = {s.pathname for s in model.system_iter(recurse=True, typ=IndepVarComp)}
     components = [(s.pathname, s) for s in model.system_iter(recurse=True, typ=Component)
-                  if not s.pathname.startswith(_AUTO_IVC)]
+                  if not s.pathname.startswith(_AUTO_IVC) and s.pathname not in independent]
     paths = {p for p, _ in components}
     dv_sources = {meta["source"] for meta in
                   model.get_design_vars(recurse=True, use_prom_ivc=True).values()}
@@ -77,7 +83,7 @@ def model_graph(prob):
         target = abs_name.rsplit(".", 1)[0]
         source_abs = model.get_source(abs_name)
         source = source_abs.rsplit(".", 1)[0]
-        if source.startswith(_AUTO_IVC):
+        if source.startswith(_AUTO_IVC) or source in independent:
             if source_abs not in dv_sources:
                 continue  # a fixed input, not a design variable
             source = "driver"
@@ -121,9 +127,25 @@ def driver_returns(driver):
 
 
 def _inner_loop(comp):
-    """The component's ``xdsm_inner_loop()`` declaration, or None."""
+    """The component's ``xdsm_inner_loop()`` declaration, or None.
+
+    An ``om.SubmodelComp`` whose problem has a driver of its own (an optimizer, a DOE)
+    is a nested optimization too: its driver and components are its inner loop.
+    """
     declare = getattr(comp, "xdsm_inner_loop", None)
-    return declare() if callable(declare) else None
+    if callable(declare):
+        return declare()
+    from openmdao.components.submodel_comp import SubmodelComp
+    from openmdao.core.driver import Driver
+
+    if not isinstance(comp, SubmodelComp) or type(comp.problem.driver) is Driver:
+        return None
+    components, edges = model_graph(comp.problem)
+    node = {"driver": "optimizer", **{p: p.replace(".", "_") for p, _ in components}}
+    return {"optimizer": driver_label(comp.problem.driver),
+            "analyses": [(node[p], p) for p, _ in components],
+            "connections": [(node[a], node[b], labels) for (a, b), labels in edges.items()],
+            "result": [driver_returns(comp.problem.driver)]}
 
 
 def _parallel_paths(prob):
@@ -244,31 +266,13 @@ def codesign_xdsm(prob, expand=False):
     return xdsm_of(prob, expand=expand)
 
 
-def sequential_xdsm(prob, trajectory_prob):
-    """The sequential approach (Fig. 1): step-1 problem, then the trajectories' problem.
+def sequential_xdsm(prob, expand=True):
+    """The sequential approach (Fig. 1) of :func:`~uas_codesign_mdao.codesign.build_sequential`.
 
-    ``prob`` is :func:`build_sequential_problem`'s; ``trajectory_prob`` a problem whose
-    trajectory components take the optimized design's coefficients (their blocks are
-    appended, fed by the component of ``prob`` that computes them).
+    One problem: the airframe's optimization (a SubmodelComp with SLSQP, expanded into
+    its aero chain) feeding the two trajectory optimizations.
     """
-    return xdsm_of(prob, then=_trajectories_only(trajectory_prob))
-
-
-def _trajectories_only(prob):
-    """``prob``'s trajectory components as a problem of their own (inputs unconnected)."""
-    import openmdao.api as om
-
-    from .components import TrajectoryComp
-
-    alone = om.Problem(reports=False)
-    for comp in prob.model.system_iter(recurse=True, typ=TrajectoryComp):
-        alone.model.add_subsystem(comp.name, TrajectoryComp(**{
-            k: comp.options[k] for k in ("objective", "mission", "trajectory_options")}),
-            promotes_inputs=["*"])
-        alone.model.add_objective(f"{comp.name}.J_energy" if comp.options["objective"]
-                                  == "efficiency" else f"{comp.name}.J_time")
-    alone.setup()
-    return alone
+    return xdsm_of(prob, expand=expand)
 
 
 def write_diagrams(out, pdf=True, note=None):
@@ -281,7 +285,7 @@ def write_diagrams(out, pdf=True, note=None):
     ``pdflatex`` exists and succeeds. Otherwise ``note`` (default: ``warnings.warn``)
     gets one line saying that PDFs were not built, and why. Returns the written files.
     """
-    from .codesign import build_codesign_problem, build_sequential_problem
+    from .codesign import build_codesign_problem, build_sequential
     from .study import check_output_folder
 
     require_pyxdsm()
@@ -292,7 +296,7 @@ def write_diagrams(out, pdf=True, note=None):
     codesign = build_codesign_problem(driver_options=dict(ledger_file=str(out / "unused.jsonl")))
     diagrams = {"codesign": codesign_xdsm(codesign),
                 "codesign_nested": codesign_xdsm(codesign, expand=True),
-                "sequential": sequential_xdsm(build_sequential_problem(), codesign)}
+                "sequential": sequential_xdsm(build_sequential())}
     return _write(diagrams, out, pdf, note)
 
 

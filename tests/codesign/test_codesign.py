@@ -91,6 +91,25 @@ def test_sequential_baseline_returns_a_stable_design():
     assert paper.get_val("LD_cruise")[0] < 3 < 10 < paper.get_val("LD_lattice")[0]
 
 
+def test_the_sequential_baseline_is_one_problem_equal_to_its_two_steps():
+    """build_sequential: the airframe's SLSQP inside a SubmodelComp feeding the co-design's
+    trajectory components; one run_model gives the two-step baseline's design and
+    objectives (build_sequential_problem, then evaluate_design)."""
+    from uas_codesign_mdao.codesign import build_sequential
+
+    one = build_sequential()
+    one.run_model()
+    assert one.model.airframe.problem.driver.result.success
+    two = build_sequential_problem()
+    assert two.run_driver().success
+    design = design_of(two)
+    assert design_of(one) == pytest.approx(design, rel=1e-12)
+    res = evaluate_design(design)
+    assert one.get_val("J_energy")[0] == pytest.approx(res["J_energy"], rel=1e-9)
+    assert one.get_val("J_time")[0] == pytest.approx(res["J_time"], rel=1e-9)
+    assert one.get_val("LD_cruise")[0] == pytest.approx(two.get_val("LD_cruise")[0], rel=1e-12)
+
+
 def test_the_sequential_command_writes_its_design_and_trajectories(tmp_path, capsys):
     """uas-codesign sequential --mission FILE --out DIR: the step-1 design and both
     steps' numbers in sequential.json (units stated), the trajectories beside it, equal to

@@ -17,14 +17,23 @@ def cmd_sequential(args):
     model's settings, the mission) and, per objective, trajectory_OBJECTIVE.csv and
     .json (as the trajectory command writes them).
     """
+    import openmdao.api as om
+
     from .._om_compat import restoring_failed_steps
-    from ..codesign import build_sequential_problem, design_of, evaluate_design
+    from ..codesign import build_sequential, design_of
 
     check_model_args(args)
     settings = model_settings(args)
-    prob = build_sequential_problem(mission=args.mission, **settings)
+    # one problem: the airframe's SLSQP (a SubmodelComp), then the two trajectories
+    prob = build_sequential(mission=args.mission, **settings)
+    res = dict(success=True, message="")
     with restoring_failed_steps():  # a failed step of SLSQP's derivatives leaves no trace
-        ok = prob.run_driver().success
+        try:
+            prob.run_model()
+        except om.AnalysisError as exc:  # a trajectory optimization failed
+            res.update(success=False, message=str(exc))
+    airframe = prob.model.airframe.problem
+    ok = bool(airframe.driver.result.success)
     design = design_of(prob)
     print(f"step 1 (airframe, max L/D at 22 m/s): {'converged' if ok else 'NOT converged'}; "
           f"flat-model L/D {prob.get_val('LD_cruise')[0]:.3f} at alpha "
@@ -32,7 +41,12 @@ def cmd_sequential(args):
           f"{prob.get_val('LD_max')[0]:.3f}); the lattice's CL / (CD0 + CDi) at 6 deg "
           f"{prob.get_val('LD_lattice')[0]:.3f}; " + ", ".join(f"{k} {v:.4g}" for k, v in
                                                                 design.items()))
-    res = evaluate_design(design, mission=args.mission, **settings)
+    for name in ("Cm_alpha", "Cn_beta"):
+        res[name] = float(prob.get_val(name)[0])
+    for objective, name in (("efficiency", "J_energy"), ("effectiveness", "J_time")):
+        comp = getattr(prob.model.trajectories, objective)
+        res[name] = float(prob.get_val(name)[0]) if res["success"] else float("nan")
+        res[f"{objective}_result"] = comp.last_result if res["success"] else None
     if args.out is not None:
         step1 = dict(converged=bool(ok), LD_cruise=float(prob.get_val("LD_cruise")[0]),
                      alpha_trim=float(prob.get_val("alpha_trim", units="deg")[0]),
