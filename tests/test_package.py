@@ -60,8 +60,9 @@ def test_console_script_is_installed():
 
 
 def test_cores_do_not_import_openmdao():
-    code = ("import sys, uas_codesign_mdao.aero, uas_codesign_mdao.flight; "
-            "print('openmdao' in sys.modules)")
+    # the numerical cores, and the MOBO algorithm's ask/tell core
+    code = ("import sys, uas_codesign_mdao.aero, uas_codesign_mdao.flight, "
+            "uas_codesign_mdao.drivers.core; print('openmdao' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip() == "False"

@@ -17,9 +17,8 @@ returning a dict (``TrajectoryComp`` does)::
 
 It is drawn as one sub-optimization block, or with ``expand=True`` as its inner loop:
 the inner optimizer (which receives the component's inputs and gives its outputs) and
-its analyses. ``then=`` appends the components of a second problem run after the
-first (the paper's Fig. 1: the airframe optimized, then its trajectories), connected by
-promoted names.
+its analyses. An ``om.SubmodelComp`` whose problem has a driver of its own is one too
+(the paper's Fig. 1: the airframe's optimization, then its trajectories).
 
 * :func:`codesign_xdsm`: the nested co-design (blocks, or the nested loops expanded);
 * :func:`sequential_xdsm`: the sequential approach of the paper's Fig. 1 (one problem:
@@ -198,7 +197,7 @@ class _Builder:
                            [_tex(v) for v in labels])
 
 
-def xdsm_of(prob, expand=False, then=None):
+def xdsm_of(prob, expand=False):
     """The pyXDSM diagram of a set-up problem (see the module docstring).
 
     Parameters
@@ -208,9 +207,6 @@ def xdsm_of(prob, expand=False, then=None):
     expand : bool
         Draw every nested optimization (a component with ``xdsm_inner_loop()``) as its
         inner loop instead of one block.
-    then : om.Problem, optional
-        A problem run after ``prob`` on its result: its components are appended, fed by
-        the components of ``prob`` whose promoted outputs they take as inputs.
 
     Returns
     -------
@@ -226,34 +222,7 @@ def xdsm_of(prob, expand=False, then=None):
     b.add_problem(prob, components, edges)
     b.x.add_output("driver", [_tex(driver_returns(prob.driver))], side=LEFT)
     b.x.add_process(["driver"] + b.process + ["driver"], arrow=True)
-    if then is not None:
-        later, later_edges = model_graph(then)
-        produced = _promoted_outputs(prob)
-        # fed by the first problem's components (by promoted name), and among themselves
-        feeds = {}
-        for name, meta in then.model.list_inputs(out_stream=None, prom_name=True,
-                                                 return_format="dict").items():
-            source = produced.get(meta["prom_name"])
-            if source is not None:
-                feeds.setdefault((source, name.rsplit(".", 1)[0]), set()).add(
-                    meta["prom_name"])
-        own = {k: v for k, v in later_edges.items() if "driver" not in k}
-        start = len(b.process)
-        b.add_problem(then, later, {**own, **{k: sorted(v) for k, v in feeds.items()}})
-        for path, _ in later:
-            for (src, tgt), labels in later_edges.items():
-                if src == path and tgt == "driver":
-                    b.x.add_output(b.exit[path], [_tex(v) for v in labels], side="right")
-        b.x.add_process(b.process[start:], arrow=True)
     return b.x
-
-
-def _promoted_outputs(prob):
-    """Promoted output name -> the path of the component computing it."""
-    outputs = prob.model.list_outputs(val=False, prom_name=True, out_stream=None,
-                                      return_format="dict")
-    return {meta["prom_name"]: name.rsplit(".", 1)[0] for name, meta in outputs.items()
-            if not name.startswith(_AUTO_IVC)}
 
 
 def codesign_xdsm(prob, expand=False):

@@ -1,8 +1,5 @@
 """The ask/tell core: the driver's algorithm without OpenMDAO, bitwise the driver's."""
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -117,14 +114,6 @@ def test_a_doe_where_every_design_failed_stops_the_run():
     ask = opt.ask()
     with pytest.raises(AllDesignsFailedError, match="every one of the 6 DoE designs failed"):
         opt.tell(ask.X, np.full((6, 2), np.nan), np.full((6, 1), np.nan), np.zeros(6, bool))
-
-
-def test_the_core_imports_no_openmdao():
-    code = ("import sys; from uas_codesign_mdao.drivers import BayesianOptimizer; "
-            "print('openmdao' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout
-    assert out.strip() == "False"
 
 
 def test_the_docs_example_runs_and_prints_what_it_says(capsys):
