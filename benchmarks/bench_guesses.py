@@ -34,7 +34,7 @@ from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import analyze_aircraft, trajectory_settings
 from uas_codesign_mdao.flight import TrajectoryOptimizer
 from uas_codesign_mdao.flight.guesses import ENVELOPE_TURNS
-from uas_codesign_mdao.flight.precheck import suite_missions
+from uas_codesign_mdao.flight.mission import suite_missions
 
 
 def coefficients():

@@ -61,7 +61,7 @@ from uas_codesign_mdao.flight import (
     get_optimizer,
     solve_trajectory,
 )
-from uas_codesign_mdao.flight.precheck import SUITE_SURVEY, suite_missions
+from uas_codesign_mdao.flight.mission import SUITE_SURVEY, suite_missions
 
 OBJECTIVES = ("effectiveness", "efficiency")  # the co-design's order (warm-up reuses the first)
 

@@ -204,7 +204,7 @@ def test_xdsm_without_pdflatex_says_the_pdfs_were_not_built(tmp_path, capsys, mo
 def test_check_mission_on_the_survey_finds_nothing_and_flies_both(capsys):
     """The packaged survey: no finding, both objectives converge with the numbers of
     docs/trajectories.md (the co-design's settings, the default design)."""
-    from uas_codesign_mdao.flight.precheck import SUITE_SURVEY, suite_missions
+    from uas_codesign_mdao.flight.mission import SUITE_SURVEY, suite_missions
 
     assert main(["check-mission", str(suite_missions()[SUITE_SURVEY])]) == 0
     out = capsys.readouterr().out

@@ -94,7 +94,7 @@ def test_the_envelope_start_flies_the_dubins_chain_at_a_steady_turn_speed():
     bank, alpha = 0.6 * lim.bank_max, 0.85 * lim.alpha_max
     lift = k["kL"] * (math.tan(alpha) - math.tan(k["alpha_0"]))
     # the turn at alpha, no slower than 1.1 x the stall speed at that load factor
-    from uas_codesign_mdao.flight.precheck import steady_envelope
+    from uas_codesign_mdao.flight.envelope import steady_envelope
 
     v_min = steady_envelope(k, opt.mission).v_level_min
     assert speed == pytest.approx(max(math.sqrt(veh.mass * veh.g / (math.cos(bank) * lift)),

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from uas_codesign_mdao.flight import load_mission
-from uas_codesign_mdao.flight.precheck import SUITE_SURVEY, suite_missions
+from uas_codesign_mdao.flight.mission import SUITE_SURVEY, suite_missions
 
 SUITE = suite_missions()
 

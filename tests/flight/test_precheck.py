@@ -12,13 +12,9 @@ from uas_codesign_mdao.aero import (
 )
 from uas_codesign_mdao.codesign import analyze_aircraft
 from uas_codesign_mdao.flight import BSplineBasis, Mission, MissionError, Ridge, Target
-from uas_codesign_mdao.flight.precheck import (
-    InfeasibleMissionError,
-    precheck,
-    raise_if_infeasible,
-    steady_envelope,
-    suite_missions,
-)
+from uas_codesign_mdao.flight.envelope import steady_envelope
+from uas_codesign_mdao.flight.mission import suite_missions
+from uas_codesign_mdao.flight.precheck import InfeasibleMissionError, precheck, raise_if_infeasible
 
 # the default design's coefficients under drag_model='paper' (eq. 6a: no zero-lift
 # angle, no suction), where every steady relation has a closed form
@@ -134,7 +130,7 @@ def test_envelope_with_a_zero_lift_angle():
     v_max = brentq(lambda V: _trim_by_the_forward_model(k, V)[1] - 25.0, 60.0, 200.0)
     assert env.v_level_max == pytest.approx(v_max, rel=1e-3)
     # the energy bound's drag floor is the least drag power over every direction of v_b
-    from uas_codesign_mdao.flight.precheck import drag_floor
+    from uas_codesign_mdao.flight.envelope import drag_floor
     angles = np.linspace(0.0, 2 * math.pi, 200001)
     vx, vz = np.cos(angles), np.sin(angles)
     power = k["kD"] * vx ** 2 + k["kL"] * vz ** 2 + k["kL"] * t0 * vx * vz

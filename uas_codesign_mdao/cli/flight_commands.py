@@ -151,7 +151,8 @@ def cmd_check_mission(args):
     import time
 
     from ..flight import get_optimizer, load_mission
-    from ..flight.precheck import precheck, steady_envelope
+    from ..flight.envelope import steady_envelope
+    from ..flight.precheck import precheck
 
     check_solver_flags(args)
     mission = load_mission(args.mission_file)

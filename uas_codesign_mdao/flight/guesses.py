@@ -11,7 +11,7 @@ from scipy.interpolate import CubicSpline
 
 from .dubins import route
 from .dynamics import coefficient_vector
-from .precheck import steady_envelope
+from .envelope import steady_envelope
 
 #: largest miss [m] of the targets by the guess fitted onto the basis before a larger
 #: basis of ``basis_fallback`` is used from the start (see InitialGuesses.target_miss)
