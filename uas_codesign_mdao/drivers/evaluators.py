@@ -230,7 +230,7 @@ class MPIEvaluator:
     def __init__(self, driver):
         self.driver = driver
         self.comm = driver._problem_comm
-        self.parallel = driver._n_colors
+        self.parallel = driver.n_colors
         self.processes = self.comm.size
 
     def run(self, jobs):
