@@ -2,9 +2,11 @@
 
 * :func:`pareto_plot`: the evaluated designs (DoE, infill, validation), the predicted
   and validated fronts and the default design (paper Fig. 4);
+* :func:`trajectories_figure`: top and side views of both objectives' trajectories of
+  the chosen designs in one figure (paper Fig. 5);
 * :func:`trajectory_plot`: plan and altitude views of optimized trajectories with the
-  targets (paper Fig. 5) and, given the mission, target radii and altitudes, terrain
-  ridges and the altitude band;
+  targets and, given the mission, target radii and altitudes, terrain ridges and the
+  altitude band;
 * :func:`trajectory_history_plot`: time histories of speed, alpha, beta, bank, thrust,
   r_z and both elevon deflections next to their limits;
 * :func:`planform_plot`: planforms with their elevons;
@@ -350,6 +352,56 @@ _HISTORY_PANELS = (
     ("delta2", "elevon 2 deflection", "deg", np.degrees(1.0),
      lambda lim: (-lim.deflection_max, lim.deflection_max)),
 )
+
+
+def trajectories_figure(path, by_objective, targets, inlet, outlet, num_points=400):
+    """Both objectives' trajectories of the chosen designs, top and side views (Fig. 5).
+
+    Parameters
+    ----------
+    path : str or path
+    by_objective : dict of objective -> dict of label -> TrajectoryResult
+        E.g. ``{"efficiency": {...}, "effectiveness": {...}}``: one row each.
+    targets : ndarray (n, 3)
+    inlet, outlet : sequence of 3 floats
+    num_points : int
+        Samples per trajectory.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One row per objective: the top view (x-y) and the side view (x-z), every design
+        in its colour (:data:`DESIGN_COLOURS`), the targets, inlet and outlet; each view
+        shares its axes with the other row's, so the rows compare at one scale.
+    """
+    rows = len(by_objective)
+    fig, axes = _figure((12, 4.2 * rows), rows, 2, squeeze=False, sharex="col",
+                        sharey="col")
+    targets = np.asarray(targets, dtype=float).reshape(-1, 3)
+    ends = np.asarray([inlet, outlet], dtype=float)
+    for (objective, trajectories), (top, side) in zip(by_objective.items(), axes):
+        for label, result in trajectories.items():
+            p = result.sample(np.linspace(0.0, result.flight_time, num_points))["position"]
+            colour = design_colour(label)
+            top.plot(p[:, 0], p[:, 1], lw=1.4, color=colour, label=label, gid="path")
+            side.plot(p[:, 0], p[:, 2], lw=1.4, color=colour, label=label, gid="path")
+        for ax, (i, j) in ((top, (0, 1)), (side, (0, 2))):
+            ax.scatter(targets[:, i], targets[:, j], marker="X", s=70, color="k", zorder=5,
+                       label="targets")
+            ax.scatter(ends[:, i], ends[:, j], marker="^", s=60, color="tab:red", zorder=5,
+                       label="inlet / outlet")
+            ax.grid(alpha=0.3)
+        top.set_aspect("equal", adjustable="box")
+        top.set_title(f"{objective} optimum: top view")
+        side.set_title(f"{objective} optimum: side view")
+        top.set_xlabel("x [m]")
+        top.set_ylabel("y [m]")
+        side.set_xlabel("x [m]")
+        side.set_ylabel("altitude z [m]")
+    axes[0][0].legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return fig
 
 
 def history_limits(limits):

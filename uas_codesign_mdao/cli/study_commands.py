@@ -8,7 +8,8 @@ RUN_FILES = ("summary.json", "table1.md", "cases*.sql", "ledger.jsonl",
               "versions.json")
 
 
-FIGURES = ("pareto.png", "trajectories_*.png", "planforms.png", "hypervolume.png")
+FIGURES = ("pareto.png", "trajectories.png", "trajectories_*.png", "planforms.png",
+           "hypervolume.png")
 
 
 def study_summary(summary, out, written):

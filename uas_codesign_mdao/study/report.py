@@ -177,12 +177,16 @@ def _figures(out, summary, results, default, mission, spec):
         # from the optima the run found for this design (a few iterations), if kept
         solved[name] = evaluate_design({k: p[k] for k in DESIGN_NAMES}, mission=mission,
                                        initial_guess=optima.get(p["index"]), spec=spec)
+    by_objective = {}
     for objective in ("efficiency", "effectiveness"):
         trajectories = {name: r[f"{objective}_result"] for name, r in solved.items()
                         if r["success"]}
+        by_objective[objective] = trajectories
         plots.trajectory_plot(out / f"trajectories_{objective}.png", trajectories,
                               [t.position for t in flown.targets], flown.inlet,
                               flown.outlet, title=f"{objective} optimum")
+    plots.trajectories_figure(out / "trajectories.png", by_objective,
+                              [t.position for t in flown.targets], flown.inlet, flown.outlet)
 
 
 def _balance(design, spec):
