@@ -26,6 +26,7 @@ adapter: the options, mapping variables, evaluating and recording what the core 
 for, checkpoints and printing.
 """
 
+import dataclasses
 import pathlib
 import time
 
@@ -48,11 +49,21 @@ from .core import (
 from .infill import accuracy_line
 from .layout import ProblemLayout, RunPlan
 from .ledger import write_checkpoint
-from .surrogate import CORR, POLY
 
-#: the core's defaults: the options below declare these (one source of truth)
+#: the core's settings: the options below take their defaults and ranges from these
 _DEFAULT = MOBOSettings()
 _SURROGATE, _ACQUISITION, _FRONT = _DEFAULT.surrogate, _DEFAULT.acquisition, _DEFAULT.front
+
+
+def _core(settings, name):
+    """``declare`` keywords of a core setting: its default, and its type and range."""
+    field = next(f for f in dataclasses.fields(settings) if f.name == name)
+    meta = field.metadata
+    if meta["values"] is not None:
+        return dict(default=getattr(settings, name), values=list(meta["values"]))
+    return dict(default=getattr(settings, name), types=meta["kind"],
+                **{k: meta[m] for k, m in (("lower", "low"), ("upper", "high"))
+                   if meta[m] is not None})
 
 
 class MultiObjectiveBayesianDriver(Driver):
@@ -131,9 +142,9 @@ class MultiObjectiveBayesianDriver(Driver):
                      "design variable name -> array (n, size), or an array (n, d)")
         declare("max_infill", default=_DEFAULT.max_infill, types=int,
                 desc="Number of infill evaluations")
-        declare("batch_size", default=_DEFAULT.batch_size, types=int, lower=1,
+        declare("batch_size", **_core(_DEFAULT, "batch_size"),
                 desc="Designs proposed per iteration (Kriging believer beyond the first)")
-        declare("seed", default=_DEFAULT.seed, types=int, lower=0, upper=2**32 - 1,
+        declare("seed", **_core(_DEFAULT, "seed"),
                 desc="Seed of every random choice (NumPy's range, [0, 2**32 - 1])")
         declare("workers", default=1, types=int, lower=1,
                 desc="Local worker processes (fork) evaluating a batch's designs, the DoE "
@@ -147,48 +158,45 @@ class MultiObjectiveBayesianDriver(Driver):
                      "units, before driver scaling), one value per objective entry, on "
                      "the worse side of the front (below it for a maximized objective); "
                      "None: the DoE's worst value plus 10 % of its range, per objective")
-        declare("poly", default=_SURROGATE.poly, values=list(POLY),
+        declare("poly", **_core(_SURROGATE, "poly"),
                 desc="Kriging trend (SMT poly)")
-        declare("corr", default=_SURROGATE.corr, values=list(CORR) + ["auto"],
+        declare("corr", **_core(_SURROGATE, "corr"),
                 desc="Kriging kernel (SMT corr); 'auto': per response, at every "
                      "likelihood fit, the Matern 5/2 or 3/2 fit of higher leave-one-out "
                      "likelihood (the co-design's: 'matern52')")
         declare("failure_exceptions", default=(), types=(tuple, list), recordable=False,
                 desc="Exception classes, besides om.AnalysisError, that mark a design as "
                      "failed (the run goes on); any other exception stops the run")
-        declare("n_start", default=_SURROGATE.n_start, types=int, lower=1,
+        declare("n_start", **_core(_SURROGATE, "n_start"),
                 desc="Likelihood multistarts of the first full fit of each surrogate")
-        declare("refit_every", default=_SURROGATE.refit_every, types=int, lower=1,
+        declare("refit_every", **_core(_SURROGATE, "refit_every"),
                 desc="Re-estimate hyperparameters every this many iterations (one start "
                      "from the previous ones); in between only the posterior is updated")
-        declare("multistart_every", default=_SURROGATE.multistart_every, types=int,
-                lower=0,
+        declare("multistart_every", **_core(_SURROGATE, "multistart_every"),
                 desc="Re-estimate hyperparameters from scratch (n_start starts) every this "
                      "many iterations; 0: only at the first fit")
-        declare("hyper_opt", default=_SURROGATE.hyper_opt, values=["Cobyla", "TNC"],
+        declare("hyper_opt", **_core(_SURROGATE, "hyper_opt"),
                 desc="SMT likelihood optimizer")
-        declare("ga_pop_size", default=_ACQUISITION.ga_pop_size, types=int, lower=4,
+        declare("ga_pop_size", **_core(_ACQUISITION, "ga_pop_size"),
                 desc="Acquisition GA population (paper: 1000; see the benchmark)")
-        declare("ga_generations", default=_ACQUISITION.ga_generations, types=int, lower=1,
+        declare("ga_generations", **_core(_ACQUISITION, "ga_generations"),
                 desc="Acquisition GA generations (paper: 100; see the benchmark)")
-        declare("polish", default=_ACQUISITION.polish, types=bool,
+        declare("polish", **_core(_ACQUISITION, "polish"),
                 desc="Refine the GA's best design with L-BFGS-B on the acquisition")
-        declare("n_candidates", default=_ACQUISITION.n_candidates, types=int, lower=1,
+        declare("n_candidates", **_core(_ACQUISITION, "n_candidates"),
                 desc="Random candidates whose best seed the GA population")
-        declare("front_candidates", default=_ACQUISITION.front_candidates, types=int,
-                lower=0,
+        declare("front_candidates", **_core(_ACQUISITION, "front_candidates"),
                 desc="Candidates near the evaluated front's designs, scored with the "
                      "random ones for the GA's seed (front design + normal step of "
                      "front_sigma per unit-cube coordinate); 0: random candidates only "
                      "(the co-design's)")
-        declare("front_sigma", default=_ACQUISITION.front_sigma, types=float, lower=1e-6,
-                upper=1.0,
+        declare("front_sigma", **_core(_ACQUISITION, "front_sigma"),
                 desc="Standard deviation (unit cube) of the steps of front_candidates")
-        declare("front_pop_size", default=_FRONT.pop_size, types=int, lower=4,
+        declare("front_pop_size", **_core(_FRONT, "pop_size"),
                 desc="NSGA-II population for the predicted front")
-        declare("front_generations", default=_FRONT.generations, types=int, lower=1,
+        declare("front_generations", **_core(_FRONT, "generations"),
                 desc="NSGA-II generations for the predicted front")
-        declare("n_validate", default=_FRONT.n_validate, types=int, lower=0,
+        declare("n_validate", **_core(_FRONT, "n_validate"),
                 desc="Designs of the predicted front evaluated on the true model")
         declare("ledger_file", default=None, allow_none=True, types=(str, pathlib.Path),
                 desc="Evaluation ledger (JSON lines); None: mobo_ledger.jsonl in the "
