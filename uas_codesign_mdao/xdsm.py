@@ -171,13 +171,9 @@ class _Builder:
             node = path.replace(".", "_")
             stack = path.rsplit(".", 1)[0] in parallel if "." in path else False
             loop = _inner_loop(comp)
-            if loop is None:
-                self.x.add_system(node, FUNC, _tex(path), stack=stack)
-                self.entry[path] = self.exit[path] = node
-                self.process.append(node)
-                continue
-            if not self.expand:
-                self.x.add_system(node, SUBOPT, _tex(path), stack=stack)
+            if loop is None or not self.expand:  # one block (a nested optimization's: SUBOPT)
+                self.x.add_system(node, FUNC if loop is None else SUBOPT, _tex(path),
+                                  stack=stack)
                 self.entry[path] = self.exit[path] = node
                 self.process.append(node)
                 continue
