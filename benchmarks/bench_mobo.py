@@ -1,50 +1,67 @@
-"""Benchmark: the MOBO driver against pymoo's NSGA-II on analytic problems.
+"""Benchmark: the MOBO driver against NSGA-II and BoTorch's qLogNEHVI, held-out protocol.
 
-Problems (``uas_codesign_mdao.drivers.problems``): today's set ZDT1, ZDT2,
-Branin-Currin, DTLZ2 (d = 4, m = 2) and the constrained SRN, and the wider set OSY (6
-variables, 6 constraints), BNH, CTP1, the car side impact (3 objectives, 10
-constraints), DTLZ2 with 3 objectives (d = 6), ZDT3 (d = 6, disconnected front) and
-Kursawe. For every problem and seed, in one run:
+Problems (``uas_codesign_mdao.drivers.problems``) in two sets:
 
-* the driver at the base budget (11 d - 5 initial designs + ``--infill`` infills; no
-  validation designs, so the budgets are equal);
-* NSGA-II (population 20) at the same number of evaluations, and NSGA-II
+* ``tuning`` (``TUNING_SET``): the twelve problems the driver's defaults were chosen
+  on: ZDT1, ZDT2, Branin-Currin, DTLZ2 (d = 4, m = 2), SRN, OSY, BNH, CTP1, the car side
+  impact, DTLZ2 with 3 objectives (d = 6), ZDT3 (d = 6), Kursawe;
+* ``test`` (``TEST_SET``): problems no default was chosen on: TNK (d = 2, its front on a
+  wavy constraint boundary), DTLZ7 (d = 4, disconnected), MW3 (d = 6, 2 constraints), the four-bar truss, the disc
+  brake (4 constraints) and the speed reducer (d = 7, 11 constraints); the last three
+  from Tanabe & Ishibuchi's real-world suite, objectives decades apart.
+
+A change of a default is accepted only if it wins on the tuning set and does not lose
+on the test set. For every problem and seed, in one run (``--method``):
+
+* ``driver``: the driver at the base budget (11 d - 5 initial designs + ``--infill``
+  infills in batches of ``--batch``; no validation designs, so the budgets are equal);
+* ``nsga2``: NSGA-II (population 20) at the same number of evaluations, and NSGA-II
   (population 50) at 10x that number, on the true functions;
+* ``botorch``: BoTorch's qLogNEHVI from the same DoE (``benchmarks/_botorch.py``; the
+  ``botorch`` extra), batches of ``--batch`` optimized jointly;
 * hypervolume of the feasible evaluated front / the true front's (median and range over
   the seeds; the true front: closed form, or the stored reference front, see
-  ``benchmarks/reference_fronts.py``), and the driver's seconds per iteration split into
-  surrogate fit and acquisition (mean over the run and over its last 10 iterations);
+  ``benchmarks/reference_fronts.py``) and seconds per iteration (surrogate fits and
+  acquisition);
 * "bound" (two objectives): the hypervolume ratio of the best ``budget`` points of the
-  true front (exact subset selection): no method evaluating that many designs exceeds
-  it, while NSGA-II's 10x front may; "given DoE" (median over the seeds): the best the
-  infills can add to the run's own feasible DoE points, which lie off the front. Where
-  it is below NSGA-II 10x, no choice of the infills reaches the target with the
-  paper's DoE size (11 d - 5).
+  true front (exact subset selection); "given DoE" (median over the seeds): the best the
+  infills can add to the run's own feasible DoE points.
+
+Target (issue 26): on every problem of both sets the driver's median is at least NSGA-II
+10x's, or within 0.1 % of "given DoE"; and at least BoTorch's median at the same budget.
 
 ``--option name=value`` (repeatable, value as JSON) sets a driver option, to measure a
-setting against the defaults; ``--jobs 2`` runs two driver runs at a time (one BLAS
-thread each; the timing columns then share the machine).
+setting against the defaults; ``--jobs 2`` runs two runs at a time (one BLAS thread
+each; the timing columns then share the machine). The figures go to the screen and to
+``--json`` (default ``benchmarks/results/mobo_<sets>.json``: commit, date, machine,
+settings, one row per problem with every seed's values), which the documentation renders.
 
-Target: at the base budget, median hypervolume at least NSGA-II's with 10x
-the evaluations on every problem.
-
-Run: ``python3 benchmarks/bench_mobo.py [--seeds 5] [--infill 100] [--problems osy,...]
-[--option key=value] [--jobs 2]``
+Run: ``python3 benchmarks/bench_mobo.py [--problems tuning,test|names] [--seeds 5]
+[--infill 100] [--batch 1] [--method driver,nsga2,botorch] [--option key=value]
+[--jobs 2] [--json path]``
 """
 
 import argparse
+import datetime
 import json
+import os
+import pathlib
+import platform
+import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from _common import git_commit
 from threadpoolctl import threadpool_limits
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
 from uas_codesign_mdao.drivers.pareto import hypervolume, non_dominated
 from uas_codesign_mdao.drivers.problems import (
     PROBLEMS,
+    TEST_SET,
+    TUNING_SET,
     best_front_hypervolume,
     bounds,
     build_problem,
@@ -56,18 +73,18 @@ from uas_codesign_mdao.drivers.problems import (
     true_hypervolume,
 )
 
-TODAY = "zdt1,zdt2,branin_currin,dtlz2,srn"
-WIDER = "osy,bnh,ctp1,carside,dtlz2_3,zdt3,kursawe"
+SETS = {"tuning": TUNING_SET, "test": TEST_SET}
+RESULTS = pathlib.Path(__file__).parent / "results"
 
 
-def run_driver(name, seed, infill, options):
+def run_driver(name, seed, infill, options, batch=1):
     """One driver run; hypervolume ratio and timing."""
     ref = PROBLEMS[name][1]
     m = num_objectives(name)
     with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
         driver = MultiObjectiveBayesianDriver(max_infill=infill, seed=seed, ref_point=ref,
                                               n_validate=0, ledger_file=f"{tmp}/ledger.jsonl",
-                                              **options)
+                                              batch_size=batch, **options)
         prob, _ = build_problem(name, driver)
         t0 = time.perf_counter()
         prob.run_driver()
@@ -80,6 +97,7 @@ def run_driver(name, seed, infill, options):
     doe = [e["F"] for e in driver.evaluations if e["phase"] == "doe" and e["success"]
            and np.all(e["G"] <= 0)]
     return dict(hv=hypervolume(F, ref) / true_hypervolume(name), wall=wall,
+                per_iteration=float((fit + acq).mean()),
                 bound_doe=best_front_hypervolume(name, infill, np.array(doe).reshape(-1, m)),
                 fit=fit.mean(), acq=acq.mean(), fit_last=fit[-10:].mean(),
                 acq_last=acq[-10:].mean(), n=len(driver.evaluations), feasible=feasible)
@@ -116,8 +134,17 @@ def run_nsga2(name, seed, budget, pop_size):
     return hypervolume(front, PROBLEMS[name][1]) / true_hypervolume(name)
 
 
+def run_botorch(name, seed, infill, batch):
+    """One qLogNEHVI run (benchmarks/_botorch.py; imported here: torch is optional)."""
+    from _botorch import run_botorch as run
+
+    return run(name, seed, infill, q=batch)
+
+
 def summary(values):
-    v = np.asarray(values)
+    v = np.asarray(values, dtype=float)
+    if not v.size or np.all(np.isnan(v)):
+        return "-"
     return f"{np.median(v):.4f} ({v.min():.4f}-{v.max():.4f})"
 
 
@@ -129,49 +156,126 @@ def _options(pairs):
     return out
 
 
+def _stats(values):
+    v = np.asarray(values, dtype=float)
+    return dict(median=float(np.median(v)), min=float(v.min()), max=float(v.max()),
+                seeds=[float(x) for x in v])
+
+
+def _machine():
+    import pymoo
+    import smt
+
+    versions = dict(python=platform.python_version(), numpy=np.__version__,
+                    smt=smt.__version__, pymoo=pymoo.__version__)
+    try:
+        import botorch
+        import torch
+
+        versions.update(botorch=botorch.__version__, torch=torch.__version__)
+    except ImportError:
+        pass
+    return dict(cpus=os.cpu_count(), platform=platform.platform(), **versions)
+
+
+def _problem_row(name, args, runs, same, ten, bo):
+    """One problem's figures: every method's hypervolume ratio and seconds per iteration."""
+    dim = PROBLEMS[name][0]
+    budget = 11 * dim - 5 + args.infill
+    row = dict(problem=name, set=next((k for k, v in SETS.items() if name in v), "other"),
+               d=dim, m=num_objectives(name), c=num_constraints(name), budget=budget,
+               bound=float(best_front_hypervolume(name, budget)))
+    if runs:
+        row.update(driver=_stats([r["hv"] for r in runs]),
+                   given_doe=float(np.median([r["bound_doe"] for r in runs])),
+                   driver_s_per_it=float(np.mean([r["per_iteration"] for r in runs])),
+                   driver_feasible=float(np.median([r["feasible"] for r in runs])))
+    if same:
+        row.update(nsga2_same=_stats(same), nsga2_10x=_stats(ten))
+    if bo:
+        row.update(botorch=_stats([r["hv"] for r in bo]),
+                   botorch_s_per_it=float(np.mean([r["per_iteration"] for r in bo])))
+    if runs and same:
+        med, target = row["driver"]["median"], row["nsga2_10x"]["median"]
+        allows = row["given_doe"]
+        row["meets_nsga2_10x"] = bool(med >= target or (np.isfinite(allows)
+                                                        and med >= allows * (1 - 1e-3)))
+    if runs and bo:
+        row["meets_botorch"] = bool(row["driver"]["median"] >= row["botorch"]["median"])
+    return row
+
+
+def _line(row):
+    def cell(key):
+        return summary(row[key]["seeds"]) if key in row else "-"
+
+    speed = " ".join(f"{row[k]:.2f}" for k in ("driver_s_per_it", "botorch_s_per_it")
+                     if k in row)
+    flags = [k[6:] for k in ("meets_nsga2_10x", "meets_botorch") if row.get(k) is False]
+    return (f"{row['problem']:<14} {row['set']:<6} | {cell('driver'):>22} | "
+            f"{cell('botorch'):>22} | {cell('nsga2_same'):>22} | {cell('nsga2_10x'):>22} | "
+            f"{row['bound']:.4f} ({row.get('given_doe', np.nan):.4f}) | s/it {speed}"
+            + (f"  below: {', '.join(flags)}" if flags else ""))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--infill", type=int, default=100)
-    parser.add_argument("--problems", default=f"{TODAY},{WIDER}",
-                        help=f"comma-separated; 'today' = {TODAY}, 'wider' = {WIDER}")
+    parser.add_argument("--batch", type=int, default=1, help="designs per iteration (q)")
+    parser.add_argument("--problems", default="tuning,test",
+                        help="comma-separated names, or 'tuning' / 'test' (the sets)")
+    parser.add_argument("--method", default="driver,nsga2",
+                        help="comma-separated: driver, nsga2, botorch")
     parser.add_argument("--option", action="append", default=[],
                         help="driver option name=JSON value (repeatable)")
-    parser.add_argument("--jobs", type=int, default=1, help="driver runs at a time")
-    parser.add_argument("--no-nsga2", action="store_true", help="driver runs only")
+    parser.add_argument("--jobs", type=int, default=1, help="runs at a time")
+    parser.add_argument("--json", default=None,
+                        help="where to write the record (default benchmarks/results/"
+                             "mobo_<problems>.json; 'none': not written)")
     args = parser.parse_args()
-    names = args.problems.replace("today", TODAY).replace("wider", WIDER).split(",")
+    names = [n for part in args.problems.split(",") for n in SETS.get(part, [part])]
+    unknown = [n for n in names if n not in PROBLEMS]
+    methods = args.method.split(",")
+    if unknown or set(methods) - {"driver", "nsga2", "botorch"}:
+        parser.error(f"unknown problems {unknown} or methods {methods} (problems: "
+                     f"{sorted(PROBLEMS)}; methods: driver, nsga2, botorch)")
     options = _options(args.option)
     print(f"driver options: {options or 'defaults'}; seeds 0-{args.seeds - 1}; "
-          f"infill {args.infill}")
-    print(f"{'problem':<14} | {'MOBO HV/true':>22} | {'NSGA-II same':>22} | "
-          f"{'NSGA-II 10x':>22} | bound (given DoE) | fit s/it (last 10) | "
-          f"acq s/it (last 10) | run s | feas")
+          f"infill {args.infill}; batch {args.batch}; methods {methods}")
+    print(f"{'problem':<14} {'set':<6} | {'MOBO HV/true':>22} | {'BoTorch qLogNEHVI':>22} | "
+          f"{'NSGA-II same':>22} | {'NSGA-II 10x':>22} | bound (given DoE) | s/it")
+    rows = []
+    seeds = range(args.seeds)
     with ProcessPoolExecutor(args.jobs) as pool:
         for name in names:
-            dim = PROBLEMS[name][0]
-            budget = 11 * dim - 5 + args.infill
-            futures = [pool.submit(run_driver, name, s, args.infill, options)
-                       for s in range(args.seeds)]
-            if args.no_nsga2:
-                same = ten = [np.nan]
-            else:
-                same = [run_nsga2(name, s, budget, 20) for s in range(args.seeds)]
-                ten = [run_nsga2(name, s, 10 * budget, 50) for s in range(args.seeds)]
-            runs = [f.result() for f in futures]
-            line = (f"{name:<14} | {summary([r['hv'] for r in runs]):>22} | "
-                    f"{summary(same):>22} | {summary(ten):>22} | "
-                    f"{best_front_hypervolume(name, budget):.4f} "
-                    f"({np.median([r['bound_doe'] for r in runs]):.4f})   | "
-                    f"{np.mean([r['fit'] for r in runs]):5.2f} "
-                    f"({np.mean([r['fit_last'] for r in runs]):5.2f})     | "
-                    f"{np.mean([r['acq'] for r in runs]):5.2f} "
-                    f"({np.mean([r['acq_last'] for r in runs]):5.2f})     | "
-                    f"{np.mean([r['wall'] for r in runs]):5.0f} | "
-                    f"{np.median([r['feasible'] for r in runs]):4.0f}")
-            ratio = np.median([r["hv"] for r in runs]) / np.median(ten)
-            print(line + f" | MOBO/NSGA-II 10x {ratio:.4f}"
-                  + ("" if ratio >= 1 else "  (below)"), flush=True)
+            budget = 11 * PROBLEMS[name][0] - 5 + args.infill
+            runs = [pool.submit(run_driver, name, s, args.infill, options, args.batch)
+                    for s in seeds] if "driver" in methods else []
+            bo = [pool.submit(run_botorch, name, s, args.infill, args.batch)
+                  for s in seeds] if "botorch" in methods else []
+            same = ten = []
+            if "nsga2" in methods:
+                same = [run_nsga2(name, s, budget, 20) for s in seeds]
+                ten = [run_nsga2(name, s, 10 * budget, 50) for s in seeds]
+            row = _problem_row(name, args, [f.result() for f in runs], same, ten,
+                               [f.result() for f in bo])
+            rows.append(row)
+            print(_line(row), flush=True)
+    if args.json != "none":
+        path = pathlib.Path(args.json or RESULTS / f"mobo_{args.problems.replace(',', '_')}"
+                            f"{'_q' + str(args.batch) if args.batch > 1 else ''}.json")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        record = dict(benchmark="bench_mobo", commit=git_commit(),
+                      date=datetime.datetime.now(datetime.timezone.utc).isoformat(
+                          timespec="seconds"),
+                      machine=_machine(),
+                      settings=dict(seeds=args.seeds, infill=args.infill, batch=args.batch,
+                                    methods=methods, options=options, jobs=args.jobs,
+                                    command=" ".join(["python3"] + sys.argv)),
+                      rows=rows)
+        path.write_text(json.dumps(record, indent=1) + "\n")
+        print(f"written: {path}")
 
 
 if __name__ == "__main__":

@@ -5,11 +5,12 @@ For every problem of ``uas_codesign_mdao.drivers.problems.PYMOO`` this writes
 vectors (minimization, pymoo's definitions), and a header saying how they were found,
 with which versions, and the hypervolume at the problem's reference point.
 
-* where the Pareto set is known in closed form (BNH, CTP1, ZDT3, DTLZ2) it is sampled
-  densely and evaluated through pymoo (CTP1: on its active constraint, solved for x2);
-* else (OSY, Kursawe, car side impact) the union of long NSGA-II runs (population 400,
-  600 generations, seeds 0-2), for OSY and the car side impact (smooth objectives and
-  constraints) refined by the epsilon-constraint method: SLSQP minimizing the first
+* where the Pareto set is known in closed form (BNH, CTP1, ZDT3, DTLZ2, DTLZ7) it
+  is sampled densely and evaluated through pymoo (CTP1: on its active constraint,
+  solved for x2); MW3's front is known in objective space (``closed_form_front``);
+* else (OSY, Kursawe, car side impact, TNK, the engineering problems) the union of long
+  NSGA-II runs (population 400, 600 generations, seeds 0-2), for the smooth ones (all
+  but Kursawe) refined by the epsilon-constraint method: SLSQP minimizing the first
   objective with the others bounded, started from the union's points.
 
 The union is filtered for feasibility (every constraint <= 1e-9) and non-dominance.
@@ -33,7 +34,7 @@ MAX_POINTS = 5001  # stored per front
 FMT = "%.12g"  # stored digits
 # refined by SLSQP (smooth objectives and constraints); Kursawe's |x|^0.8 and sin(x^3)
 # are not (SLSQP crawls there)
-SMOOTH = ("osy", "carside")
+SMOOTH = ("osy", "carside", "tnk", "four_bar_truss", "disc_brake", "speed_reducer")
 
 
 def _evaluate(problem, X):
@@ -48,7 +49,8 @@ def closed_form(name, problem, n):
     if name == "bnh":
         t = np.linspace(0.0, 5.0, n)
         return np.column_stack([t, np.minimum(t, 3.0)])
-    if name == "zdt3":
+    if name in ("zdt3", "dtlz7"):
+        # the rest of x at 0 puts g at its minimum
         X = np.zeros((n, problem.n_var))
         X[:, 0] = np.linspace(0.0, 1.0, n)
         return X
@@ -68,6 +70,37 @@ def closed_form(name, problem, n):
                              0.0, 1.0, xtol=1e-15)
         return X
     return None
+
+
+def closed_form_front(name, n):
+    """Objective vectors of a front known in closed form in objective space, or None.
+
+    MW3: f2 = g - f1 with g >= 1 the distance function; on the front g is the least
+    value that satisfies both constraints (g = 1 where they allow it, else the first
+    root of the second constraint above 1, found by brentq on a fine scan).
+    """
+    if name != "mw3":
+        return None
+    from pymoo.problems.multi.mw import MW
+
+    def lower(f1, g):  # the second constraint, <= 0 where satisfied
+        return 0.85 - g + MW.LA1(0.3, 0.75, 1.0, 2.0, np.sqrt(2.0) * (g - 2.0 * f1))
+
+    def upper(f1, g):  # the first
+        return g - 1.05 - MW.LA1(0.45, 0.75, 1.0, 6.0, np.sqrt(2.0) * (g - 2.0 * f1))
+
+    scan = np.linspace(1.0, 1.2, 2001)
+    F = []
+    for f1 in np.linspace(0.0, 1.0, n):
+        h = lower(f1, scan)
+        ok = np.flatnonzero((h <= 0) & (upper(f1, scan) <= TOL))
+        if not ok.size:
+            continue
+        i = ok[0]
+        g = scan[i] if i == 0 else brentq(lambda v: lower(f1, v), scan[i - 1], scan[i],
+                                          xtol=1e-15)
+        F.append((f1, g - f1))
+    return np.array(F)
 
 
 def nsga2_union(problem, seeds=(0, 1, 2), pop=400, generations=600):
@@ -109,7 +142,11 @@ def front_of(name):
     problem = pymoo_problem(name)
     # DTLZ2: a 70 x 70 grid of the two angles (4900 points, stored whole)
     X = closed_form(name, problem, 200001 if problem.n_obj == 2 else 4900)
-    if X is not None:
+    front = closed_form_front(name, 20001)
+    if front is not None:
+        method = ("closed-form front in objective space, sampled densely "
+                  "(closed_form_front)")
+    elif X is not None:
         method = "closed-form Pareto set, sampled densely, evaluated by pymoo"
     else:
         start = nsga2_union(problem)
@@ -124,7 +161,10 @@ def front_of(name):
                        "constraint method (SLSQP, ftol 1e-12, min f1 with f_j <= f_j(x0))")
         else:
             X = start
-    F, G = _evaluate(problem, X)
+    if front is not None:
+        F, G = front, np.zeros((len(front), 0))
+    else:
+        F, G = _evaluate(problem, X)
     keep = np.all(G <= TOL, axis=1) & np.all(np.isfinite(F), axis=1)
     # rounded as stored first: points that differ below the stored digits would
     # otherwise be stored as dominated pairs or duplicates

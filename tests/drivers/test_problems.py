@@ -8,6 +8,8 @@ from uas_codesign_mdao.drivers.pareto import hypervolume, non_dominated
 from uas_codesign_mdao.drivers.problems import (
     PROBLEMS,
     PYMOO,
+    TEST_SET,
+    TUNING_SET,
     bounds,
     build_problem,
     constraint_upper,
@@ -24,7 +26,16 @@ from uas_codesign_mdao.drivers.problems import (
 SIZES = {  # name -> (variables, objectives, constraints): as the literature states them
     "osy": (6, 2, 6), "bnh": (2, 2, 2), "ctp1": (2, 2, 2), "carside": (7, 3, 10),
     "dtlz2_3": (6, 3, 0), "zdt3": (6, 2, 0), "kursawe": (3, 2, 0),
+    # the test set
+    "tnk": (2, 2, 2), "dtlz7": (4, 2, 0), "mw3": (6, 2, 2), "four_bar_truss": (4, 2, 0),
+    "disc_brake": (4, 2, 4), "speed_reducer": (7, 2, 11),
 }
+
+
+def test_the_tuning_and_test_sets_are_disjoint_and_cover_the_benchmark():
+    assert not set(TUNING_SET) & set(TEST_SET)
+    assert set(TUNING_SET) | set(TEST_SET) == set(PROBLEMS)
+    assert len(TEST_SET) >= 6
 
 
 def test_the_wider_set_has_the_published_sizes():
@@ -60,6 +71,23 @@ def test_known_points_of_the_literature():
     np.testing.assert_allclose(evaluate("bnh", [0.0, 0.0]), [0.0, 50.0])
     # Kursawe: f1 >= -20 (both exponentials at most 1), reached at x = 0
     np.testing.assert_allclose(evaluate("kursawe", [0.0, 0.0, 0.0]), [-20.0, 0.0])
+    # speed reducer: Golinski's single-objective optimum (weight 2994.3 with the shaft-1
+    # stress at its 1100 limit of the single-objective version), feasible here
+    x = [3.5, 0.7, 17.0, 7.3, 7.715319, 3.350215, 5.286654]
+    np.testing.assert_allclose(evaluate("speed_reducer", x), [2994.34, 1100.0], rtol=1e-5)
+    assert np.all(constraints("speed_reducer", x) <= 1e-6)
+    # four-bar truss: every area at its lower bound, the least volume (RE21's ideal
+    # f1 = 200 (2 + 2 + 2^0.25 + 1)) with the largest displacement, 4 F L / E = 0.04 cm
+    x = [1.0, np.sqrt(2.0), np.sqrt(2.0), 1.0]
+    np.testing.assert_allclose(evaluate("four_bar_truss", x),
+                               [200.0 * (5.0 + 2.0 ** 0.25), 0.04], rtol=1e-12)
+    # disc brake: the front's heavy end is RE33's nadir mass 5.3067 kg (Tanabe &
+    # Ishibuchi's table); the largest radii, force and 20 surfaces are feasible
+    F, _ = stored_front("disc_brake")
+    assert F[:, 0].max() == pytest.approx(5.3067, abs=1e-4)
+    assert np.all(constraints("disc_brake", [80.0, 110.0, 3000.0, 20.0]) <= 0.0)
+    # TNK: feasible only outside the wavy unit circle
+    assert constraints("tnk", [0.5, 0.5])[0] > 0 and constraints("tnk", [1.0, 0.5])[0] < 0
 
 
 @pytest.mark.parametrize("name", sorted(PYMOO))

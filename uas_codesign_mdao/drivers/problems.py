@@ -6,7 +6,11 @@ Branin-Currin (Belakaria et al. 2019, as in BoTorch) and the constrained SRN
 ``PYMOO``: OSY (Osyczka & Kundu 1995; 6 variables, 6 constraints), BNH (Binh & Korn
 1997), CTP1 (Deb et al. 2001), the car side-impact problem (Jain & Deb 2014; 3
 objectives, 10 constraints), DTLZ2 with 3 objectives in 6 variables, ZDT3 in 6 variables
-(disconnected front) and Kursawe (1991). ``true_hypervolume`` gives the hypervolume of
+(disconnected front) and Kursawe (1991); and the test set ``TEST_SET``, never used to
+choose a default: TNK (Tanaka et al. 1995; its front on a wavy constraint boundary), DTLZ7 with 2 objectives in 4
+variables (disconnected), MW3 in 6 variables (Ma & Wang 2019; 2 constraints) and three
+engineering problems written out in ``engineering_problems`` (four-bar truss, disc
+brake, speed reducer; objectives decades apart). ``true_hypervolume`` gives the hypervolume of
 the true front for the reference points used in the tests and the benchmarks: exact
 where the front is known in closed form, else that of the reference front stored in
 ``fronts/<name>.csv`` (its header says how it was computed: ``benchmarks/
@@ -31,7 +35,21 @@ PYMOO = {
     "dtlz2_3": ("dtlz2", {"n_var": 6, "n_obj": 3}),
     "zdt3": ("zdt3", {"n_var": 6}),
     "kursawe": ("kursawe", {}),
+    # the test set (never used to choose a default; see TEST_SET)
+    "tnk": ("tnk", {}),
+    "dtlz7": ("dtlz7", {"n_var": 4, "n_obj": 2}),
+    "mw3": ("mw3", {"n_var": 6}),
+    # engineering problems written out in engineering_problems.py (pymoo's interface)
+    "four_bar_truss": ("four_bar_truss", {}),
+    "disc_brake": ("disc_brake", {}),
+    "speed_reducer": ("speed_reducer", {}),
 }
+
+#: the problems the driver's defaults were chosen on (issue-era benchmark)
+TUNING_SET = ("zdt1", "zdt2", "branin_currin", "dtlz2", "srn", "osy", "bnh", "ctp1",
+              "carside", "dtlz2_3", "zdt3", "kursawe")
+#: held out: no default is chosen on them; a change of a default must not lose here
+TEST_SET = ("tnk", "dtlz7", "mw3", "four_bar_truss", "disc_brake", "speed_reducer")
 
 #: name -> (dimension, reference point, exact hypervolume of the true front)
 PROBLEMS = {
@@ -54,6 +72,14 @@ PROBLEMS = {
     "dtlz2_3": (6, (1.1, 1.1, 1.1), 1.331 - np.pi / 6.0),
     "zdt3": (6, (1.0, 1.2), None),
     "kursawe": (3, (-13.8, 1.2), None),
+    # the test set: reference points as for PYMOO's (nadir + ~10 % of the extent, two
+    # significant digits, outwards)
+    "tnk": (2, (1.2, 1.2), None),
+    "dtlz7": (4, (0.95, 4.2), None),
+    "mw3": (6, (1.1, 1.1), None),
+    "four_bar_truss": (4, (3100.0, 0.044), None),
+    "disc_brake": (4, (5.8, 3.3), None),
+    "speed_reducer": (7, (6100.0, 1400.0), None),
 }
 
 
@@ -62,7 +88,11 @@ def pymoo_problem(name):
     """Pymoo's definition of problem ``name`` of ``PYMOO`` (one instance per name)."""
     from pymoo.problems import get_problem
 
+    from .engineering_problems import ENGINEERING
+
     pymoo_name, kwargs = PYMOO[name]
+    if pymoo_name in ENGINEERING:
+        return ENGINEERING[pymoo_name](**kwargs)
     return get_problem(pymoo_name, **kwargs)
 
 
