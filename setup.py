@@ -20,6 +20,10 @@ EXTRAS = {
     ],
 }
 EXTRAS["all"] = sorted({req for reqs in EXTRAS.values() for req in reqs})
+# the state of the art beside the driver: benchmarks/bench_mobo.py --method botorch. Not in
+# "all" (no test needs it): PyTorch is large, and pip takes a CUDA build unless a CPU
+# build is installed first (from the CPU wheel index PyTorch documents)
+EXTRAS["botorch"] = ["botorch>=0.18", "torch>=2.2"]
 
 COMPONENTS = [
     "GeometryComp", "VortexLatticeComp", "ProfileDragComp", "AeroCoefficientsComp",

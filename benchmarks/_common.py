@@ -10,3 +10,41 @@ def git_commit():
                               check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def machine():
+    """Facts of this machine a benchmark's figures depend on."""
+    import os
+    import platform
+
+    import numpy
+
+    return dict(cpus=os.cpu_count(), platform=platform.platform(),
+                python=platform.python_version(), numpy=numpy.__version__,
+                load_average=list(os.getloadavg()))
+
+
+def write_record(path, benchmark, settings, rows, **extra):
+    """Write a benchmark's JSON record (commit, date, machine, settings, rows, extra).
+
+    ``path`` None writes nothing; the documentation renders these records
+    (``docs/_bench.py``), so a page shows what the benchmark measured last.
+    """
+    import datetime
+    import json
+    import pathlib
+    import sys
+
+    if path is None:
+        return None
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    record = dict(benchmark=benchmark, commit=git_commit(),
+                  date=datetime.datetime.now(datetime.timezone.utc).isoformat(
+                      timespec="seconds"),
+                  machine=machine(),
+                  settings=dict(settings, command=" ".join(["python3"] + sys.argv)),
+                  rows=rows, **extra)
+    path.write_text(json.dumps(record, indent=1, default=float) + "\n")
+    print(f"written: {path}")
+    return path

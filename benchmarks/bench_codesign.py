@@ -22,8 +22,11 @@ trajectory optimizations, the NLPs already built) measured in the same process.
 Target: ``after`` at most 2 minutes on the 2-core machine, hypervolume within
 1 % of ``before``.
 
+The figures go to the screen and to ``--json`` (default
+``benchmarks/results/codesign.json``), which docs/codesign.md renders.
+
 Run: ``python3 benchmarks/bench_codesign.py [--initial 39] [--infill 100] [--validate 5]
-[--seed 0] [--only after]``
+[--seed 0] [--only after] [--json path|none]``
 """
 
 import argparse
@@ -32,6 +35,8 @@ import multiprocessing
 import pathlib
 import tempfile
 import time
+
+from _common import write_record
 
 from uas_codesign_mdao import components, study
 from uas_codesign_mdao.aero import NAMED_DESIGNS
@@ -70,6 +75,32 @@ def cold_evaluation():
     return elapsed
 
 
+def _span(points):
+    """(min, max) of J_energy and of J_time over ``points`` (dicts or F pairs)."""
+    F = [(p["J_energy"], p["J_time"]) if isinstance(p, dict) else p for p in points]
+    if not F:
+        return None
+    e, t = zip(*F)
+    return dict(J_energy=[min(e), max(e)], J_time=[min(t), max(t)])
+
+
+def study_record(summary, driver):
+    """What the docs quote of a run: counts, the default and chosen designs, fronts."""
+    validated = set(driver["validated_index"])
+    return dict(
+        n_evaluations=summary["n_evaluations"], n_failed=summary["n_failed"],
+        n_infeasible=summary["n_infeasible"], n_pareto=len(summary["pareto"]),
+        dominates_default=len(summary["dominates_default"]),
+        default=summary["default"], chosen=summary["chosen"],
+        pareto_span=_span(summary["pareto"]),
+        time_spread=(max(p["J_time"] for p in summary["pareto"])
+                     / min(p["J_time"] for p in summary["pareto"]) - 1.0),
+        predicted_span=_span(driver["predicted_front"]),
+        validated_span=_span([e["F"] for e in driver["evaluations"]
+                              if e["index"] in validated and e["success"]]),
+        wall_time_s=summary["wall_time_s"])
+
+
 def run(label, args, **settings):
     for value in TIMES.values():
         value.value = 0.0
@@ -80,6 +111,7 @@ def run(label, args, **settings):
                             **settings)
         total = time.perf_counter() - t0
         driver = json.loads(pathlib.Path(f"{tmp}/run/driver.json").read_text())
+        study_summary = json.loads(pathlib.Path(f"{tmp}/run/summary.json").read_text())
     timing = driver["timing"]
     evaluation = {"doe": timing[0]["evaluation"],
                   "infill": sum(t["evaluation"] for t in timing[1:-1]),
@@ -88,6 +120,7 @@ def run(label, args, **settings):
     fit = sum(t["fit"] for t in timing)
     acquisition = sum(t["acquisition"] for t in timing)
     return dict(label=label, settings=settings, total=total, driver=summary["wall_time_s"],
+                study=study_record(study_summary, driver),
                 fit=fit, acquisition=acquisition, evaluation=evaluation,
                 iterations=iterations, overhead=(fit + acquisition) / max(iterations, 1),
                 aero=TIMES["aero chain"].value, trajectories=TIMES["trajectories"].value,
@@ -103,6 +136,9 @@ def main():
     parser.add_argument("--validate", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--only", choices=("before", "after"), default=None)
+    parser.add_argument("--json", default=str(pathlib.Path(__file__).parent / "results"
+                                              / "codesign.json"),
+                        help="where to write the record ('none': not written)")
     args = parser.parse_args()
     for cls in (components.GeometryComp, components.VortexLatticeComp,
                 components.AeroCoefficientsComp, components.StabilityComp):
@@ -150,6 +186,18 @@ def main():
         print(f"after / before: wall {after['total'] / before['total']:.3f} "
               f"({before['total'] / after['total']:.2f}x faster), hypervolume "
               f"{after['hv'] / before['hv']:.4f}")
+    for r in rows:
+        r["report"] = r["total"] - r["driver"]
+        r["total_per_cold"] = r["total"] / cold
+        r["settings"] = {k: str(v) for k, v in r["settings"].items()}
+    extra = {}
+    if len(rows) == 2:
+        extra = dict(speedup=rows[0]["total"] / rows[1]["total"],
+                     hv_ratio=rows[1]["hv"] / rows[0]["hv"])
+    write_record(None if args.json == "none" else args.json, "bench_codesign",
+                 dict(initial=args.initial, infill=args.infill, validate=args.validate,
+                      seed=args.seed, usable_cores=usable_cores()), rows,
+                 cold_evaluation_s=cold, **extra)
 
 
 if __name__ == "__main__":

@@ -6,9 +6,10 @@ Problems (``uas_codesign_mdao.drivers.problems``) in two sets:
   on: ZDT1, ZDT2, Branin-Currin, DTLZ2 (d = 4, m = 2), SRN, OSY, BNH, CTP1, the car side
   impact, DTLZ2 with 3 objectives (d = 6), ZDT3 (d = 6), Kursawe;
 * ``test`` (``TEST_SET``): problems no default was chosen on: TNK (d = 2, its front on a
-  wavy constraint boundary), DTLZ7 (d = 4, disconnected), MW3 (d = 6, 2 constraints), the four-bar truss, the disc
-  brake (4 constraints) and the speed reducer (d = 7, 11 constraints); the last three
-  from Tanabe & Ishibuchi's real-world suite, objectives decades apart.
+  wavy constraint boundary), DTLZ7 (d = 4, disconnected), MW3 (d = 6, 2 constraints),
+  the four-bar truss, the disc brake (4 constraints) and the speed reducer (d = 7, 11
+  constraints); the last three from Tanabe & Ishibuchi's real-world suite, objectives
+  decades apart.
 
 A change of a default is accepted only if it wins on the tuning set and does not lose
 on the test set. For every problem and seed, in one run (``--method``):

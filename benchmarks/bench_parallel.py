@@ -30,8 +30,11 @@ apart even without steal (measured): the speed-up variants run in ``--repeat``
 interleaved rounds, each variant compared with the same round's workers=1 run, and
 the median of the rounds' ratios is the speed-up.
 
+The figures go to the screen and to ``benchmarks/results/parallel_codesign.json`` and
+``parallel_batches.json`` (``--json none``: not written), which docs/parallel.md renders.
+
 Run: ``python3 benchmarks/bench_parallel.py [--initial 12] [--infill 12] [--batch 4] [--seeds 3]
-[--repeat 3] [--skip-hv] [--skip-codesign]``
+[--repeat 3] [--skip-hv] [--skip-codesign] [--json none]``
 """
 
 import argparse
@@ -45,8 +48,11 @@ import tempfile
 import time
 
 import numpy as np
+from _common import write_record
 
 from uas_codesign_mdao.drivers.problems import PROBLEMS, true_hypervolume
+
+RESULTS = pathlib.Path(__file__).parent / "results"
 
 ENV = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
        "OMPI_MCA_rmaps_base_oversubscribe": "1"}
@@ -163,9 +169,12 @@ def part_codesign(args):
     # varies between runs minutes apart (measured): every variant runs once per round,
     # rounds interleaved, and is compared with its own round's workers=1 run
     repeats = {label: [] for label, _ in variants}
+    ceilings = []
     for k in range(args.repeat):
         cpu0 = cpu_times()
         serial, parallel = machine_ceiling()
+        ceilings.append(dict(serial=serial, parallel=parallel, ratio=serial / parallel,
+                             steal=steal_since(cpu0)))
         print(f"round {k + 1}, machine ceiling: 4 designs through the bare model, 1 process "
               f"{serial:.1f} s, 2 processes {parallel:.1f} s: {serial / parallel:.2f}x (host "
               f"stole {steal_since(cpu0):.0%} of the cores' time)", flush=True)
@@ -188,6 +197,10 @@ def part_codesign(args):
                  f"({w1['wall'] / repeats[label][k]['wall']:.2f}x, steal "
                  f"{repeats[label][k]['steal']:.0%})" for label, _ in variants]
         print(f"  round {k + 1}: " + ", ".join(cells))
+    rounds = [dict(ceiling=ceilings[k], **{
+        label: dict(wall=repeats[label][k]["wall"], steal=repeats[label][k]["steal"],
+                    speedup=repeats[variants[0][0]][k]["wall"] / repeats[label][k]["wall"])
+        for label, _ in variants}) for k in range(args.repeat)]
     print("speed-up: median of the rounds' ratios; driver s: fastest run (median run)")
     print(f"{'variant':<40} {'driver s':>15} {'speed-up':>9} {'DoE s':>7} {'DoE x':>6} "
           f"{'eval s':>7} {'fit+acq s':>9} {'failed':>6} {'steal':>6} same designs")
@@ -204,9 +217,13 @@ def part_codesign(args):
         print(f"{r['label']:<40} {wall:>15} {ratio:8.2f}x "
               f"{r['doe']:7.1f} {ref['doe'] / r['doe']:5.2f}x {r['evaluation']:7.1f} "
               f"{r['fit'] + r['acquisition']:9.1f} {r['failed']:6d} {r['steal']:6.0%} {same}")
+        r.update(speedup=ratio, same_designs=same, fit_acquisition=r["fit"] + r["acquisition"])
     print("(speed-up of the procs_per_model=2 line against the q=1 serial line, one run each; "
           "steal: share of the cores' time the host gave to other machines during the run, "
           "/proc/stat)")
+    for r in runs:
+        r.pop("x", None)
+    return dict(rounds=rounds, runs=runs)
 
 
 def hv_run(name, q, seed, infill):
@@ -232,15 +249,21 @@ def part_hv(args):
     print(f"\nhypervolume / true front's at equal evaluations (11 d - 5 + {args.hv_infill}), "
           f"{args.seeds} seeds, median (min-max)")
     print(f"{'problem':<14} {'q=1':>22} {'q=2':>22} {'q=4':>22}  loss q=2, q=4")
+    rows = []
     for name in ("zdt1", "branin_currin", "dtlz2"):
-        cells, medians = [], {}
+        cells, medians, stats = [], {}, {}
         for q in (1, 2, 4):
             r = [hv_run(name, q, seed, args.hv_infill) for seed in range(args.seeds)]
             medians[q] = np.median(r)
+            stats[q] = dict(median=float(medians[q]), min=float(min(r)), max=float(max(r)),
+                            seeds=[float(v) for v in r])
             cells.append(f"{np.median(r):.4f} ({min(r):.4f}-{max(r):.4f})")
         loss = [1 - medians[q] / medians[1] for q in (2, 4)]
         print(f"{name:<14} {cells[0]:>22} {cells[1]:>22} {cells[2]:>22}  "
               f"{loss[0]:+.2%}, {loss[1]:+.2%}", flush=True)
+        rows.append(dict(problem=name, **{f"q{q}": stats[q] for q in (1, 2, 4)},
+                         loss_q2=loss[0], loss_q4=loss[1]))
+    return rows
 
 
 def main():
@@ -254,6 +277,9 @@ def main():
     parser.add_argument("--hv-infill", type=int, default=40)
     parser.add_argument("--skip-hv", action="store_true")
     parser.add_argument("--skip-codesign", action="store_true")
+    parser.add_argument("--json", default="results", choices=("results", "none"),
+                        help="write the records to benchmarks/results/parallel_*.json "
+                             "(default) or not ('none')")
     parser.add_argument("--child", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--workers", type=int, default=1, help=argparse.SUPPRESS)
     parser.add_argument("--procs-per-model", type=int, default=1, help=argparse.SUPPRESS)
@@ -264,10 +290,17 @@ def main():
         codesign_child(args.child, args.initial, args.infill, args.validate, args.workers,
                        args.procs_per_model, args.batch)
         return
+    settings = dict(initial=args.initial, infill=args.infill, validate=args.validate,
+                    batch=args.batch, repeat=args.repeat)
     if not args.skip_codesign:
-        part_codesign(args)
+        out = part_codesign(args)
+        write_record(None if args.json == "none" else RESULTS / "parallel_codesign.json",
+                     "bench_parallel", settings, out["runs"], rounds=out["rounds"])
     if not args.skip_hv:
-        part_hv(args)
+        rows = part_hv(args)
+        write_record(None if args.json == "none" else RESULTS / "parallel_batches.json",
+                     "bench_parallel", dict(seeds=args.seeds, hv_infill=args.hv_infill,
+                                            driver_options="PAPER_DRIVER_OPTIONS"), rows)
 
 
 if __name__ == "__main__":

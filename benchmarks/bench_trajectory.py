@@ -15,13 +15,18 @@ prints in one run:
 Target: median <= 2 s cold and <= 1 s warm on one core, >= 5x faster
 than the finite-difference SQP, same optimum within 0.1 %.
 
-Run: ``python3 benchmarks/bench_trajectory.py [--quick] [--no-baseline]``
+The figures go to the screen and to ``--json`` (default
+``benchmarks/results/trajectory.json``), which docs/trajectories.md renders.
+
+Run: ``python3 benchmarks/bench_trajectory.py [--quick] [--no-baseline] [--json path|none]``
 """
 
 import argparse
+import pathlib
 import time
 
 import numpy as np
+from _common import write_record
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
@@ -98,8 +103,12 @@ def main():
     parser.add_argument("--no-baseline", action="store_true", help="skip SLSQP")
     parser.add_argument("--objective", choices=("effectiveness", "efficiency"),
                         help="one objective only (default: both)")
+    parser.add_argument("--json", default=str(pathlib.Path(__file__).parent / "results"
+                                              / "trajectory.json"),
+                        help="where to write the record ('none': not written)")
     args = parser.parse_args()
     sets = dict(list(SETS.items())[:2]) if args.quick else SETS
+    rows, summaries = [], []
     with threadpool_limits(1):  # one core, as the targets say
         for objective in [args.objective] if args.objective else ("effectiveness",
                                                                    "efficiency"):
@@ -121,6 +130,13 @@ def main():
                 neighbour = opt.solve(near, initial_guess=cold) if cold.success else None
                 warm = opt.solve(k, initial_guess=neighbour) if neighbour is not None else None
                 cold_t.append(cold.solve_time)
+                row = dict(objective=objective, set=name, cold_s=cold.solve_time,
+                           cold_iterations=cold.iterations, success=bool(cold.success),
+                           objective_value=cold.objective_value,
+                           flight_time=cold.flight_time, J_energy=cold.J_energy,
+                           warm_s=warm.solve_time if warm else None,
+                           warm_iterations=warm.iterations if warm else None)
+                rows.append(row)
                 if warm is not None:
                     warm_t.append(warm.solve_time)
                 line = (f"{name:<18} | {cold.solve_time:7.2f} {cold.iterations:4d} | "
@@ -130,11 +146,15 @@ def main():
                           f"{cold.J_energy:7.2f}" + ("" if cold.success else " FAILED"))
                 ad = plain.solve(k)
                 plain_t.append(ad.solve_time)
+                row["casadi_ad_s"] = ad.solve_time
                 line += f" | {ad.solve_time:5.2f}"
                 if base is not None:
                     ok, nit, t_b, J_b = slsqp_baseline(base, k, cold.margin)
                     gap = (J_b - cold.objective_value) / abs(cold.objective_value)
                     ratios.append(t_b / cold.solve_time)
+                    row.update(slsqp_s=t_b, slsqp_iterations=nit, slsqp_success=bool(ok),
+                               slsqp_objective=J_b, slsqp_gap=gap,
+                               slsqp_ratio=t_b / cold.solve_time)
                     line += (f" | {t_b:10.2f} {nit:4d} {J_b:10.5f} | {t_b / cold.solve_time:5.1f}x"
                              + ("" if ok else " (SLSQP failed)") + f"  gap {gap:+.2%}")
                 print(line, flush=True)
@@ -142,6 +162,21 @@ def main():
                   f"{np.median(warm_t) if warm_t else float('nan'):.2f} s, CasADi AD cold "
                   f"{np.median(plain_t):.2f} s ({np.median(plain_t) / np.median(cold_t):.1f}x)"
                   + (f", SLSQP-FD / ours median {np.median(ratios):.1f}x" if ratios else ""))
+            its = [r["cold_iterations"] for r in rows if r["objective"] == objective]
+            gaps = [r["slsqp_gap"] for r in rows
+                    if r["objective"] == objective and "slsqp_gap" in r]
+            summaries.append(dict(
+                objective=objective, build_s=build, cold_s=float(np.median(cold_t)),
+                cold_iterations_min=int(min(its)), cold_iterations_max=int(max(its)),
+                warm_s=float(np.median(warm_t)) if warm_t else None,
+                casadi_ad_s=float(np.median(plain_t)),
+                casadi_ad_ratio=float(np.median(plain_t) / np.median(cold_t)),
+                slsqp_ratio=float(np.median(ratios)) if ratios else None,
+                slsqp_gap_max=float(max(gaps)) if gaps else None,
+                slsqp_gap_min=float(min(gaps)) if gaps else None))
+    write_record(None if args.json == "none" else args.json, "bench_trajectory",
+                 dict(sets=list(sets), baseline=not args.no_baseline, threads=1), rows,
+                 summary=summaries)
 
 
 if __name__ == "__main__":

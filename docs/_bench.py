@@ -1,0 +1,313 @@
+"""Numbers of the documentation read from the benchmark records, not typed by hand.
+
+The benchmarks write JSON records to ``benchmarks/results/`` (commit, date, machine,
+settings, rows). A page quotes a figure with the ``bench`` role::
+
+    {bench}`mobo_test:rows[problem=osy].driver.median|.4f`
+
+(record ``mobo_test.json``; a path of keys, ``[key=value]`` selects the row of a list
+whose ``key`` is ``value``, ``[3]`` by index; after ``|`` a format spec), and includes a
+table rendered from a record with ``{include} generated/<name>.md`` (``TABLES``). A path
+that a record lacks is an error of the build (CI builds with warnings as errors), so a
+page cannot quote a figure the benchmarks no longer write.
+"""
+
+import json
+import pathlib
+import re
+
+from docutils import nodes
+
+RESULTS = pathlib.Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+
+
+def record(name):
+    """The JSON record ``benchmarks/results/<name>.json``."""
+    path = RESULTS / f"{name}.json"
+    if not path.is_file():
+        raise KeyError(f"no benchmark record {path.name} in benchmarks/results/")
+    return json.loads(path.read_text())
+
+
+def lookup(spec):
+    """The value ``spec`` = ``record:path[|format]`` names, formatted."""
+    name, _, rest = spec.partition(":")
+    path, _, fmt = rest.partition("|")
+    value = record(name.strip())
+    for part in re.findall(r"[^.\[\]]+|\[[^\]]*\]", path.strip()):
+        if part.startswith("["):
+            key = part[1:-1]
+            if "=" in key:
+                field, _, wanted = key.partition("=")
+                matches = [r for r in value if str(r.get(field)) == wanted]
+                if len(matches) != 1:
+                    raise KeyError(f"{spec}: {len(matches)} rows with {field} = {wanted}")
+                value = matches[0]
+            else:
+                value = value[int(key)]
+        else:
+            if part not in value:
+                raise KeyError(f"{spec}: no {part!r} (has {sorted(value)[:12]})")
+            value = value[part]
+    return format(value, fmt) if fmt else str(value)
+
+
+def bench_role(name, rawtext, text, lineno, inliner, options=None, content=None):
+    """Docutils role ``bench``: the figure of a benchmark record, as text."""
+    try:
+        return [nodes.Text(lookup(text))], []
+    except (KeyError, IndexError, ValueError, TypeError) as err:
+        msg = inliner.reporter.error(f"bench role: {err}", line=lineno)
+        return [inliner.problematic(rawtext, rawtext, msg)], [msg]
+
+
+def _ratio(row, key, fmt=".4f"):
+    if key not in row:
+        return "-"
+    stats = row[key]
+    return (f"{stats['median']:{fmt}} ({stats['min']:{fmt}}-{stats['max']:{fmt}})"
+            if stats["min"] != stats["max"] else f"{stats['median']:{fmt}}")
+
+
+def mobo_table(rec):
+    """A bench_mobo record as a table: one row per problem, every method measured."""
+    rows = rec["rows"]
+    has = {k: any(k in r for r in rows) for k in ("botorch", "nsga2_same")}
+    head = ["problem (d, m, c)", "set", "MOBO"]
+    if has["botorch"]:
+        head += ["BoTorch qLogNEHVI"]
+    if has["nsga2_same"]:
+        head += ["NSGA-II same", "NSGA-II 10x", "MOBO / NSGA-II 10x"]
+    head += ["bound (given DoE)", "s/it MOBO" + (", BoTorch" if has["botorch"] else "")]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for r in rows:
+        cells = [f"{r['problem']} ({r['d']}, {r['m']}, {r['c']})", r["set"],
+                 _ratio(r, "driver")]
+        if has["botorch"]:
+            cells.append(_ratio(r, "botorch"))
+        if has["nsga2_same"]:
+            ratio = (f"{r['driver']['median'] / r['nsga2_10x']['median']:.4f}"
+                     if "driver" in r and "nsga2_10x" in r and r["nsga2_10x"]["median"] > 0
+                     else "-")
+            cells += [_ratio(r, "nsga2_same"), _ratio(r, "nsga2_10x"), ratio]
+        bound = "-" if r["bound"] != r["bound"] else f"{r['bound']:.4f}"
+        doe = r.get("given_doe")
+        cells.append(bound + ("" if doe is None or doe != doe else f" ({doe:.4f})"))
+        speed = [f"{r[k]:.2f}" for k in ("driver_s_per_it", "botorch_s_per_it") if k in r]
+        cells.append(", ".join(speed) or "-")
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    settings = rec.get("settings", {})
+    lines += ["", f"Seeds 0-{settings.get('seeds', 1) - 1}, {settings.get('infill')} "
+              f"infills, batches of {settings.get('batch', 1)}, driver options "
+              f"{settings.get('options') or 'the defaults'}."]
+    return "\n".join(lines) + "\n" + _provenance(rec)
+
+
+def _provenance(rec):
+    settings = rec.get("settings", {})
+    cpus = (rec.get("machine") or {}).get("cpus")
+    return (f"\nMeasured by `{settings.get('command', rec['benchmark'])}` at commit "
+            f"`{rec.get('commit', 'unknown')[:10]}` on {rec.get('date', '?')[:10]}"
+            + (f" ({cpus} cores)" if cpus else "") + ".\n")
+
+
+def codesign_table(rec):
+    """bench_codesign: where the time of the paper-scale run goes, before and after."""
+    rows = rec["rows"]
+    cold = rec["cold_evaluation_s"]
+
+    def per_iteration(r):
+        designs = (r["n"] - rec["settings"]["initial"] - rec["settings"]["validate"]) / max(
+            r["iterations"], 1)
+        return f"{r['overhead']:.2f} s ({designs:g} design{'s' if designs != 1 else ''})"
+
+    lines = [("wall time, total", lambda r: f"{r['total']:.1f} s"),
+             ("DoE / infill / validation evaluations (wall)",
+              lambda r: " / ".join(f"{r['evaluation'][k]:.1f}"
+                                   for k in ("doe", "infill", "validation")) + " s"),
+             ("surrogate fits / acquisition",
+              lambda r: f"{r['fit']:.1f} / {r['acquisition']:.1f} s"),
+             ("set-up, report, figures", lambda r: f"{r['report']:.1f} s"),
+             ("trajectory optimizations (compute, all processes)",
+              lambda r: f"{r['trajectories']:.1f} s"),
+             ("aero chain (compute, all processes)", lambda r: f"{r['aero']:.1f} s"),
+             ("fit + acquisition per infill iteration", per_iteration),
+             ("failed evaluations", lambda r: f"{r['failed']} of {r['n']}"),
+             ("hypervolume (each run's own reference point)", lambda r: f"{r['hv']:.6f}"),
+             (f"total / one cold evaluation of the default design ({cold:.2f} s)",
+              lambda r: f"{r['total_per_cold']:.0f}")]
+    names = {"before": "before: `workers=1, batch_size=1, warm_start=False`",
+             "after": "after: defaults"}
+    out = ["| | " + " | ".join(names.get(r["label"], r["label"]) for r in rows) + " |",
+           "|" + " --- |" * (len(rows) + 1)]
+    for name, cell in lines:
+        cells = [cell(r) for r in rows]
+        if len(rows) == 2 and name == "wall time, total":
+            cells[1] += f" ({rec['speedup']:.2f}x faster)"
+        if len(rows) == 2 and name.startswith("hypervolume"):
+            cells[1] += f" ({rec['hv_ratio']:.4f})"
+        out.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n" + _provenance(rec)
+
+
+def codesign_results_table(rec):
+    """The default run's Table I (``study.report.table1``) from bench_codesign's record."""
+    from uas_codesign_mdao.study.report import table1
+
+    after = [r for r in rec["rows"] if r["label"] == "after"][0]["study"]
+    return table1(after) + _provenance(rec)
+
+
+def parallel_rounds_table(rec):
+    """bench_parallel part 1: the interleaved rounds of the speed-up variants."""
+    runs = {r["label"]: r for r in rec["rows"]}
+    labels = [k for k in rec["rounds"][0] if k != "ceiling"]
+    out = ["| round | ceiling (bare model) | " + " | ".join(labels) + " |",
+           "|" + " --- |" * (len(labels) + 2)]
+    for k, rnd in enumerate(rec["rounds"]):
+        c = rnd["ceiling"]
+        cells = [f"{rnd[labels[0]]['wall']:.1f} s"] + [
+            f"{rnd[x]['wall']:.1f} s ({rnd[x]['speedup']:.2f}x, steal {rnd[x]['steal']:.0%})"
+            for x in labels[1:]]
+        out.append(f"| {k + 1} | {c['ratio']:.2f}x (steal {c['steal']:.0%}) | "
+                   + " | ".join(cells) + " |")
+    out.append("| median of the ratios | | | " + " | ".join(
+        f"{runs[x]['speedup']:.2f}x" for x in labels[1:]) + " |")
+    base = runs[labels[0]]["wall"]
+    out.append("| fastest runs | | " + " | ".join(
+        f"{runs[x]['wall']:.1f} s" + ("" if x == labels[0] else
+                                     f" ({base / runs[x]['wall']:.2f}x)")
+        for x in labels) + " |")
+    same = all(r.get("same_designs", True) for r in rec["rows"])
+    out.append("")
+    out.append("The same designs in every variant and every run: "
+               + ("yes (checked)." if same else "**no**."))
+    return "\n".join(out) + "\n" + _provenance(rec)
+
+
+def parallel_batches_table(rec):
+    """bench_parallel part 2: hypervolume at equal evaluations for q = 1, 2, 4."""
+    out = ["| problem | q = 1 | q = 2 | q = 4 | loss q = 2, q = 4 |",
+           "| --- | --- | --- | --- | --- |"]
+    for r in rec["rows"]:
+        out.append(f"| {r['problem']} | " + " | ".join(_ratio(r, f"q{q}") for q in (1, 2, 4))
+                   + f" | {r['loss_q2']:.2%}, {r['loss_q4']:.2%} |")
+    return "\n".join(out) + "\n" + _provenance(rec)
+
+
+def trajectory_table(rec):
+    """bench_trajectory: cold, warm, CasADi's AD and SLSQP with finite differences."""
+    out = ["| objective | cold | warm (kL 3 % off) | CasADi AD, cold | "
+           "SciPy SLSQP, finite differences |", "| --- | --- | --- | --- | --- |"]
+    for s in rec["summary"]:
+        slsqp = "-" if s["slsqp_ratio"] is None else (
+            f"{s['slsqp_ratio']:.1f}x slower, objective {s['slsqp_gap_min']:+.2%} to "
+            f"{s['slsqp_gap_max']:+.2%} of ours")
+        out.append(f"| {s['objective']} | {s['cold_s']:.2f} s ({s['cold_iterations_min']}-"
+                   f"{s['cold_iterations_max']} iterations) | "
+                   + ("-" if s["warm_s"] is None else f"{s['warm_s']:.2f} s")
+                   + f" | {s['casadi_ad_s']:.2f} s ({s['casadi_ad_ratio']:.1f}x) | {slsqp} |")
+    return "\n".join(out) + "\n" + _provenance(rec)
+
+
+def missions_table(rec):
+    """bench_missions: converged and passing solves per objective, before and after."""
+    out = ["| | effectiveness | efficiency | all | solve, median per objective |",
+           "| --- | --- | --- | --- | --- |"]
+    for label, total in rec["totals"].items():
+        rows = [r for r in rec["rows"] if r["set"] == label]
+        ok = {o: sum(bool(r["ok"]) for r in rows if r["objective"] == o)
+              for o in ("effectiveness", "efficiency")}
+        n = {o: sum(r["objective"] == o for r in rows) for o in ok}
+        both = sum(ok.values())
+        out.append(f"| {label} | {ok['effectiveness']}/{n['effectiveness']} | "
+                   f"{ok['efficiency']}/{n['efficiency']} | {both}/{len(rows)} "
+                   f"({both / len(rows):.0%}) | "
+                   f"{total['time_effectiveness']['solve_median']:.2f} s, "
+                   f"{total['time_efficiency']['solve_median']:.2f} s |")
+    prov = rec.get("provenance", {})
+    return "\n".join(out).replace("%)", " %)") + (
+        f"\n\nRecorded in `benchmarks/results/missions.json` (commit "
+        f"`{str(prov.get('commit', 'unknown'))[:10]}`, {str(prov.get('date', '?'))[:10]}).\n")
+
+
+def fidelity_table(rec):
+    """bench_fidelity: how each flat-model variant ranks the designs."""
+    out = ["| model (`bench_fidelity.py` label: settings) | best L/D | J1-J2 rank correlation "
+           "(all / stable) | J1 with kD | J1 spread, stable | J2 spread, stable | converged |",
+           "| --- | --- | --- | --- | --- | --- | --- |"]
+    for label, m in rec["summary"].items():
+        model = rec["settings"]["models"][label]
+        what = ", ".join(f"{k}={v}" for k, v in model.items())
+        lo, hi = m["LD_max_range"]
+        out.append(f"| `{label}`: {what} | {lo:.1f}-{hi:.1f} | {m['rho_J1_J2']:+.2f} / "
+                   f"{m['rho_J1_J2_stable']:+.2f} | {m['rho_J1_kD']:+.2f} | "
+                   f"{m['J1_spread_stable']:.1%} | {m['J2_spread_stable']:.2%} | "
+                   f"{m['converged']} |")
+    return "\n".join(out).replace("%", " %") + "\n" + _provenance(rec)
+
+
+#: the paper's Table I against its default design (J1, J2), as the paper prints it
+PAPER_TABLE1 = {"design1": (-0.199, -0.088), "design2": (-0.169, -0.090),
+                "design3": (-0.168, -0.095)}
+
+
+def fidelity_table1(rec):
+    """bench_fidelity: the paper's Table I designs against the default, per model."""
+    models = [("polar", "default model"), ("tilt", "without suction"),
+              ("paper", "the paper's flat model")]
+    out = ["| design | the paper | " + " | ".join(n for _, n in models) + " |",
+           "|" + " --- |" * (len(models) + 2)]
+    for design, paper in PAPER_TABLE1.items():
+        cells = [f"{paper[0]:+.1%}, {paper[1]:+.1%}"]
+        for label, _ in models:
+            t = rec["summary"][label]["table1"][design]
+            cells.append(f"{t['J1_vs_default']:+.1%}, {t['J2_vs_default']:+.1%}")
+        out.append(f"| {design} | " + " | ".join(cells) + " |")
+    return "\n".join(out).replace("%", " %") + "\n" + _provenance(rec)
+
+
+def control_fraction_table(rec):
+    """bench_control_fraction: the largest elevon deflection against f_C, per model."""
+    fractions = sorted(rec["settings"]["fractions"], reverse=True)
+    out = ["| torques, inertias | largest elevon deflection of both optima, f_C = "
+           + " / ".join(f"{f:g}" for f in fractions) + " [deg] | J1, J2 against f_C = 0.7, "
+           "largest change |", "| --- | --- | --- |"]
+    pairs = sorted({(r["model"], r["inertia"]) for r in rec["rows"]},
+                   key=lambda mi: (mi[1] != "paper", mi[0] != "paper"))
+    for model, inertia in pairs:
+        rows = {r["f_C"]: r for r in rec["rows"]
+                if r["model"] == model and r["inertia"] == inertia}
+        base = rows[0.7]
+        dJ1 = max((rows[f]["J1"] / base["J1"] - 1 for f in fractions), key=abs)
+        dJ2 = max((rows[f]["J2"] / base["J2"] - 1 for f in fractions), key=abs)
+        defl = " / ".join(f"{rows[f]['max_deflection']:.2g}" for f in fractions)
+        out.append(f"| `'{model}'`, {inertia} | {defl} | {dJ1:+.2%}, {dJ2:+.2%} |")
+    return "\n".join(out).replace("%", " %") + "\n" + _provenance(rec)
+
+
+#: generated page -> (record, renderer); included by the pages that show them
+TABLES = {"codesign_time": ("codesign", codesign_table),
+          "codesign_results": ("codesign", codesign_results_table),
+          "parallel_rounds": ("parallel_codesign", parallel_rounds_table),
+          "parallel_batches": ("parallel_batches", parallel_batches_table),
+          "trajectory_solves": ("trajectory", trajectory_table),
+          "missions_suite": ("missions", missions_table),
+          "fidelity_models": ("fidelity", fidelity_table),
+          "fidelity_table1": ("fidelity", fidelity_table1),
+          "control_fraction": ("control_fraction", control_fraction_table)}
+
+
+def register_mobo_tables():
+    """Every ``mobo_*.json`` record gets a table ``generated/<record>.md``."""
+    for path in sorted(RESULTS.glob("mobo_*.json")):
+        TABLES[path.stem] = (path.stem, mobo_table)
+
+
+def write_tables(generated):
+    """Write every registered table into the folder ``generated``."""
+    register_mobo_tables()
+    for page, (name, render) in TABLES.items():
+        if (RESULTS / f"{name}.json").is_file():
+            (generated / f"{page}.md").write_text(render(record(name)))
+        # else: the page's include fails the build, naming generated/<page>.md
