@@ -28,7 +28,7 @@ def write_record(path, benchmark, settings, rows, **extra):
     """Write a benchmark's JSON record (commit, date, machine, settings, rows, extra).
 
     ``path`` None writes nothing; the documentation renders these records
-    (``docs/_bench.py``), so a page shows what the benchmark measured last.
+    (``docs/records.py``), so a page shows what the benchmark measured last.
     """
     import datetime
     import json

@@ -4,7 +4,7 @@ Build: ``python -m sphinx -b html -W --keep-going docs docs/_build/html`` (what 
 runs). Pages generated at build time into ``docs/generated/``: the MOBO driver's
 options table (from its declarations) and the benchmark records (from the JSON files
 the benchmarks write, ``benchmarks/results/``), and the tables and figures the pages
-quote from those records (``docs/_bench.py``: the ``bench`` role).
+quote from those records (``docs/records.py``: the ``bench`` role).
 """
 
 import json
@@ -15,7 +15,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "docs"))
 
-import _bench  # noqa: E402  (the bench role and the tables rendered from the records)
+import records  # noqa: E402  (the bench role and the tables rendered from the records)
 
 project = "uas-codesign-mdao"
 author = "uas-codesign-mdao maintainers"
@@ -31,7 +31,7 @@ extensions = [
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
-exclude_patterns = ["_build", "generated", "_bench.py"]
+exclude_patterns = ["_build", "generated", "records.py"]
 myst_heading_anchors = 3
 autosummary_generate = True
 # each object on the page of the module that defines it (a package's page lists its
@@ -97,10 +97,10 @@ def _write_generated(app):
     table = MultiObjectiveBayesianDriver().options.to_table(fmt="github")
     (GENERATED / "driver_options.md").write_text(table + "\n")
     (GENERATED / "benchmarks.md").write_text(_benchmarks_page())
-    _bench.write_tables(GENERATED)
+    records.write_tables(GENERATED)
 
 
 def setup(app):
     """Sphinx hook: the generated pages are written before the build reads the sources."""
     app.connect("builder-inited", _write_generated)
-    app.add_role("bench", _bench.bench_role)
+    app.add_role("bench", records.bench_role)

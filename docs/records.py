@@ -16,8 +16,6 @@ import json
 import pathlib
 import re
 
-from docutils import nodes
-
 RESULTS = pathlib.Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 
 
@@ -54,6 +52,8 @@ def lookup(spec):
 
 def bench_role(name, rawtext, text, lineno, inliner, options=None, content=None):
     """Docutils role ``bench``: the figure of a benchmark record, as text."""
+    from docutils import nodes
+
     try:
         return [nodes.Text(lookup(text))], []
     except (KeyError, IndexError, ValueError, TypeError) as err:
@@ -311,3 +311,53 @@ def write_tables(generated):
         if (RESULTS / f"{name}.json").is_file():
             (generated / f"{page}.md").write_text(render(record(name)))
         # else: the page's include fails the build, naming generated/<page>.md
+
+
+def _set_summary(rec):
+    """Problems of a bench_mobo record meeting each target, and the median ratio."""
+    rows = [r for r in rec["rows"] if "driver" in r]
+    nsga = [r for r in rows if "meets_nsga2_10x" in r]
+    ratios = sorted(r["driver"]["median"] / r["nsga2_10x"]["median"] for r in nsga
+                    if r["nsga2_10x"]["median"] > 0)
+    mid = ratios[len(ratios) // 2] if len(ratios) % 2 else 0.5 * (
+        ratios[len(ratios) // 2 - 1] + ratios[len(ratios) // 2])
+    return dict(n=len(rows), meets=sum(r["meets_nsga2_10x"] for r in nsga),
+                below=[r["problem"] for r in nsga if not r["meets_nsga2_10x"]],
+                median_ratio=mid, seeds=rec["settings"]["seeds"])
+
+
+def readme_results():
+    """README's main results, from the records (tests/test_readme.py checks them)."""
+    from uas_codesign_mdao.study.report import table1
+
+    rec = record("codesign")
+    run = [r for r in rec["rows"] if r["label"] == "after"][0]
+    s = run["study"]
+    lines = [
+        "`uas-codesign run`'s defaults (seed 0, the paper's budget, torque approximation "
+        "and mass",
+        "properties; two workers on a 2-core machine), as `python3 "
+        "benchmarks/bench_codesign.py` runs",
+        f"them: {s['n_evaluations']} designs evaluated, {s['n_failed']} failed, "
+        f"{s['n_infeasible']} statically unstable; {s['n_pareto']} Pareto designs, "
+        f"{s['dominates_default']} dominating",
+        f"the default design; {run['total']:.0f} s with the report and figures "
+        "(`benchmarks/results/codesign.json`):",
+        "", table1(s).rstrip("\n"), "",
+        "The MOBO driver at its defaults against NSGA-II with ten times the evaluations "
+        "(`python3",
+        "benchmarks/bench_mobo.py`, 100 infills; median hypervolume over the seeds; "
+        "[docs/mobo.md](docs/mobo.md#how-strong-it-is-on-the-problems-it-was-tuned-on-and-on-others)):",
+        "",
+        "| problems | seeds | at least NSGA-II 10x, or within 0.1 % of what the DoE allows "
+        "| median MOBO / NSGA-II 10x |",
+        "| --- | --- | --- | --- |"]
+    for name, label in (("mobo_tuning", "tuning set (the defaults were chosen on them)"),
+                        ("mobo_test", "test set (held out)")):
+        if not (RESULTS / f"{name}.json").is_file():
+            continue
+        t = _set_summary(record(name))
+        below = f" (not: {', '.join(t['below'])})" if t["below"] else ""
+        lines.append(f"| {label} | {t['seeds']} | {t['meets']} of {t['n']}{below} | "
+                     f"{t['median_ratio']:.4f} |")
+    return "\n".join(lines) + "\n"
