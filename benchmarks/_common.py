@@ -12,16 +12,24 @@ def git_commit():
         return "unknown"
 
 
+PACKAGES = ("numpy", "scipy", "openmdao", "smt", "pymoo", "casadi", "botorch", "torch")
+
+
 def machine():
-    """Facts of this machine a benchmark's figures depend on."""
+    """Facts of this machine a benchmark's figures depend on, with package versions."""
+    import importlib.metadata
     import os
     import platform
 
-    import numpy
-
+    versions = {}
+    for name in PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            pass
     return dict(cpus=os.cpu_count(), platform=platform.platform(),
-                python=platform.python_version(), numpy=numpy.__version__,
-                load_average=list(os.getloadavg()))
+                python=platform.python_version(), load_average=list(os.getloadavg()),
+                **versions)
 
 
 def write_record(path, benchmark, settings, rows, **extra):
@@ -46,5 +54,4 @@ def write_record(path, benchmark, settings, rows, **extra):
                   settings=dict(settings, command=" ".join(["python3"] + sys.argv)),
                   rows=rows, **extra)
     path.write_text(json.dumps(record, indent=1, default=float) + "\n")
-    print(f"written: {path}")
     return path

@@ -43,18 +43,14 @@ Run: ``python3 benchmarks/bench_mobo.py [--problems tuning,test|names] [--seeds 
 """
 
 import argparse
-import datetime
 import json
-import os
 import pathlib
-import platform
-import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
-from _common import git_commit
+from _common import write_record
 from threadpoolctl import threadpool_limits
 
 from uas_codesign_mdao.drivers import MultiObjectiveBayesianDriver
@@ -163,22 +159,6 @@ def _stats(values):
                 seeds=[float(x) for x in v])
 
 
-def _machine():
-    import pymoo
-    import smt
-
-    versions = dict(python=platform.python_version(), numpy=np.__version__,
-                    smt=smt.__version__, pymoo=pymoo.__version__)
-    try:
-        import botorch
-        import torch
-
-        versions.update(botorch=botorch.__version__, torch=torch.__version__)
-    except ImportError:
-        pass
-    return dict(cpus=os.cpu_count(), platform=platform.platform(), **versions)
-
-
 def _problem_row(name, args, runs, same, ten, bo):
     """One problem's figures: every method's hypervolume ratio and seconds per iteration."""
     dim = PROBLEMS[name][0]
@@ -248,6 +228,11 @@ def main():
           f"{'NSGA-II same':>22} | {'NSGA-II 10x':>22} | bound (given DoE) | s/it")
     rows = []
     seeds = range(args.seeds)
+    path = None if args.json == "none" else pathlib.Path(
+        args.json or RESULTS / f"mobo_{args.problems.replace(',', '_')}"
+        f"{'_q' + str(args.batch) if args.batch > 1 else ''}.json")
+    settings = dict(seeds=args.seeds, infill=args.infill, batch=args.batch,
+                    methods=methods, options=options, jobs=args.jobs)
     with ProcessPoolExecutor(args.jobs) as pool:
         for name in names:
             budget = 11 * PROBLEMS[name][0] - 5 + args.infill
@@ -263,20 +248,9 @@ def main():
                                [f.result() for f in bo])
             rows.append(row)
             print(_line(row), flush=True)
-    if args.json != "none":
-        path = pathlib.Path(args.json or RESULTS / f"mobo_{args.problems.replace(',', '_')}"
-                            f"{'_q' + str(args.batch) if args.batch > 1 else ''}.json")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        record = dict(benchmark="bench_mobo", commit=git_commit(),
-                      date=datetime.datetime.now(datetime.timezone.utc).isoformat(
-                          timespec="seconds"),
-                      machine=_machine(),
-                      settings=dict(seeds=args.seeds, infill=args.infill, batch=args.batch,
-                                    methods=methods, options=options, jobs=args.jobs,
-                                    command=" ".join(["python3"] + sys.argv)),
-                      rows=rows)
-        path.write_text(json.dumps(record, indent=1) + "\n")
-        print(f"written: {path}")
+            # after every problem: an interrupted run keeps what it measured
+            write_record(path, "bench_mobo", dict(settings, problems=names), rows,
+                         complete=len(rows) == len(names))
 
 
 if __name__ == "__main__":
