@@ -84,10 +84,10 @@ def run_botorch(name, seed, infill, q=1):
     unit = torch.stack([torch.zeros(dim), torch.ones(dim)]).double()
     n_con = G.shape[1]
     con = [(lambda Z, j=j: Z[..., m + j]) for j in range(n_con)]
-    steps = []
+    steps, cpu = [], []
     t0 = time.perf_counter()
     while len(U) < 11 * dim - 5 + infill:
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         train_x = torch.tensor(U, dtype=torch.double)
         Y = np.column_stack([-F, G])
         models = [SingleTaskGP(train_x, torch.tensor(Y[:, [i]], dtype=torch.double),
@@ -104,9 +104,11 @@ def run_botorch(name, seed, infill, q=1):
                                 raw_samples=RAW_SAMPLES,
                                 options={"batch_limit": 5, "maxiter": 200})
         steps.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
         new = np.clip(cand.detach().numpy(), 0.0, 1.0)
         F_new, G_new = _responses(name, lo + new * (hi - lo))
         U, F, G = np.vstack([U, new]), np.vstack([F, F_new]), np.vstack([G, G_new])
     return dict(hv=_front_ratio(name, F, G), wall=time.perf_counter() - t0,
-                per_iteration=float(np.mean(steps)) if steps else 0.0, n=len(U),
+                per_iteration=float(np.mean(steps)) if steps else 0.0,
+                cpu_per_iteration=float(np.mean(cpu)) if cpu else 0.0, n=len(U),
                 feasible=int(np.sum(np.all(G <= 0, axis=1))))

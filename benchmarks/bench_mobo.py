@@ -175,7 +175,8 @@ def _problem_row(name, args, runs, same, ten, bo):
         row.update(nsga2_same=_stats(same), nsga2_10x=_stats(ten))
     if bo:
         row.update(botorch=_stats([r["hv"] for r in bo]),
-                   botorch_s_per_it=float(np.mean([r["per_iteration"] for r in bo])))
+                   botorch_s_per_it=float(np.mean([r["per_iteration"] for r in bo])),
+                   botorch_cpu_s_per_it=float(np.mean([r["cpu_per_iteration"] for r in bo])))
     if runs and same:
         med, target = row["driver"]["median"], row["nsga2_10x"]["median"]
         allows = row["given_doe"]

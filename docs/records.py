@@ -97,6 +97,18 @@ def mobo_table(rec):
         cells.append(", ".join(speed) or "-")
         lines.append("| " + " | ".join(str(c) for c in cells) + " |")
     settings = rec.get("settings", {})
+    for key, what in (("meets_nsga2_10x", "at least NSGA-II 10x or within 0.1 % of what "
+                                          "the DoE allows"),
+                      ("meets_botorch", "at least BoTorch's median")):
+        judged = [r for r in rows if key in r]
+        if judged:
+            below = [r["problem"] for r in judged if not r[key]]
+            lines += ["", f"The driver's median is {what} on {len(judged) - len(below)} of "
+                      f"{len(judged)} problems" + (f" (not on {', '.join(below)})."
+                                                   if below else ".")]
+    if rec.get("complete") is False:
+        lines += ["", "**Incomplete record**: the run stopped after these problems "
+                  f"(of {', '.join(settings.get('problems', []))})."]
     lines += ["", f"Seeds 0-{settings.get('seeds', 1) - 1}, {settings.get('infill')} "
               f"infills, batches of {settings.get('batch', 1)}, driver options "
               f"{settings.get('options') or 'the defaults'}."]
@@ -286,6 +298,28 @@ def control_fraction_table(rec):
     return "\n".join(out).replace("%", " %") + "\n" + _provenance(rec)
 
 
+def botorch_comparison(driver_rec, botorch_rec):
+    """The driver's record and BoTorch's on the same problems, seeds, DoE and budget."""
+    ours = {r["problem"]: r for r in driver_rec["rows"] if "driver" in r}
+    out = ["| problem | MOBO | BoTorch qLogNEHVI | MOBO / BoTorch | s/it MOBO (wall) | "
+           "s/it BoTorch (CPU) |", "| --- | --- | --- | --- | --- | --- |"]
+    wins = 0
+    theirs = [r for r in botorch_rec["rows"] if "botorch" in r and r["problem"] in ours]
+    for r in theirs:
+        d = ours[r["problem"]]
+        theirs_median = r["botorch"]["median"]
+        ratio = d["driver"]["median"] / theirs_median if theirs_median else float("inf")
+        wins += ratio >= 1.0
+        out.append(f"| {r['problem']} | {_ratio(d, 'driver')} | {_ratio(r, 'botorch')} | "
+                   f"{ratio:.4f} | {d['driver_s_per_it']:.2f} | "
+                   f"{r.get('botorch_cpu_s_per_it', r['botorch_s_per_it']):.2f} |")
+    seeds = [rec["settings"]["seeds"] for rec in (driver_rec, botorch_rec)]
+    out += ["", f"The driver's median is at least BoTorch's on {wins} of {len(theirs)} "
+            f"problems (seeds: driver 0-{seeds[0] - 1}, BoTorch 0-{seeds[1] - 1}; the same "
+            "DoE for the same seed)."]
+    return "\n".join(out) + "\n" + _provenance(driver_rec) + _provenance(botorch_rec)
+
+
 #: generated page -> (record, renderer); included by the pages that show them
 TABLES = {"codesign_time": ("codesign", codesign_table),
           "codesign_results": ("codesign", codesign_results_table),
@@ -295,7 +329,8 @@ TABLES = {"codesign_time": ("codesign", codesign_table),
           "missions_suite": ("missions", missions_table),
           "fidelity_models": ("fidelity", fidelity_table),
           "fidelity_table1": ("fidelity", fidelity_table1),
-          "control_fraction": ("control_fraction", control_fraction_table)}
+          "control_fraction": ("control_fraction", control_fraction_table),
+          "mobo_test_vs_botorch": (("mobo_test", "mobo_test_botorch"), botorch_comparison)}
 
 
 def register_mobo_tables():
@@ -307,9 +342,10 @@ def register_mobo_tables():
 def write_tables(generated):
     """Write every registered table into the folder ``generated``."""
     register_mobo_tables()
-    for page, (name, render) in TABLES.items():
-        if (RESULTS / f"{name}.json").is_file():
-            (generated / f"{page}.md").write_text(render(record(name)))
+    for page, (names, render) in TABLES.items():
+        names = (names,) if isinstance(names, str) else names
+        if all((RESULTS / f"{name}.json").is_file() for name in names):
+            (generated / f"{page}.md").write_text(render(*[record(n) for n in names]))
         # else: the page's include fails the build, naming generated/<page>.md
 
 
@@ -350,14 +386,22 @@ def readme_results():
         "[docs/mobo.md](docs/mobo.md#how-strong-it-is-on-the-problems-it-was-tuned-on-and-on-others)):",
         "",
         "| problems | seeds | at least NSGA-II 10x, or within 0.1 % of what the DoE allows "
-        "| median MOBO / NSGA-II 10x |",
-        "| --- | --- | --- | --- |"]
+        "| median MOBO / NSGA-II 10x | at least BoTorch qLogNEHVI |",
+        "| --- | --- | --- | --- | --- |"]
     for name, label in (("mobo_tuning", "tuning set (the defaults were chosen on them)"),
                         ("mobo_test", "test set (held out)")):
         if not (RESULTS / f"{name}.json").is_file():
             continue
         t = _set_summary(record(name))
         below = f" (not: {', '.join(t['below'])})" if t["below"] else ""
+        versus = "not measured"
+        if (RESULTS / f"{name}_botorch.json").is_file():
+            ours = {r["problem"]: r["driver"]["median"] for r in record(name)["rows"]
+                    if "driver" in r}
+            theirs = [(r["problem"], r["botorch"]["median"])
+                      for r in record(f"{name}_botorch")["rows"] if r["problem"] in ours]
+            wins = sum(ours[p] >= m for p, m in theirs)
+            versus = f"{wins} of {len(theirs)} measured"
         lines.append(f"| {label} | {t['seeds']} | {t['meets']} of {t['n']}{below} | "
-                     f"{t['median_ratio']:.4f} |")
+                     f"{t['median_ratio']:.4f} | {versus} |")
     return "\n".join(lines) + "\n"

@@ -48,8 +48,9 @@ def test_every_generated_table_has_its_record():
     missing = sorted(name for name in used if name not in records.TABLES)
     assert not missing, f"no renderer for {missing}"
     for name in used:
-        record, render = records.TABLES[name]
-        text = render(records.record(record))
+        names, render = records.TABLES[name]
+        names = (names,) if isinstance(names, str) else names
+        text = render(*[records.record(n) for n in names])
         assert text.count("\n|") >= 2 and ("Measured" in text or "Recorded" in text), name
 
 
