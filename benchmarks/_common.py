@@ -12,6 +12,20 @@ def git_commit():
         return "unknown"
 
 
+def _tree_state():
+    """The commit checked out when the benchmark started, and whether files differed."""
+    commit = git_commit()
+    try:
+        changed = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                                 capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        changed = ""
+    return commit, bool(changed)
+
+
+# read when a benchmark imports this module, i.e. when it starts, not when it writes
+START_COMMIT, START_DIRTY = _tree_state()
+
 PACKAGES = ("numpy", "scipy", "openmdao", "smt", "pymoo", "casadi", "botorch", "torch")
 
 
@@ -47,7 +61,7 @@ def write_record(path, benchmark, settings, rows, **extra):
         return None
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    record = dict(benchmark=benchmark, commit=git_commit(),
+    record = dict(benchmark=benchmark, commit=START_COMMIT, uncommitted_changes=START_DIRTY,
                   date=datetime.datetime.now(datetime.timezone.utc).isoformat(
                       timespec="seconds"),
                   machine=machine(),

@@ -21,12 +21,12 @@ Constraints as pymoo's: feasible where g <= 0 (the suite writes g >= 0).
 """
 
 import numpy as np
-from pymoo.core.problem import Problem
+from pymoo.core import problem as _pymoo
 
 SQRT2 = np.sqrt(2.0)
 
 
-class FourBarTruss(Problem):
+class FourBarTruss(_pymoo.Problem):
     """RE21: volume and displacement of a four-bar truss (F = 10 kN, L = 200 cm)."""
 
     def __init__(self):
@@ -43,7 +43,7 @@ class FourBarTruss(Problem):
         out["F"] = np.column_stack([volume, displacement])
 
 
-class DiscBrake(Problem):
+class DiscBrake(_pymoo.Problem):
     """CRE23: mass and stopping time of a multiple-disc brake."""
 
     def __init__(self):
@@ -67,7 +67,7 @@ class DiscBrake(Problem):
         out["G"] = g
 
 
-class SpeedReducer(Problem):
+class SpeedReducer(_pymoo.Problem):
     """CRE24: weight and shaft stress of a gear box (``x3``, the teeth, relaxed)."""
 
     def __init__(self):
