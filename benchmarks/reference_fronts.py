@@ -26,6 +26,7 @@ import pymoo
 import scipy
 from scipy.optimize import brentq, minimize
 
+from uas_codesign_mdao.drivers.engineering_problems import ENGINEERING
 from uas_codesign_mdao.drivers.pareto import hypervolume, non_dominated
 from uas_codesign_mdao.drivers.problems import FRONTS, PROBLEMS, PYMOO, pymoo_problem
 
@@ -189,8 +190,12 @@ def main():
         F, method = front_of(name)
         ref = PROBLEMS[name][1]
         hv = hypervolume(F, ref)
+        problem = pymoo_problem(name)
+        defined = (f"pymoo's {pymoo_name!r} {kwargs or ''}" if pymoo_name not in ENGINEERING
+                   else f"{type(problem).__module__}.{type(problem).__name__} (pymoo's "
+                        "Problem interface) ")
         header = "\n".join([
-            f"reference Pareto front of {name}: pymoo's {pymoo_name!r} {kwargs or ''}"
+            f"reference Pareto front of {name}: {defined}"
             f"(minimization), {len(F)} points, columns f1..f{F.shape[1]}",
             f"method: {method}",
             f"feasible: every constraint <= {TOL:g}; non-dominated",

@@ -15,7 +15,8 @@ COMPONENTS = ["GeometryComp", "VortexLatticeComp", "ProfileDragComp", "AeroCoeff
 
 def quick_start_blocks():
     text = (ROOT / "README.md").read_text()
-    section = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    section = re.split(r"^## .*[Qq]uick start.*$", text, maxsplit=1, flags=re.M)[1]
+    section = section.split("\n## ", 1)[0]
     return [b.strip().splitlines() for b in re.findall(r"```bash\n(.*?)```", section, re.S)]
 
 
