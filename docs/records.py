@@ -392,8 +392,11 @@ def readme_results():
                         ("mobo_test", "test set (held out)")):
         if not (RESULTS / f"{name}.json").is_file():
             continue
-        t = _set_summary(record(name))
+        rec = record(name)
+        t = _set_summary(rec)
         below = f" (not: {', '.join(t['below'])})" if t["below"] else ""
+        if rec.get("complete") is False:
+            label += f", {t['n']} of its {len(rec['settings']['problems'])} problems measured"
         versus = "not measured"
         if (RESULTS / f"{name}_botorch.json").is_file():
             ours = {r["problem"]: r["driver"]["median"] for r in record(name)["rows"]
