@@ -363,7 +363,8 @@ def _set_summary(rec):
 
 
 def readme_results():
-    """README's main results, from the records (tests/test_readme.py checks them)."""
+    """README's main results, from the records (tests/test_docs_records.py checks them)."""
+    from uas_codesign_mdao.drivers.problems import TEST_SET, TUNING_SET
     from uas_codesign_mdao.study.report import table1
 
     rec = record("codesign")
@@ -395,8 +396,10 @@ def readme_results():
         rec = record(name)
         t = _set_summary(rec)
         below = f" (not: {', '.join(t['below'])})" if t["below"] else ""
-        if rec.get("complete") is False:
-            label += f", {t['n']} of its {len(rec['settings']['problems'])} problems measured"
+        whole = TUNING_SET if name == "mobo_tuning" else TEST_SET
+        if t["n"] < len(whole):
+            missing = [p for p in whole if p not in {r["problem"] for r in rec["rows"]}]
+            label += f"; not run: {', '.join(missing)}"
         versus = "not measured"
         if (RESULTS / f"{name}_botorch.json").is_file():
             ours = {r["problem"]: r["driver"]["median"] for r in record(name)["rows"]
