@@ -15,6 +15,7 @@ page cannot quote a figure the benchmarks no longer write.
 import json
 import pathlib
 import re
+import statistics
 
 RESULTS = pathlib.Path(__file__).resolve().parents[1] / "benchmarks" / "results"
 
@@ -353,10 +354,9 @@ def _set_summary(rec):
     """Problems of a bench_mobo record meeting each target, and the median ratio."""
     rows = [r for r in rec["rows"] if "driver" in r]
     nsga = [r for r in rows if "meets_nsga2_10x" in r]
-    ratios = sorted(r["driver"]["median"] / r["nsga2_10x"]["median"] for r in nsga
-                    if r["nsga2_10x"]["median"] > 0)
-    mid = ratios[len(ratios) // 2] if len(ratios) % 2 else 0.5 * (
-        ratios[len(ratios) // 2 - 1] + ratios[len(ratios) // 2])
+    ratios = [r["driver"]["median"] / r["nsga2_10x"]["median"] for r in nsga
+              if r["nsga2_10x"]["median"] > 0]
+    mid = statistics.median(ratios) if ratios else float("nan")
     return dict(n=len(rows), meets=sum(r["meets_nsga2_10x"] for r in nsga),
                 below=[r["problem"] for r in nsga if not r["meets_nsga2_10x"]],
                 median_ratio=mid, seeds=rec["settings"]["seeds"])
