@@ -20,7 +20,10 @@ r_z, and how far a forward simulation of their inputs ends without r_z.
 
 Run from the repository root: ``PYTHONPATH=. python3 benchmarks/steady_envelope.py
 [--drag-model profile] [--zero-lift-angle lattice] [--leading-edge-suction 1] [--headers]
-[--survey]``
+[--survey] [--json PATH]``; the documentation quotes the records
+``benchmarks/results/steady_envelope.json`` (``--survey``), ``steady_envelope_tilt.json``
+(``--leading-edge-suction 0``) and ``steady_envelope_paper.json`` (``--drag-model paper
+--zero-lift-angle none --leading-edge-suction 0``)
 """
 
 import argparse
@@ -33,7 +36,12 @@ from scipy.optimize import brentq
 from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import analyze_aircraft
 from uas_codesign_mdao.flight import load_mission, steady_envelope
+from uas_codesign_mdao.flight.dynamics import PAPER_INERTIA, coefficient_vector, plate_inertia
+from uas_codesign_mdao.flight.envelope import drag_floor
+from uas_codesign_mdao.flight.guesses import guess_speed
 from uas_codesign_mdao.flight.performance import flat_performance
+
+from _common import write_record
 
 SPEEDS = (15.0, 17.5, 20.0, 22.5, 25.0, 27.5, 30.0)
 
@@ -46,7 +54,7 @@ def coefficients(design, args):
                                  leading_edge_suction=args.leading_edge_suction)
     k = {n: craft[n][0] for n in ("kL", "kD", "k_l", "k_m", "k_n", "kDi", "suction")}
     k["alpha_0"] = math.radians(craft["alpha_0"][0])
-    return k
+    return k, float(craft["CD0"][0]) if "CD0" in craft else None  # none under the paper model
 
 
 def lift_drag(a, k):
@@ -113,6 +121,7 @@ def main():
     parser.add_argument("--leading-edge-suction", type=float, default=1.0)
     parser.add_argument("--headers", action="store_true")
     parser.add_argument("--survey", action="store_true")
+    parser.add_argument("--json", default=None, help="write every figure to this JSON record")
     args = parser.parse_args()
     mission = load_mission(None)
     print(f"steady envelope: drag_model {args.drag_model}, zero_lift_angle "
@@ -123,49 +132,76 @@ def main():
     header = ("design", "kL", "kD", "alpha_0", "v_min", "trim22", "T22", "LD22", "T_min",
               "at V", "v_max", "v_bank", "r_bank", "r_sust", "at V", "climb", "at V")
     print(" ".join(f"{h:>8}" for h in header))
-    envelopes = {}
+    envelopes, rows = {}, []
     for name, design in NAMED_DESIGNS.items():
-        k = coefficients(design, args)
+        k, cd0 = coefficients(design, args)
         env = steady_envelope(k, mission)
         perf = flat_performance(k, mission.vehicle, 22.0)
         envelopes[name] = (k, env)
-        cells = [k["kL"], k["kD"], math.degrees(k["alpha_0"]), env.v_level_min,
-                 math.degrees(perf.alpha_trim), perf.thrust_cruise, perf.LD_cruise,
-                 env.thrust_level_min, env.v_thrust_min, env.v_level_max, env.v_bank,
-                 env.r_bank, env.r_sustained, env.v_sustained, math.degrees(env.climb_max),
-                 env.v_climb]
+        row = dict(design=name, kL=k["kL"], kD=k["kD"], kDi=k["kDi"], CD0=cd0,
+                   alpha_0=math.degrees(k["alpha_0"]), v_level_min=env.v_level_min,
+                   alpha_trim22=math.degrees(perf.alpha_trim), thrust22=perf.thrust_cruise,
+                   LD22=perf.LD_cruise, LD_max=perf.LD_max, speed_LD_max=perf.speed_LD_max,
+                   thrust_level_min=env.thrust_level_min, v_thrust_min=env.v_thrust_min,
+                   v_level_max=env.v_level_max, v_bank=env.v_bank, r_bank=env.r_bank,
+                   r_sustained=env.r_sustained, v_sustained=env.v_sustained,
+                   bank_sustained=math.degrees(env.bank_sustained),
+                   climb_max=math.degrees(env.climb_max), v_climb=env.v_climb,
+                   guess_speed=guess_speed(coefficient_vector(k), mission.vehicle))
+        rows.append(row)
+        cells = [row[c] for c in ("kL", "kD", "alpha_0", "v_level_min", "alpha_trim22",
+                                  "thrust22", "LD22", "thrust_level_min", "v_thrust_min",
+                                  "v_level_max", "v_bank", "r_bank", "r_sustained",
+                                  "v_sustained", "climb_max", "v_climb")]
         print(f"{name:>8} " + " ".join(f"{c:8.4g}" for c in cells))
+    ranges = {}
     for label, field in (("slowest level flight", "v_level_min"),
                          ("bank-limit turn speed", "v_bank"), ("its radius", "r_bank"),
                          ("tightest sustained turn", "r_sustained"),
                          ("its speed", "v_sustained")):
         values = [getattr(env, field) for _, env in envelopes.values()]
+        ranges[field] = dict(min=min(values), max=max(values))
         print(f"range over the named designs, {label}: {min(values):.1f}-{max(values):.1f}")
     k, env = envelopes["default"]
-    # the pre-check's certain energy bound (equal end speeds): the longest path, and the
-    # highest climb, thrust_max (+1 %) pays for against the least drag in 200 s
-    thrust, tf = 1.01 * mission.limits.thrust_max, 200.0
-    t0 = math.tan(k["alpha_0"])
-    # the least of (kD v_bx^2 + kL v_bz^2 + kL t0 v_bx v_bz) / (v_bx^2 + v_bz^2)
-    tilt_floor = 0.5 * (k["kD"] + k["kL"]) - math.hypot(0.5 * (k["kL"] - k["kD"]),
-                                                         0.5 * k["kL"] * t0)
-    c = ((1 - k["suction"]) * tilt_floor
-         * math.cos(min(2 * mission.limits.beta_max, math.pi / 2)) ** 2
-         + k["suction"] * k["kD"])
-    s_max = tf * math.sqrt(thrust / c)
-    s_star = tf * math.sqrt(thrust / (3 * c))
-    climb = (2.0 / 3.0) * thrust * s_star / (mission.vehicle.mass * mission.vehicle.g)
-    print(f"\ndefault design, pre-check energy bound in {tf:g} s: a level path of at most "
-          f"{s_max / 1e3:.1f} km, a climb of at most {climb / 1e3:.1f} km")
+    bound = energy_bound(k, mission)
+    print(f"\ndefault design, pre-check energy bound in {bound['flight_time']:g} s: a level "
+          f"path of at most {bound['path_km']:.1f} km, a climb of at most "
+          f"{bound['climb_km']:.1f} km")
     print("\ndefault design, per speed: level turn at the bank limit, the tightest sustained "
           "turn (and what limits it), the steepest sustained climb")
     print(f"{'V':>6} {'R bank':>7} {'R sust':>7} {'bank':>6} {'limit':>7} {'climb':>6}")
+    speeds = []
     for V, r_bank, radius, bank, limit, climb in tables(k, mission):
+        speeds.append(dict(V=V, r_bank=r_bank, r_sustained=radius, bank=bank, limit=limit,
+                           climb=climb))
         print(f"{V:6.1f} {r_bank:7.1f} {radius:7.1f} {bank:6.1f} {limit:>7} {climb:6.1f}")
+    extra = {}
     if args.headers:
         headers(envelopes, mission)
     if args.survey:
-        survey(k, args)
+        extra["survey"] = survey(k, args)
+    write_record(args.json, "steady_envelope",
+                 dict(drag_model=args.drag_model, zero_lift_angle=args.zero_lift_angle,
+                      leading_edge_suction=args.leading_edge_suction,
+                      mass=mission.vehicle.mass, weight=mission.vehicle.mass * mission.vehicle.g),
+                 rows, plate_inertia=dict(zip(("Ixx", "Iyy", "Izz"),
+                                              plate_inertia(mission.vehicle.mass))),
+                 plate_over_paper=[a / b for a, b in zip(plate_inertia(mission.vehicle.mass),
+                                                         PAPER_INERTIA)], ranges=ranges, energy_bound=bound, speeds=speeds, **extra)
+
+
+def energy_bound(k, mission, flight_time=200.0):
+    """The pre-check's certain energy bound (equal end speeds): the longest level path,
+    and the highest climb, thrust_max (+1 %) pays for against the least drag."""
+    thrust, tf = 1.01 * mission.limits.thrust_max, flight_time
+    # precheck.py's least drag per V^2 (eq. 6a's part loses cos(beta)^2 at twice beta_max)
+    c = ((1 - k["suction"]) * drag_floor(k["kL"], k["kD"], math.tan(k["alpha_0"]))
+         * math.cos(min(2 * mission.limits.beta_max, math.pi / 2)) ** 2
+         + k["suction"] * k["kD"])
+    s_star = tf * math.sqrt(thrust / (3 * c))
+    return dict(flight_time=tf, path_km=tf * math.sqrt(thrust / c) / 1e3,
+                climb_km=(2.0 / 3.0) * thrust * s_star
+                / (mission.vehicle.mass * mission.vehicle.g) / 1e3)
 
 
 def headers(envelopes, mission):
@@ -204,6 +240,7 @@ def survey(k, args):
     from uas_codesign_mdao.flight import get_optimizer
 
     print("\ndefault design, survey optima (co-design trajectory settings)")
+    out = {}
     for objective in ("effectiveness", "efficiency"):
         options = trajectory_settings(objective)
         res = get_optimizer(None, objective, **options).solve(k)
@@ -225,6 +262,15 @@ def survey(k, args):
               f"{np.degrees(res.maxima['deflection']):.3f} deg; r_z up to "
               f"{res.maxima['yaw_torque']:.4f} N m; simulated without r_z it ends "
               f"{miss:.0f} m away")
+        out[objective] = dict(
+            success=bool(res.success), J_energy=res.J_energy, flight_time=res.flight_time,
+            speed_min=smp["speed"].min(), speed_max=smp["speed"].max(),
+            turn_radius_min=1.0 / curvature.max(), bank_max=np.degrees(res.maxima["bank"]),
+            thrust_max=res.maxima["thrust"], alpha_max=np.degrees(res.maxima["alpha"]),
+            beta_max=np.degrees(res.maxima["beta"]),
+            deflection_max=np.degrees(res.maxima["deflection"]),
+            yaw_torque_max=res.maxima["yaw_torque"], miss_without_yaw_torque=miss)
+    return out
 
 
 if __name__ == "__main__":

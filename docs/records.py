@@ -6,7 +6,8 @@ settings, rows). A page quotes a figure with the ``bench`` role::
     {bench}`mobo_test:rows[problem=osy].driver.median|.4f`
 
 (record ``mobo_test.json``; a path of keys, ``[key=value]`` selects the row of a list
-whose ``key`` is ``value``, ``[3]`` by index; after ``|`` a format spec), and includes a
+whose ``key`` is ``value``, ``[key=value,other=value]`` the row matching both, ``[3]``
+by index; after ``|`` a format spec), and includes a
 table rendered from a record with ``{include} generated/<name>.md`` (``TABLES``). A path
 that a record lacks is an error of the build (CI builds with warnings as errors), so a
 page cannot quote a figure the benchmarks no longer write.
@@ -37,10 +38,11 @@ def lookup(spec):
         if part.startswith("["):
             key = part[1:-1]
             if "=" in key:
-                field, _, wanted = key.partition("=")
-                matches = [r for r in value if str(r.get(field)) == wanted]
+                wanted = dict(c.split("=", 1) for c in key.split(","))
+                matches = [r for r in value
+                           if all(str(r.get(f)) == v for f, v in wanted.items())]
                 if len(matches) != 1:
-                    raise KeyError(f"{spec}: {len(matches)} rows with {field} = {wanted}")
+                    raise KeyError(f"{spec}: {len(matches)} rows with {key}")
                 value = matches[0]
             else:
                 value = value[int(key)]
@@ -223,7 +225,14 @@ def trajectory_table(rec):
     return "\n".join(out) + "\n" + _provenance(rec)
 
 
-def missions_table(rec):
+def _missions_provenance(rec, name):
+    prov = rec.get("provenance", {})
+    return (f"\n\nRecorded in `benchmarks/results/{name}.json` (commit "
+            f"`{str(prov.get('commit', 'unknown'))[:10]}`"
+            + (", with uncommitted changes" if prov.get("dirty") else "") + ").\n")
+
+
+def missions_table(rec, name="missions"):
     """bench_missions: converged and passing solves per objective, before and after."""
     out = ["| | effectiveness | efficiency | all | solve, median per objective |",
            "| --- | --- | --- | --- | --- |"]
@@ -238,10 +247,26 @@ def missions_table(rec):
                    f"({both / len(rows):.0%}) | "
                    f"{total['time_effectiveness']['solve_median']:.2f} s, "
                    f"{total['time_efficiency']['solve_median']:.2f} s |")
-    prov = rec.get("provenance", {})
-    return "\n".join(out).replace("%)", " %)") + (
-        f"\n\nRecorded in `benchmarks/results/missions.json` (commit "
-        f"`{str(prov.get('commit', 'unknown'))[:10]}`, {str(prov.get('date', '?'))[:10]}).\n")
+    return "\n".join(out).replace("%)", " %)") + _missions_provenance(rec, name)
+
+
+def missions_per_mission(rec, name):
+    """bench_missions: per mission, the designs whose solves converged and pass the check."""
+    objectives = ("effectiveness", "efficiency")
+    out = ["| mission | effectiveness | efficiency | both | median solve [s] |",
+           "| --- | --- | --- | --- | --- |"]
+    missions = list(dict.fromkeys(r["mission"] for r in rec["rows"]))
+    for mission in missions:
+        rows = [r for r in rec["rows"] if r["mission"] == mission]
+        designs = list(dict.fromkeys(r["design"] for r in rows))
+        ok = {(r["design"], r["objective"]) for r in rows if r["ok"]}
+        cells = [f"{sum((d, o) in ok for d in designs)}/{len(designs)}" for o in objectives]
+        both = sum(all((d, o) in ok for o in objectives) for d in designs)
+        times = [statistics.median(r["solve_time"] for r in rows if r["objective"] == o)
+                 for o in objectives]
+        out.append(f"| {mission} | {cells[0]} | {cells[1]} | {both}/{len(designs)} | "
+                   f"{times[0]:.1f}, {times[1]:.1f} |")
+    return "\n".join(out) + _missions_provenance(rec, name)
 
 
 def fidelity_table(rec):
@@ -299,6 +324,52 @@ def control_fraction_table(rec):
     return "\n".join(out).replace("%", " %") + "\n" + _provenance(rec)
 
 
+def envelope_turns_table(rec):
+    """steady_envelope: the default design's level turns per speed."""
+    out = ["| speed [m/s] | R at the bank limit [m] | sustained R [m] | its bank [deg] | "
+           "limited by |", "| --- | --- | --- | --- | --- |"]
+    out += [f"| {r['V']:.1f} | {r['r_bank']:.1f} | {r['r_sustained']:.1f} | {r['bank']:.1f} | "
+            f"{r['limit']} |" for r in rec["speeds"]]
+    return "\n".join(out) + "\n" + _provenance(rec)
+
+
+def envelope_climbs_table(rec):
+    """steady_envelope: the default design's steepest sustained climb per speed."""
+    speeds = rec["speeds"]
+    out = ["| speed [m/s] | " + " | ".join(f"{r['V']:.1f}" for r in speeds) + " |",
+           "| --- | " + " | ".join("---" for _ in speeds) + " |",
+           "| steepest sustained climb [deg] | "
+           + " | ".join(f"{r['climb']:.1f}" for r in speeds) + " |"]
+    return "\n".join(out) + "\n" + _provenance(rec)
+
+
+def guesses_table(rec):
+    """bench_guesses: summed limit violations of the Fourier start and the envelope starts."""
+    sizes = sorted({r["num_breakpoints"] for r in rec["rows"]})  # degree 6: n + 5 functions
+    head = "| mission | " + " | ".join(
+        f"Fourier, {n + 5} functions | best envelope turn, {n + 5} functions" for n in sizes)
+    out = [head + " |", "| --- |" + " --- | --- |" * len(sizes)]
+    wins = dict.fromkeys(sizes, 0)
+    for mission in dict.fromkeys(r["mission"] for r in rec["rows"]):
+        cells = []
+        for n in sizes:
+            row = [r for r in rec["rows"] if r["mission"] == mission
+                   and r["num_breakpoints"] == n][0]
+            fourier = row["starts"]["fourier"]
+            name, best = min(((k, v) for k, v in row["starts"].items() if k != "fourier"),
+                             key=lambda kv: kv[1]["summed"])
+            wins[n] += best["summed"] < fourier["summed"]
+            cells += [f"{fourier['summed']:.2f} (misses {fourier['target_miss']:.1f} m)",
+                      f"{best['summed']:.2f} ({name.split()[-1]})"]
+        out.append(f"| {mission} | " + " | ".join(cells) + " |")
+    count = len(out) - 2
+    out += ["", "The best envelope turn violates less than the Fourier start on "
+            + ", ".join(f"{wins[n]} of {count} missions on {n + 5} functions" for n in sizes)
+            + " (each limit's largest violation over its range, summed on 401 points; the "
+            "target miss in m; bank/alpha fractions of the best turn)."]
+    return "\n".join(out) + "\n" + _provenance(rec)
+
+
 def botorch_comparison(driver_rec, botorch_rec):
     """The driver's record and BoTorch's on the same problems, seeds, DoE and budget."""
     ours = {r["problem"]: r for r in driver_rec["rows"] if "driver" in r}
@@ -328,9 +399,15 @@ TABLES = {"codesign_time": ("codesign", codesign_table),
           "parallel_batches": ("parallel_batches", parallel_batches_table),
           "trajectory_solves": ("trajectory", trajectory_table),
           "missions_suite": ("missions", missions_table),
+          "missions_new": ("missions_new", lambda rec: missions_table(rec, "missions_new")),
+          "missions_new_per_mission": ("missions_new",
+                                       lambda rec: missions_per_mission(rec, "missions_new")),
           "fidelity_models": ("fidelity", fidelity_table),
           "fidelity_table1": ("fidelity", fidelity_table1),
           "control_fraction": ("control_fraction", control_fraction_table),
+          "envelope_turns": ("steady_envelope", envelope_turns_table),
+          "guesses": ("guesses", guesses_table),
+          "envelope_climbs": ("steady_envelope", envelope_climbs_table),
           "mobo_test_vs_botorch": (("mobo_test", "mobo_test_botorch"), botorch_comparison)}
 
 

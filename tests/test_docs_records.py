@@ -58,14 +58,20 @@ def test_lookup_selects_indexes_formats_and_fails_loudly(tmp_path, monkeypatch):
     monkeypatch.setattr(records, "RESULTS", tmp_path)
     (tmp_path / "demo.json").write_text(json.dumps({"rows": [
         {"problem": "osy", "driver": {"median": 0.94151, "seeds": [0.9, 0.95]}},
-        {"problem": "bnh", "driver": {"median": 0.99}}], "label": "a=b"}))
+        {"problem": "bnh", "driver": {"median": 0.99}},
+        {"problem": "bnh", "case": "ridge 1.5 m (201 points)", "driver": {"median": 0.5}}],
+        "label": "a=b"}))
     assert records.lookup("demo:rows[problem=osy].driver.median|.3f") == "0.942"
     assert records.lookup("demo:rows[problem=osy].driver.seeds[1]") == "0.95"
     assert records.lookup("demo:rows[1].problem") == "bnh"
     assert records.lookup("demo:rows[0].driver.median|.1%") == "94.2%"
     with pytest.raises(KeyError, match="no 'mean'"):
         records.lookup("demo:rows[problem=osy].driver.mean")
-    with pytest.raises(KeyError, match="0 rows with problem = zdt1"):
+    assert records.lookup("demo:rows[problem=bnh,case=ridge 1.5 m (201 points)]"
+                          ".driver.median") == "0.5"
+    with pytest.raises(KeyError, match="2 rows with problem=bnh"):
+        records.lookup("demo:rows[problem=bnh].driver.median")
+    with pytest.raises(KeyError, match="0 rows with problem=zdt1"):
         records.lookup("demo:rows[problem=zdt1].driver.median")
     with pytest.raises(KeyError, match="no benchmark record nope.json"):
         records.lookup("nope:rows")

@@ -22,6 +22,18 @@ BASIS_FIT_TOLERANCE = 0.5
 ENVELOPE_TURNS = ((0.6, 0.6), (0.8, 0.7), (0.8, 0.85), (0.9, 0.8), (0.6, 0.85))
 
 
+def guess_speed(k, vehicle):
+    """The speed a cold start assumes [m/s]: eq. 6a's lift at 6 deg equal to the weight.
+
+    ``k`` is the flight core's coefficient vector (``kL`` first, ``alpha_0`` [rad] sixth);
+    the result is clipped to 8-40 m/s.
+    """
+    cruise = np.radians(6.0)
+    lift = k[0] * (np.sin(cruise) - np.cos(cruise) * np.tan(k[5]))
+    speed = np.sqrt(vehicle.mass * vehicle.g / max(lift, 1e-6))
+    return float(np.clip(speed, 8.0, 40.0))
+
+
 @dataclass
 class Guess:
     """A starting point: spline coefficients (num_basis, 4), flight time, target taus."""
@@ -182,11 +194,7 @@ class InitialGuesses:
         dP = np.gradient(P, t, axis=0)
         psi = np.unwrap(np.arctan2(dP[:, 1], dP[:, 0]))
         length = np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1))
-        # lift of eq. 6a at 6 deg (about the zero-lift line) against the weight
-        cruise = np.radians(6.0)
-        lift = k[0] * (np.sin(cruise) - np.cos(cruise) * np.tan(k[5]))
-        speed = np.sqrt(self.vehicle.mass * self.vehicle.g / max(lift, 1e-6))
-        speed = float(np.clip(speed, 8.0, 40.0))
+        speed = guess_speed(k, self.vehicle)
         C = b.fit(t, np.column_stack([P, psi]))
         C[0, :3] = self.mission.inlet
         C[-1, :3] = self.mission.outlet
