@@ -31,6 +31,7 @@ import math
 import warnings
 
 import numpy as np
+from _common import write_record
 from scipy.optimize import brentq
 
 from uas_codesign_mdao.aero import NAMED_DESIGNS
@@ -40,8 +41,6 @@ from uas_codesign_mdao.flight.dynamics import PAPER_INERTIA, coefficient_vector,
 from uas_codesign_mdao.flight.envelope import drag_floor
 from uas_codesign_mdao.flight.guesses import guess_speed
 from uas_codesign_mdao.flight.performance import flat_performance
-
-from _common import write_record
 
 SPEEDS = (15.0, 17.5, 20.0, 22.5, 25.0, 27.5, 30.0)
 
@@ -180,14 +179,14 @@ def main():
         headers(envelopes, mission)
     if args.survey:
         extra["survey"] = survey(k, args)
+    plate = plate_inertia(mission.vehicle.mass)
     write_record(args.json, "steady_envelope",
                  dict(drag_model=args.drag_model, zero_lift_angle=args.zero_lift_angle,
                       leading_edge_suction=args.leading_edge_suction,
                       mass=mission.vehicle.mass, weight=mission.vehicle.mass * mission.vehicle.g),
-                 rows, plate_inertia=dict(zip(("Ixx", "Iyy", "Izz"),
-                                              plate_inertia(mission.vehicle.mass))),
-                 plate_over_paper=[a / b for a, b in zip(plate_inertia(mission.vehicle.mass),
-                                                         PAPER_INERTIA)], ranges=ranges, energy_bound=bound, speeds=speeds, **extra)
+                 rows, ranges=ranges, energy_bound=bound, speeds=speeds,
+                 plate_inertia=dict(zip(("Ixx", "Iyy", "Izz"), plate)),
+                 plate_over_paper=[a / b for a, b in zip(plate, PAPER_INERTIA)], **extra)
 
 
 def energy_bound(k, mission, flight_time=200.0):

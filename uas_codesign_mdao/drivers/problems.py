@@ -7,10 +7,11 @@ Branin-Currin (Belakaria et al. 2019, as in BoTorch) and the constrained SRN
 1997), CTP1 (Deb et al. 2001), the car side-impact problem (Jain & Deb 2014; 3
 objectives, 10 constraints), DTLZ2 with 3 objectives in 6 variables, ZDT3 in 6 variables
 (disconnected front) and Kursawe (1991); and the test set ``TEST_SET``, never used to
-choose a default: TNK (Tanaka et al. 1995; its front on a wavy constraint boundary), DTLZ7 with 2 objectives in 4
-variables (disconnected), MW3 in 6 variables (Ma & Wang 2019; 2 constraints) and three
-engineering problems written out in ``engineering_problems`` (four-bar truss, disc
-brake, speed reducer; objectives decades apart). ``true_hypervolume`` gives the hypervolume of
+choose a default: TNK (Tanaka et al. 1995; its front on a wavy constraint boundary),
+DTLZ7 with 2 objectives in 4 variables (disconnected), MW3 in 6 variables (Ma & Wang
+2019; 2 constraints) and three engineering problems written out in
+``engineering_problems`` (four-bar truss, disc brake, speed reducer; objectives decades
+apart). ``true_hypervolume`` gives the hypervolume of
 the true front for the reference points used in the tests and the benchmarks: exact
 where the front is known in closed form, else that of the reference front stored in
 ``fronts/<name>.csv`` (its header says how it was computed: ``benchmarks/
