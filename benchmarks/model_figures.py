@@ -228,7 +228,6 @@ def _mission_dict(m):
 def basis_fit(k):
     """How far the Fourier start fitted onto the paper's 13 functions misses the targets."""
     from uas_codesign_mdao.flight import TrajectoryOptimizer
-
     from uas_codesign_mdao.flight.guesses import BASIS_FIT_TOLERANCE
 
     miss = {name: TrajectoryOptimizer(path, "effectiveness").guesses.target_miss(k)
