@@ -370,6 +370,47 @@ def guesses_table(rec):
     return "\n".join(out) + "\n" + _provenance(rec)
 
 
+def model_fronts_table(codesign_rec, fronts_rec):
+    """The paper-scale run per flat-model variant: front ends and the default design."""
+    labels = {"vlm": "`--coefficient-model vlm`", "tilt": "`--leading-edge-suction 0`",
+              "paper": "the paper's flat model"}
+    runs = [("default", [r for r in codesign_rec["rows"] if r["label"] == "after"][0])]
+    runs += [(labels[r["model"]], r) for r in fronts_rec["rows"]]
+
+    def end(d):
+        return (f"{d['taper']:.3f}, {d['sweep_le']:.1f} deg, {d['twist_tip']:+.1f} deg: "
+                f"{d['J_energy']:.2f} N s, {d['J_time']:.3f} s")
+    out = ["| `uas-codesign run` | Pareto designs | energy end (taper, sweep, twist; J1, J2) | "
+           "time end | the default design |", "| --- | --- | --- | --- | --- |"]
+    for label, r in runs:
+        s = r["study"]
+        e, t = s["chosen"]["best J_energy"], s["chosen"]["best J_time"]
+        out.append(f"| {label} | {s['n_pareto']} | {end(e)} | "
+                   f"{'the same' if e == t else end(t)} | {s['default']['J_energy']:.2f} N s, "
+                   f"{s['default']['J_time']:.3f} s |")
+    return "\n".join(out) + "\n" + _provenance(codesign_rec) + _provenance(fronts_rec)
+
+
+def setting_comparison(base_rec, other_rec, other_label):
+    """Two bench_mobo records of the driver on the same problems: a setting against the
+    defaults (median and range over each record's seeds, and their ratio)."""
+    base = {r["problem"]: r for r in base_rec["rows"] if "driver" in r}
+    rows = [r for r in other_rec["rows"] if "driver" in r and r["problem"] in base]
+    out = [f"| problem | defaults | {other_label} | {other_label} / defaults |",
+           "| --- | --- | --- | --- |"]
+    losses = 0
+    for r in rows:
+        ratio = r["driver"]["median"] / base[r["problem"]]["driver"]["median"]
+        losses += ratio < 1.0
+        out.append(f"| {r['problem']} | {_ratio(base[r['problem']], 'driver')} | "
+                   f"{_ratio(r, 'driver')} | {ratio:.4f} |")
+    seeds = [rec["settings"]["seeds"] for rec in (base_rec, other_rec)]
+    out += ["", f"The defaults' median is above {other_label}'s on {losses} of {len(rows)} "
+            f"problems (seeds: defaults 0-{seeds[0] - 1}, {other_label} 0-{seeds[1] - 1}; "
+            "the same DoE for the same seed)."]
+    return "\n".join(out) + "\n" + _provenance(base_rec) + _provenance(other_rec)
+
+
 def botorch_comparison(driver_rec, botorch_rec):
     """The driver's record and BoTorch's on the same problems, seeds, DoE and budget."""
     ours = {r["problem"]: r for r in driver_rec["rows"] if "driver" in r}
@@ -406,9 +447,14 @@ TABLES = {"codesign_time": ("codesign", codesign_table),
           "fidelity_table1": ("fidelity", fidelity_table1),
           "control_fraction": ("control_fraction", control_fraction_table),
           "envelope_turns": ("steady_envelope", envelope_turns_table),
+          "model_fronts": (("codesign", "model_fronts"), model_fronts_table),
           "guesses": ("guesses", guesses_table),
           "envelope_climbs": ("steady_envelope", envelope_climbs_table),
-          "mobo_test_vs_botorch": (("mobo_test", "mobo_test_botorch"), botorch_comparison)}
+          "mobo_test_vs_botorch": (("mobo_test", "mobo_test_botorch"), botorch_comparison),
+          "former_defaults_test": (("mobo_test", "mobo_former_defaults_test"), lambda a, b:
+                                   setting_comparison(a, b, "former defaults")),
+          "former_defaults_tuning": (("mobo_tuning", "mobo_former_defaults"), lambda a, b:
+                                     setting_comparison(a, b, "former defaults"))}
 
 
 def register_mobo_tables():

@@ -269,8 +269,22 @@ def build_codesign_problem(spec=None, *, aero=None, mission=None, driver_options
     prob.setup()
     if aero is not None:
         _check_aero_outputs(prob)
+    _prune_recorded(prob)
     set_design(prob, NAMED_DESIGNS["default"])
     return prob
+
+
+def _prune_recorded(prob):
+    """Drop the ``RECORDED`` names this model does not have (CD0 under the paper's drag
+    model, a user's aero group's own outputs), which OpenMDAO would warn about."""
+    import fnmatch
+
+    options = prob.driver.recording_options
+    outputs = prob.model.list_outputs(val=False, prom_name=True, out_stream=None,
+                                      all_procs=True)
+    names = {n for name, meta in outputs for n in (name, meta["prom_name"])}
+    options["includes"] = [p for p in options["includes"]
+                           if any(fnmatch.fnmatchcase(n, p) for n in names)]
 
 
 #: what an aircraft model gives the co-design (promoted outputs; ``aero=`` of
@@ -343,6 +357,7 @@ def build_sequential_problem(coefficient_model="paper", calibration=None, record
                                          disp=False)
     _attach(prob.driver, recorder)
     prob.setup(force_alloc_complex=True)
+    _prune_recorded(prob)
     set_design(prob, NAMED_DESIGNS["default"])
     return prob
 

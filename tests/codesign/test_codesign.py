@@ -284,3 +284,20 @@ def test_every_builder_has_the_aircraft_models_defaults():
         for name, default in codesign.AERO_SETTINGS.items():
             if name != "lattice":
                 assert getattr(args, name) == default, (command, name)
+
+
+def test_recorded_names_follow_the_model_so_openmdao_has_nothing_to_warn(tmp_path):
+    """RECORDED names CD0, which the paper's drag model does not compute: the builder
+    drops it for that model (OpenMDAO warns about an include matching nothing)."""
+    import warnings
+
+    paper = dict(drag_model="paper", zero_lift_angle="none", leading_edge_suction=0.0)
+    for settings, has_cd0 in ((paper, False), ({}, True)):
+        prob = build_codesign_problem(recorder=str(tmp_path / "cases.sql"), **settings)
+        includes = prob.driver.recording_options["includes"]
+        assert ("CD0" in includes) == has_cd0 and "trajectories.*" in includes
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            prob.final_setup()
+        assert not [w for w in caught if "No matches for pattern" in str(w.message)]
+        prob.cleanup()

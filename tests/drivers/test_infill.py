@@ -48,3 +48,26 @@ def test_front_candidates_find_the_narrow_peak_that_random_candidates_miss():
     seeded = maximize(narrow_peak_beside_a_broad_hill, rng, exclude, **settings, local=local)
     np.testing.assert_allclose(seeded, FRONT_DESIGN, atol=1e-3)
     assert narrow_peak_beside_a_broad_hill(seeded[None])[0] > 0.99
+
+
+def two_basins(U):
+    """Log-acquisition shape of a front's far end: a broad basin (maximum 0 at A) where
+    the candidates score best, and a higher, steep one (maximum 5 at B) whose
+    candidate scores below them."""
+    a = -np.sum((U - 0.2) ** 2, axis=1) / 0.3 ** 2
+    b = 5.0 - np.sum((U - 0.8) ** 2, axis=1) / 0.1 ** 2
+    return np.maximum(a, b)
+
+
+def test_polish_starts_reach_a_higher_basin_the_ga_and_one_polish_miss():
+    exclude = np.zeros((0, 2))
+    # a starved GA (4 x 1) seeded from three candidates: two near A, one in B's basin
+    # (0.23 from B: it scores -0.12, below the candidates near A)
+    local = np.array([[0.21, 0.2], [0.2, 0.22], [0.64, 0.64]])
+    settings = dict(dim=2, n_candidates=1, pop_size=4, generations=1, local=local)
+    assert two_basins(local[2:])[0] < two_basins(local[:2]).min()
+    one = maximize(two_basins, np.random.default_rng(0), exclude, **settings)
+    np.testing.assert_allclose(one, 0.2, atol=1e-3)   # one polish: the GA's basin, A
+    three = maximize(two_basins, np.random.default_rng(0), exclude, **settings, starts=3)
+    np.testing.assert_allclose(three, 0.8, atol=1e-3)  # a start in B's basin wins
+    assert two_basins(three[None])[0] > 4.99

@@ -112,6 +112,9 @@ class AcquisitionSettings:
         The GA (pymoo) that maximizes the acquisition (paper: 1000 and 100).
     polish : bool
         Refine the GA's best design with L-BFGS-B on the acquisition.
+    polish_starts : int
+        L-BFGS-B from the GA's best and from ``polish_starts - 1`` further starts (the
+        best-scoring candidates, spread apart); the best of them is proposed.
     n_candidates : int
         Random candidates whose best seed the GA's population.
     front_candidates : int
@@ -124,6 +127,7 @@ class AcquisitionSettings:
     ga_pop_size: int = _field(50, int, low=4)
     ga_generations: int = _field(30, int, low=1)
     polish: bool = _field(True, bool)
+    polish_starts: int = _field(1, int, low=1)
     n_candidates: int = _field(2000, int, low=1)
     front_candidates: int = _field(500, int, low=0)
     front_sigma: float = _field(0.05, float, low=1e-6, high=1.0)

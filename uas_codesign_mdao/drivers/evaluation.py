@@ -63,6 +63,8 @@ def ledger_signature(layout, plan, options):
            if options["warm_start"] else {}),
         **({k: options[k] for k in ("front_candidates", "front_sigma")}
            if options["front_candidates"] else {}),
+        **({"polish_starts": options["polish_starts"]} if options["polish_starts"] != 1
+           else {}),
         **{f"metadata.{k}": v for k, v in (options["ledger_metadata"] or {}).items()},
     }
 

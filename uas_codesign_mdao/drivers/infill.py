@@ -279,7 +279,7 @@ def around_front(rng, front_X, n, sigma):
 
 
 def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, polished=True,
-             local=None):
+             local=None, starts=1):
     """GA (pymoo) on the unit cube, seeded by the best random candidates.
 
     Parameters
@@ -295,6 +295,10 @@ def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, poli
         Refine the GA's best with :func:`polish`.
     local : ndarray (k, dim) or None
         Further candidates (:func:`around_front`), scored with the random ones.
+    starts : int
+        Polish from the GA's best and from ``starts - 1`` further starts, the
+        best-scoring candidates at least ``START_SPACING`` apart (a multi-start of the
+        gradient step, as BoTorch restarts from its best raw samples); the best wins.
 
     Returns
     -------
@@ -322,7 +326,8 @@ def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, poli
                    ("n_gen", generations), seed=int(rng.integers(2 ** 31)), verbose=False)
     best = np.clip(np.atleast_2d(res.X)[0], 0.0, 1.0)
     if polished:
-        best = polish(value, best)
+        tried = [polish(value, u) for u in _starts(best, cand, order, starts)]
+        best = tried[int(np.argmax(np.nan_to_num(value(np.array(tried)), nan=-np.inf)))]
     # never propose an evaluated design again (a surrogate with zero variance
     # there makes it worthless): fall back to the best distinct candidate
     if exclude.size and np.min(np.linalg.norm(exclude - best, axis=1)) < 1e-9:
@@ -330,6 +335,22 @@ def maximize(value, rng, exclude, dim, n_candidates, pop_size, generations, poli
             if np.min(np.linalg.norm(exclude - cand[i], axis=1)) >= 1e-9:
                 return cand[i]
     return best
+
+
+#: the least distance (unit cube, per sqrt of the dimension) between two polish starts
+START_SPACING = 0.1
+
+
+def _starts(best, cand, order, starts):
+    """The GA's best, then the best-scoring candidates at least START_SPACING apart."""
+    chosen = [best]
+    spacing = START_SPACING * np.sqrt(best.size)
+    for i in order:
+        if len(chosen) >= starts:
+            break
+        if np.min(np.linalg.norm(np.array(chosen) - cand[i], axis=1)) >= spacing:
+            chosen.append(cand[i])
+    return chosen
 
 
 def polish(value, u0, step=1e-6):
@@ -411,7 +432,7 @@ def kriging_believer(surrogates, data, front_F, q, use_success, ref_scaled, n_ob
         value = acquisition(surrogates, front_F, ref_scaled, n_obj, use_success)
         local = around_front(rng, front_X, settings.front_candidates, settings.front_sigma)
         u = maximize(value, rng, exclude, dim, settings.n_candidates, settings.ga_pop_size,
-                     settings.ga_generations, settings.polish, local)
+                     settings.ga_generations, settings.polish, local, settings.polish_starts)
         exclude = np.vstack([exclude, u])
         batch.append(u)
     acq_time = time.perf_counter() - t_acq - fit_time

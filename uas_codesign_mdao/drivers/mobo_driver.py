@@ -183,6 +183,9 @@ class MultiObjectiveBayesianDriver(Driver):
                 desc="Acquisition GA generations (paper: 100; see the benchmark)")
         declare("polish", **_core(_ACQUISITION, "polish"),
                 desc="Refine the GA's best design with L-BFGS-B on the acquisition")
+        declare("polish_starts", **_core(_ACQUISITION, "polish_starts"),
+                desc="L-BFGS-B starts: the GA's best and polish_starts - 1 of the "
+                     "best-scoring candidates, spread apart; the best is proposed")
         declare("n_candidates", **_core(_ACQUISITION, "n_candidates"),
                 desc="Random candidates whose best seed the GA population")
         declare("front_candidates", **_core(_ACQUISITION, "front_candidates"),
@@ -342,7 +345,8 @@ class MultiObjectiveBayesianDriver(Driver):
                 hyper_opt=o["hyper_opt"]),
             acquisition=AcquisitionSettings(
                 ga_pop_size=o["ga_pop_size"], ga_generations=o["ga_generations"],
-                polish=o["polish"], n_candidates=o["n_candidates"],
+                polish=o["polish"], polish_starts=o["polish_starts"],
+                n_candidates=o["n_candidates"],
                 front_candidates=o["front_candidates"], front_sigma=o["front_sigma"]),
             front=FrontSettings(pop_size=o["front_pop_size"],
                                 generations=o["front_generations"],
