@@ -393,7 +393,8 @@ def model_fronts_table(codesign_rec, fronts_rec):
 
 def setting_comparison(base_rec, other_rec, other_label):
     """Two bench_mobo records of the driver on the same problems: a setting against the
-    defaults (median and range over each record's seeds, and their ratio)."""
+    defaults (median and range over each record's seeds, and their ratio).
+    """
     base = {r["problem"]: r for r in base_rec["rows"] if "driver" in r}
     rows = [r for r in other_rec["rows"] if "driver" in r and r["problem"] in base]
     out = [f"| problem | defaults | {other_label} | {other_label} / defaults |",
