@@ -392,8 +392,9 @@ def model_fronts_table(codesign_rec, fronts_rec):
 
 
 def setting_comparison(base_rec, other_rec, other_label):
-    """Two bench_mobo records of the driver on the same problems: a setting against the
-    defaults (median and range over each record's seeds, and their ratio).
+    """A driver setting's bench_mobo record against the defaults' on the same problems.
+
+    Median and range over each record's seeds, and the ratio of the medians.
     """
     base = {r["problem"]: r for r in base_rec["rows"] if "driver" in r}
     rows = [r for r in other_rec["rows"] if "driver" in r and r["problem"] in base]

@@ -275,8 +275,9 @@ def build_codesign_problem(spec=None, *, aero=None, mission=None, driver_options
 
 
 def _prune_recorded(prob):
-    """Drop the ``RECORDED`` names this model does not have (CD0 under the paper's drag
-    model, a user's aero group's own outputs), which OpenMDAO would warn about.
+    """Drop the ``RECORDED`` names this model does not have (OpenMDAO warns about them).
+
+    CD0 under the paper's drag model; a user's aero group's own outputs.
     """
     import fnmatch
 
