@@ -7,7 +7,7 @@ settings, rows). A page quotes a figure with the ``bench`` role::
 
 (record ``mobo_test.json``; a path of keys, ``[key=value]`` selects the row of a list
 whose ``key`` is ``value``, ``[key=value,other=value]`` the row matching both, ``[3]``
-by index; after ``|`` a format spec), and includes a
+by index; after ``|`` a format spec, or ``len``: the length of a list), and includes a
 table rendered from a record with ``{include} generated/<name>.md`` (``TABLES``). A path
 that a record lacks is an error of the build (CI builds with warnings as errors), so a
 page cannot quote a figure the benchmarks no longer write.
@@ -50,6 +50,8 @@ def lookup(spec):
             if part not in value:
                 raise KeyError(f"{spec}: no {part!r} (has {sorted(value)[:12]})")
             value = value[part]
+    if fmt == "len":  # how many: the length of a list
+        return str(len(value))
     return format(value, fmt) if fmt else str(value)
 
 

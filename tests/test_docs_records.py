@@ -64,6 +64,7 @@ def test_lookup_selects_indexes_formats_and_fails_loudly(tmp_path, monkeypatch):
     assert records.lookup("demo:rows[problem=osy].driver.median|.3f") == "0.942"
     assert records.lookup("demo:rows[problem=osy].driver.seeds[1]") == "0.95"
     assert records.lookup("demo:rows[1].problem") == "bnh"
+    assert records.lookup("demo:rows|len") == "3"
     assert records.lookup("demo:rows[0].driver.median|.1%") == "94.2%"
     with pytest.raises(KeyError, match="no 'mean'"):
         records.lookup("demo:rows[problem=osy].driver.mean")
