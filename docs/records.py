@@ -393,48 +393,72 @@ def model_fronts_table(codesign_rec, fronts_rec):
     return "\n".join(out) + "\n" + _provenance(codesign_rec) + _provenance(fronts_rec)
 
 
-def setting_comparison(base_rec, other_rec, other_label):
+def setting_comparison(base_recs, other_rec, other_label):
     """A driver setting's bench_mobo record against the defaults' on the same problems.
 
-    Median and range over each record's seeds, and the ratio of the medians.
+    ``base_recs``: the defaults' records (a problem is taken from the first that has
+    it). Median and range over each record's seeds, and the ratio of the medians over
+    the seeds both have (the same DoE for the same seed).
     """
-    base = {r["problem"]: r for r in base_rec["rows"] if "driver" in r}
+    base = {}
+    for rec in base_recs:
+        for r in rec["rows"]:
+            if "driver" in r:
+                base.setdefault(r["problem"], r)
     rows = [r for r in other_rec["rows"] if "driver" in r and r["problem"] in base]
-    out = [f"| problem | defaults | {other_label} | {other_label} / defaults |",
+    out = [f"| problem | defaults | {other_label} | {other_label} / defaults, same seeds |",
            "| --- | --- | --- | --- |"]
     losses = 0
     for r in rows:
-        ratio = r["driver"]["median"] / base[r["problem"]]["driver"]["median"]
+        mine, theirs = r["driver"]["seeds"], base[r["problem"]]["driver"]["seeds"]
+        n = min(len(mine), len(theirs))
+        ratio = statistics.median(mine[:n]) / statistics.median(theirs[:n])
         losses += ratio < 1.0
-        out.append(f"| {r['problem']} | {_ratio(base[r['problem']], 'driver')} | "
-                   f"{_ratio(r, 'driver')} | {ratio:.4f} |")
-    seeds = [rec["settings"]["seeds"] for rec in (base_rec, other_rec)]
-    out += ["", f"The defaults' median is above {other_label}'s on {losses} of {len(rows)} "
-            f"problems (seeds: defaults 0-{seeds[0] - 1}, {other_label} 0-{seeds[1] - 1}; "
-            "the same DoE for the same seed)."]
-    return "\n".join(out) + "\n" + _provenance(base_rec) + _provenance(other_rec)
+        out.append(f"| {r['problem']} | {_ratio(base[r['problem']], 'driver')} "
+                   f"(seeds {_seeds(len(theirs))}) | {_ratio(r, 'driver')} "
+                   f"(seeds {_seeds(len(mine))}) | {ratio:.4f} (seeds {_seeds(n)}) |")
+    out += ["", f"Below the defaults on {losses} of {len(rows)} problems (the median over "
+            "the seeds both have)."]
+    return "\n".join(out) + "\n" + "".join(_provenance(rec) for rec in base_recs) + (
+        _provenance(other_rec))
 
 
-def botorch_comparison(driver_rec, botorch_rec):
-    """The driver's record and BoTorch's on the same problems, seeds, DoE and budget."""
+def _seeds(n):
+    return f"0-{n - 1}" if n > 1 else "0"
+
+
+def botorch_comparison(driver_rec, *botorch_recs):
+    """The driver's record and BoTorch's on the same problems, seeds, DoE and budget.
+
+    Several BoTorch records (different seed counts) may share the table; each row says
+    how many seeds it has.
+    """
     ours = {r["problem"]: r for r in driver_rec["rows"] if "driver" in r}
-    out = ["| problem | MOBO | BoTorch qLogNEHVI | MOBO / BoTorch | s/it MOBO (wall) | "
-           "s/it BoTorch (CPU) |", "| --- | --- | --- | --- | --- | --- |"]
-    wins = 0
-    theirs = [r for r in botorch_rec["rows"] if "botorch" in r and r["problem"] in ours]
-    for r in theirs:
-        d = ours[r["problem"]]
-        theirs_median = r["botorch"]["median"]
-        ratio = d["driver"]["median"] / theirs_median if theirs_median else float("inf")
-        wins += ratio >= 1.0
-        out.append(f"| {r['problem']} | {_ratio(d, 'driver')} | {_ratio(r, 'botorch')} | "
-                   f"{ratio:.4f} | {d['driver_s_per_it']:.2f} | "
-                   f"{r.get('botorch_cpu_s_per_it', r['botorch_s_per_it']):.2f} |")
-    seeds = [rec["settings"]["seeds"] for rec in (driver_rec, botorch_rec)]
-    out += ["", f"The driver's median is at least BoTorch's on {wins} of {len(theirs)} "
-            f"problems (seeds: driver 0-{seeds[0] - 1}, BoTorch 0-{seeds[1] - 1}; the same "
-            "DoE for the same seed)."]
-    return "\n".join(out) + "\n" + _provenance(driver_rec) + _provenance(botorch_rec)
+    out = ["| problem | MOBO | MOBO on BoTorch's seeds | BoTorch qLogNEHVI | BoTorch seeds | "
+           "MOBO / BoTorch (same seeds) | s/it MOBO (wall) | s/it BoTorch (CPU) |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    wins = total = 0
+    for rec in botorch_recs:
+        n = rec["settings"]["seeds"]
+        for r in rec["rows"]:
+            if "botorch" not in r or r["problem"] not in ours:
+                continue
+            d = ours[r["problem"]]
+            theirs_median = r["botorch"]["median"]
+            # the driver on the same seeds (the same DoE), the fair pairing
+            same = statistics.median(d["driver"]["seeds"][:n])
+            ratio = same / theirs_median if theirs_median else float("inf")
+            wins += ratio >= 1.0
+            total += 1
+            out.append(f"| {r['problem']} | {_ratio(d, 'driver')} | {same:.4f} | "
+                       f"{_ratio(r, 'botorch')} | {_seeds(n)} | {ratio:.4f} | "
+                       f"{d['driver_s_per_it']:.2f} | "
+                       f"{r.get('botorch_cpu_s_per_it', r['botorch_s_per_it']):.2f} |")
+    out += ["", f"On BoTorch's seeds the driver's median is at least BoTorch's on {wins} of "
+            f"{total} problems (driver seeds 0-{driver_rec['settings']['seeds'] - 1}; the "
+            "same DoE for the same seed)."]
+    return "\n".join(out) + "\n" + _provenance(driver_rec) + "".join(
+        _provenance(rec) for rec in botorch_recs)
 
 
 #: generated page -> (record, renderer); included by the pages that show them
@@ -454,11 +478,14 @@ TABLES = {"codesign_time": ("codesign", codesign_table),
           "model_fronts": (("codesign", "model_fronts"), model_fronts_table),
           "guesses": ("guesses", guesses_table),
           "envelope_climbs": ("steady_envelope", envelope_climbs_table),
-          "mobo_test_vs_botorch": (("mobo_test", "mobo_test_botorch"), botorch_comparison),
+          "mobo_test_vs_botorch": (("mobo_test", "mobo_test_botorch",
+                                    "mobo_test_botorch_seed0"), botorch_comparison),
           "former_defaults_test": (("mobo_test", "mobo_former_defaults_test"), lambda a, b:
-                                   setting_comparison(a, b, "former defaults")),
+                                   setting_comparison([a], b, "former defaults")),
           "former_defaults_tuning": (("mobo_tuning", "mobo_former_defaults"), lambda a, b:
-                                     setting_comparison(a, b, "former defaults"))}
+                                     setting_comparison([a], b, "former defaults")),
+          "polish_starts": (("mobo_test", "mobo_tuning", "mobo_polish_starts"),
+                            lambda a, b, c: setting_comparison([a, b], c, "polish_starts=5"))}
 
 
 def register_mobo_tables():
@@ -528,13 +555,19 @@ def readme_results():
             missing = [p for p in whole if p not in {r["problem"] for r in rec["rows"]}]
             label += f"; not run: {', '.join(missing)}"
         versus = "not measured"
-        if (RESULTS / f"{name}_botorch.json").is_file():
-            ours = {r["problem"]: r["driver"]["median"] for r in record(name)["rows"]
-                    if "driver" in r}
-            theirs = [(r["problem"], r["botorch"]["median"])
-                      for r in record(f"{name}_botorch")["rows"] if r["problem"] in ours]
-            wins = sum(ours[p] >= m for p, m in theirs)
-            versus = f"{wins} of {len(theirs)} measured"
+        ours = {r["problem"]: r["driver"]["seeds"] for r in rec["rows"] if "driver" in r}
+        # every BoTorch record of the set, each against the driver on its own seeds
+        theirs = [(r["problem"], r["botorch"]["median"], b["settings"]["seeds"])
+                  for path in sorted(RESULTS.glob(f"{name}_botorch*.json"))
+                  for b in [record(path.stem)] for r in b["rows"]
+                  if "botorch" in r and r["problem"] in ours]
+        if theirs:
+            lost = [p for p, m, n in theirs if statistics.median(ours[p][:n]) < m]
+            counts = sorted({n for _, _, n in theirs})
+            versus = (f"{len(theirs) - len(lost)} of {len(theirs)} measured"
+                      + (f" (not: {', '.join(lost)})" if lost else "")
+                      + f"; {'-'.join(map(str, (counts[0], counts[-1])))} "
+                      f"seed{'s' if counts[-1] > 1 else ''}")
         lines.append(f"| {label} | {t['seeds']} | {t['meets']} of {t['n']}{below} | "
                      f"{t['median_ratio']:.4f} | {versus} |")
     return "\n".join(lines) + "\n"
