@@ -26,7 +26,10 @@ def record(name):
     path = RESULTS / f"{name}.json"
     if not path.is_file():
         raise KeyError(f"no benchmark record {path.name} in benchmarks/results/")
-    return json.loads(path.read_text())
+    rec = json.loads(path.read_text())
+    if isinstance(rec, dict):
+        rec["_name"] = name  # where it lives, for the provenance line
+    return rec
 
 
 def lookup(spec):
@@ -122,8 +125,12 @@ def mobo_table(rec):
 
 def _provenance(rec):
     settings = rec.get("settings", {})
+    command = settings.get("command", rec.get("benchmark", "?"))
+    if "_name" in rec:  # the record as the repository keeps it, wherever it was written
+        command = re.sub(r"--json \S+", f"--json benchmarks/results/{rec['_name']}.json",
+                         command)
     cpus = (rec.get("machine") or {}).get("cpus")
-    return (f"\nMeasured by `{settings.get('command', rec['benchmark'])}` at commit "
+    return (f"\nMeasured by `{command}` at commit "
             f"`{rec.get('commit', 'unknown')[:10]}` on {rec.get('date', '?')[:10]}"
             + (f" ({cpus} cores)" if cpus else "") + ".\n")
 
