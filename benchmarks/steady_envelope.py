@@ -38,9 +38,9 @@ from uas_codesign_mdao.aero import NAMED_DESIGNS
 from uas_codesign_mdao.codesign import analyze_aircraft
 from uas_codesign_mdao.flight import load_mission, steady_envelope
 from uas_codesign_mdao.flight.dynamics import PAPER_INERTIA, coefficient_vector, plate_inertia
-from uas_codesign_mdao.flight.envelope import drag_floor
 from uas_codesign_mdao.flight.guesses import guess_speed
 from uas_codesign_mdao.flight.performance import flat_performance
+from uas_codesign_mdao.flight.precheck import energy_reach
 
 SPEEDS = (15.0, 17.5, 20.0, 22.5, 25.0, 27.5, 30.0)
 
@@ -190,17 +190,10 @@ def main():
 
 
 def energy_bound(k, mission, flight_time=200.0):
-    """The pre-check's certain energy bound (equal end speeds): the longest level path,
-    and the highest climb, thrust_max (+1 %) pays for against the least drag."""
-    thrust, tf = 1.01 * mission.limits.thrust_max, flight_time
-    # precheck.py's least drag per V^2 (eq. 6a's part loses cos(beta)^2 at twice beta_max)
-    c = ((1 - k["suction"]) * drag_floor(k["kL"], k["kD"], math.tan(k["alpha_0"]))
-         * math.cos(min(2 * mission.limits.beta_max, math.pi / 2)) ** 2
-         + k["suction"] * k["kD"])
-    s_star = tf * math.sqrt(thrust / (3 * c))
-    return dict(flight_time=tf, path_km=tf * math.sqrt(thrust / c) / 1e3,
-                climb_km=(2.0 / 3.0) * thrust * s_star
-                / (mission.vehicle.mass * mission.vehicle.g) / 1e3)
+    """The pre-check's certain energy bound (equal end speeds), in km."""
+    reach = energy_reach(coefficient_vector(k), mission.limits, mission.vehicle, flight_time)
+    return dict(flight_time=flight_time, path_km=reach["path"] / 1e3,
+                climb_km=reach["climb"] / 1e3)
 
 
 def headers(envelopes, mission):

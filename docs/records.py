@@ -234,14 +234,14 @@ def trajectory_table(rec):
     return "\n".join(out) + "\n" + _provenance(rec)
 
 
-def _missions_provenance(rec, name):
+def _missions_provenance(rec):
     prov = rec.get("provenance", {})
-    return (f"\n\nRecorded in `benchmarks/results/{name}.json` (commit "
+    return (f"\n\nRecorded in `benchmarks/results/{rec['_name']}.json` (commit "
             f"`{str(prov.get('commit', 'unknown'))[:10]}`"
             + (", with uncommitted changes" if prov.get("dirty") else "") + ").\n")
 
 
-def missions_table(rec, name="missions"):
+def missions_table(rec):
     """bench_missions: converged and passing solves per objective, before and after."""
     out = ["| | effectiveness | efficiency | all | solve, median per objective |",
            "| --- | --- | --- | --- | --- |"]
@@ -256,10 +256,10 @@ def missions_table(rec, name="missions"):
                    f"({both / len(rows):.0%}) | "
                    f"{total['time_effectiveness']['solve_median']:.2f} s, "
                    f"{total['time_efficiency']['solve_median']:.2f} s |")
-    return "\n".join(out).replace("%)", " %)") + _missions_provenance(rec, name)
+    return "\n".join(out).replace("%)", " %)") + _missions_provenance(rec)
 
 
-def missions_per_mission(rec, name):
+def missions_per_mission(rec):
     """bench_missions: per mission, the designs whose solves converged and pass the check."""
     objectives = ("effectiveness", "efficiency")
     out = ["| mission | effectiveness | efficiency | both | median solve [s] |",
@@ -275,7 +275,7 @@ def missions_per_mission(rec, name):
                  for o in objectives]
         out.append(f"| {mission} | {cells[0]} | {cells[1]} | {both}/{len(designs)} | "
                    f"{times[0]:.1f}, {times[1]:.1f} |")
-    return "\n".join(out) + _missions_provenance(rec, name)
+    return "\n".join(out) + _missions_provenance(rec)
 
 
 def fidelity_table(rec):
@@ -475,9 +475,8 @@ TABLES = {"codesign_time": ("codesign", codesign_table),
           "parallel_batches": ("parallel_batches", parallel_batches_table),
           "trajectory_solves": ("trajectory", trajectory_table),
           "missions_suite": ("missions", missions_table),
-          "missions_new": ("missions_new", lambda rec: missions_table(rec, "missions_new")),
-          "missions_new_per_mission": ("missions_new",
-                                       lambda rec: missions_per_mission(rec, "missions_new")),
+          "missions_new": ("missions_new", missions_table),
+          "missions_new_per_mission": ("missions_new", missions_per_mission),
           "fidelity_models": ("fidelity", fidelity_table),
           "fidelity_table1": ("fidelity", fidelity_table1),
           "control_fraction": ("control_fraction", control_fraction_table),

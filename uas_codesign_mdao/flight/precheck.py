@@ -152,17 +152,32 @@ def _path_length(m):
     return float(np.sum(np.maximum(legs, 0.0)))
 
 
+def energy_reach(k, limits, vehicle, max_flight_time):
+    """What thrust_max can pay for against the least drag in ``max_flight_time`` (certain).
+
+    ``k`` is the flight core's coefficient vector. Returns the thrust used (thrust_max
+    plus 1 %), the least drag per V^2 ``c`` (eq. 6a's part at twice beta_max), the
+    longest level path [m] and the highest climb [m] (equal end speeds).
+    """
+    thrust = 1.01 * limits.thrust_max
+    # eq. 6a's part loses cos(beta)^2 at a sideslip, the polar's (kD V^2 and more) not
+    suction = float(k[7])
+    tilt = drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])))
+    c = ((1.0 - suction) * tilt * math.cos(min(2.0 * limits.beta_max, math.pi / 2)) ** 2
+         + suction * float(k[1]))
+    tf = float(max_flight_time)
+    s_star = tf * math.sqrt(thrust / (3 * c))
+    return dict(thrust=thrust, drag=c, path=tf * math.sqrt(thrust / c),
+                climb=(2.0 / 3.0) * thrust * s_star / (vehicle.mass * vehicle.g))
+
+
 def _flight_time(m, k, max_flight_time):
     """Path or climb beyond what thrust_max can fly in max_flight_time (energy; certain)."""
     if not m.equal_end_speeds:
         return []  # the entry speed is free: kinetic energy can pay for anything
     lim, veh = m.limits, m.vehicle
-    thrust = 1.01 * lim.thrust_max
-    # eq. 6a's part loses cos(beta)^2 at a sideslip, the polar's (kD V^2 and more) not
-    suction = float(k[7])
-    tilt = drag_floor(float(k[0]), float(k[1]), math.tan(float(k[5])))
-    c = ((1.0 - suction) * tilt * math.cos(min(2.0 * lim.beta_max, math.pi / 2)) ** 2
-         + suction * float(k[1]))
+    reach = energy_reach(k, lim, veh, max_flight_time)
+    thrust, c = reach["thrust"], reach["drag"]
     work = veh.mass * veh.g * (m.outlet[2] - m.inlet[2])
     tf = float(max_flight_time)
     length = _path_length(m)
@@ -173,8 +188,7 @@ def _flight_time(m, k, max_flight_time):
     v_top = math.sqrt(thrust / c)
     s_max = float(real.max()) if real.size else 0.0
     if work > 0 and real.size == 0:
-        s_star = tf * math.sqrt(thrust / (3 * c))
-        dz_max = (2.0 / 3.0) * thrust * s_star / (veh.mass * veh.g)
+        dz_max = reach["climb"]
         return [Finding("flight_time", "impossible", "outlet", m.outlet[2] - m.inlet[2],
                         dz_max, "m",
                         f"the outlet is {m.outlet[2] - m.inlet[2]:.0f} m above the inlet: in "
